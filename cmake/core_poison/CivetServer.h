@@ -1,0 +1,1 @@
+#error "clearance core must not include <CivetServer.h>: the core links only Eigen, yaml-cpp and muparser; put adapters in db/, web/ or rig/"

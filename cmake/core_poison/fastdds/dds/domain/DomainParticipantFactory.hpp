@@ -1,0 +1,1 @@
+#error "clearance core must not include <fastdds/dds/domain/DomainParticipantFactory.hpp>: the core links only Eigen, yaml-cpp and muparser; put adapters in db/, web/ or rig/"

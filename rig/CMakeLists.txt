@@ -1,0 +1,1 @@
+# rig: see DESIGN.md
