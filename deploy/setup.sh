@@ -1,20 +1,20 @@
 #!/usr/bin/env bash
 # ClearRig setup: install the Debian packages the build and tests need (only what is missing),
 # then configure and build. Idempotent: quiet and fast when everything is present.
-#   deploy/setup.sh [--build-dir DIR] [--build-type TYPE] [--sanitize] [--no-build] [--werror]
+#   deploy/setup.sh [--build-dir DIR] [--build-type TYPE] [--sanitize] [--no-build] [--no-werror]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="$here/build"
 build_type="RelWithDebInfo"
 sanitize=OFF
-werror=OFF
+werror=ON
 do_build=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --build-dir) build_dir="$2"; shift 2 ;;
     --build-type) build_type="$2"; shift 2 ;;
     --sanitize) sanitize=ON; shift ;;
-    --werror) werror=ON; shift ;;
+    --no-werror) werror=OFF; shift ;;
     --no-build) do_build=0; shift ;;
     -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
     *) echo "setup.sh: unknown option '$1'" >&2; exit 2 ;;
@@ -51,5 +51,9 @@ if [ ! -f "$build_dir/CMakeCache.txt" ]; then
 else
   cmake "$build_dir" -DCLEARRIG_SANITIZE="$sanitize" -DCLEARRIG_WERROR="$werror" >/dev/null
 fi
-cmake --build "$build_dir" -j "$jobs" -- --quiet 2>&1 | grep -v '^ninja: no work to do' || true
-test "${PIPESTATUS[0]}" -eq 0
+log="$build_dir/build.log"
+if ! cmake --build "$build_dir" -j "$jobs" >"$log" 2>&1; then
+  grep -E -B2 -A8 'error|FAILED' "$log" | head -80 >&2
+  echo "setup: build failed (full log: $log)" >&2
+  exit 1
+fi

@@ -1,1 +1,17 @@
-# placeholder
+# The `clearance` executable: core + adapters (db, web, rig).
+set(cli_sources main.cc)
+foreach(f models_cmd.cc run_cmd.cc selfcheck_cmd.cc)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
+    list(APPEND cli_sources ${f})
+  endif()
+endforeach()
+add_executable(clearance ${cli_sources})
+clearrig_set_warnings(clearance)
+target_compile_definitions(clearance PRIVATE CLEARRIG_VERSION="${CLEARRIG_VERSION}")
+target_include_directories(clearance PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(clearance PRIVATE clearance_util CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+foreach(lib clearance_models clearance_lti clearance_campaign clearance_runner clearrig_db clearrig_web clearrig_rig)
+  if(TARGET ${lib})
+    target_link_libraries(clearance PRIVATE ${lib})
+  endif()
+endforeach()

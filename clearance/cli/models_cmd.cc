@@ -1,0 +1,7 @@
+#include "clearance/cli/command.h"
+
+namespace clearance::cli {
+
+void RegisterModelCommands(CLI::App& /*app*/) {}
+
+}  // namespace clearance::cli

@@ -1,0 +1,2 @@
+add_library(clearance_util log.cc)
+clearrig_core_library(clearance_util)

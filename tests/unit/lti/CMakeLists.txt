@@ -1,0 +1,6 @@
+clearrig_add_gtest(test_lti unit
+  SOURCES
+    interconnect_test.cc
+    freq_response_test.cc
+    modal_test.cc
+  LIBS clearance_lti)
