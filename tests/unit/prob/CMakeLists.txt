@@ -1,0 +1,3 @@
+clearrig_add_gtest(test_prob unit
+  SOURCES sample_size_test.cc random_test.cc rsra_test.cc
+  LIBS clearance_prob)
