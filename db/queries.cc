@@ -1,0 +1,619 @@
+#include "db/queries.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <vector>
+
+#include "clearance/runner/records.h"
+#include "db/codec.h"
+#include "db/schema.h"
+
+namespace clearrig::db {
+
+using nlohmann::json;
+
+struct Reader::StageInfo {
+  std::int64_t id = 0;
+  std::int64_t campaign_id = 0;
+  std::string method;
+  std::vector<std::string> parameters;
+  std::vector<double> nominal, lo, hi;
+  std::vector<std::string> criteria;
+};
+
+namespace {
+
+/// A finite double as a JSON number, anything else as null.
+json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+/// Stored JSON text as JSON; text that does not parse is returned as a string.
+json ParseStored(const std::string& text) {
+  json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  return j.is_discarded() ? json(text) : j;
+}
+
+std::vector<double> DoublesFromJson(const std::string& text) {
+  std::vector<double> out;
+  json j = ParseStored(text);
+  if (!j.is_array()) return out;
+  for (const auto& e : j)
+    out.push_back(e.is_number() ? e.get<double>() : std::numeric_limits<double>::quiet_NaN());
+  return out;
+}
+
+std::vector<std::string> NamesFromJson(const std::string& text) {
+  json j = ParseStored(text);
+  std::vector<std::string> out;
+  if (j.is_array())
+    for (const auto& e : j) out.push_back(e.is_string() ? e.get<std::string>() : e.dump());
+  return out;
+}
+
+void CheckPage(std::int64_t limit, std::int64_t offset) {
+  if (limit < 0 || limit > kMaxLimit)
+    throw BadQuery("limit must be between 0 and " + std::to_string(kMaxLimit) + ", got " +
+                   std::to_string(limit));
+  if (offset < 0) throw BadQuery("offset must be >= 0, got " + std::to_string(offset));
+}
+
+double At(const std::vector<double>& v, std::size_t k) {
+  return k < v.size() ? v[k] : std::numeric_limits<double>::quiet_NaN();
+}
+
+json Page(json items, std::int64_t total, std::int64_t limit, std::int64_t offset) {
+  return json{{"items", std::move(items)}, {"total", total}, {"limit", limit}, {"offset", offset}};
+}
+
+std::int64_t Count(Connection& c, const std::string& sql, std::int64_t id) {
+  Statement& s = c.Use(sql);
+  s.Bind(1, id);
+  s.Step();
+  std::int64_t n = s.Int(0);
+  s.Reset();
+  return n;
+}
+
+json ParamsObject(const std::vector<std::string>& names, const std::vector<double>& values) {
+  json o = json::object();
+  for (std::size_t k = 0; k < names.size() && k < values.size(); ++k) o[names[k]] = Num(values[k]);
+  return o;
+}
+
+json VerdictsArray(const std::vector<std::string>& names,
+                   const std::vector<clearance::CriterionVerdict>& v) {
+  json a = json::array();
+  for (std::size_t k = 0; k < v.size(); ++k)
+    a.push_back({{"criterion", k < names.size() ? names[k] : std::to_string(k)},
+                 {"pass", v[k].pass},
+                 {"margin", Num(v[k].margin)}});
+  return a;
+}
+
+/// Cell bounds along one axis: halfway to the neighbouring grid values; the outer half-cells
+/// mirror the inner ones (a single value spans the stored range, or is a degenerate cell).
+std::vector<std::pair<double, double>> CellBounds(const std::vector<double>& sorted, double lo,
+                                                  double hi) {
+  const std::size_t n = sorted.size();
+  std::vector<std::pair<double, double>> b(n);
+  if (n == 1) {
+    b[0] = {std::isfinite(lo) ? lo : sorted[0], std::isfinite(hi) ? hi : sorted[0]};
+    return b;
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const double left = k > 0 ? 0.5 * (sorted[k - 1] + sorted[k])
+                              : sorted[0] - 0.5 * (sorted[1] - sorted[0]);
+    const double right = k + 1 < n ? 0.5 * (sorted[k] + sorted[k + 1])
+                                   : sorted[n - 1] + 0.5 * (sorted[n - 1] - sorted[n - 2]);
+    b[k] = {left, right};
+  }
+  return b;
+}
+
+std::size_t IndexOf(const std::vector<double>& sorted, double v) {
+  return static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), v) -
+                                  sorted.begin());
+}
+
+}  // namespace
+
+VerdictFilter ParseVerdictFilter(const std::string& s) {
+  if (s == "fail") return VerdictFilter::kFail;
+  if (s == "pass") return VerdictFilter::kPass;
+  if (s == "all") return VerdictFilter::kAll;
+  throw BadQuery("verdict must be one of fail, pass, all; got '" + s + "'");
+}
+
+Reader::Reader(const std::string& path, int busy_timeout_ms) : conn_(path, /*read_only=*/true) {
+  conn_.Exec("PRAGMA busy_timeout = " + std::to_string(busy_timeout_ms));
+  conn_.Exec("PRAGMA query_only = ON");
+  RequireCurrentSchema(conn_);
+}
+
+Reader::~Reader() = default;
+
+std::optional<Reader::StageInfo> Reader::LoadStage(std::int64_t campaign_id,
+                                                   std::int64_t stage_id) {
+  Statement& s = conn_.Use(
+      "SELECT id, campaign_id, method, parameters, parameter_nominal, parameter_lo, "
+      "parameter_hi, criteria FROM stages WHERE id = ?1 AND campaign_id = ?2");
+  s.Bind(1, stage_id).Bind(2, campaign_id);
+  if (!s.Step()) {
+    s.Reset();
+    return std::nullopt;
+  }
+  StageInfo st;
+  st.id = s.Int(0);
+  st.campaign_id = s.Int(1);
+  st.method = s.Text(2);
+  st.parameters = NamesFromJson(s.Text(3));
+  st.nominal = DoublesFromJson(s.Text(4));
+  st.lo = DoublesFromJson(s.Text(5));
+  st.hi = DoublesFromJson(s.Text(6));
+  st.criteria = NamesFromJson(s.Text(7));
+  s.Reset();
+  return st;
+}
+
+json Reader::ListCampaigns(std::int64_t limit, std::int64_t offset) {
+  CheckPage(limit, offset);
+  std::lock_guard<std::mutex> lock(mu_);
+  ReadTransaction tx(conn_);
+  Statement& c = conn_.Use("SELECT count(*) FROM campaigns");
+  c.Step();
+  const std::int64_t total = c.Int(0);
+  c.Reset();
+  Statement& s = conn_.Use(
+      "SELECT id, name, status, seed, source_path, text_hash, created_utc, finished_utc, "
+      "progress_done, progress_total, (SELECT count(*) FROM stages WHERE campaign_id = "
+      "campaigns.id) FROM campaigns ORDER BY id DESC LIMIT ?1 OFFSET ?2");
+  s.Bind(1, limit).Bind(2, offset);
+  json items = json::array();
+  while (s.Step()) {
+    const std::int64_t done = s.Int(8), all = s.Int(9);
+    items.push_back({{"id", s.Int(0)},
+                     {"name", s.Text(1)},
+                     {"status", s.Text(2)},
+                     {"seed", static_cast<std::uint64_t>(s.Int(3))},
+                     {"source_path", s.Text(4)},
+                     {"text_hash", s.Text(5)},
+                     {"created_utc", s.Text(6)},
+                     {"finished_utc", s.IsNull(7) ? json(nullptr) : json(s.Text(7))},
+                     {"progress",
+                      {{"done", done},
+                       {"total", all},
+                       {"fraction", all > 0 ? json(static_cast<double>(done) /
+                                                   static_cast<double>(all))
+                                            : json(nullptr)}}},
+                     {"stage_count", s.Int(10)}});
+  }
+  return Page(std::move(items), total, limit, offset);
+}
+
+std::optional<json> Reader::Campaign(std::int64_t campaign_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  ReadTransaction tx(conn_);
+  Statement& c = conn_.Use(
+      "SELECT id, name, status, seed, source_path, text_hash, text, created_utc, finished_utc, "
+      "progress_done, progress_total FROM campaigns WHERE id = ?1");
+  c.Bind(1, campaign_id);
+  if (!c.Step()) {
+    c.Reset();
+    return std::nullopt;
+  }
+  const std::int64_t done = c.Int(9), all = c.Int(10);
+  json out = {{"id", c.Int(0)},
+              {"name", c.Text(1)},
+              {"status", c.Text(2)},
+              {"seed", static_cast<std::uint64_t>(c.Int(3))},
+              {"source_path", c.Text(4)},
+              {"text_hash", c.Text(5)},
+              {"text", c.Text(6)},
+              {"created_utc", c.Text(7)},
+              {"finished_utc", c.IsNull(8) ? json(nullptr) : json(c.Text(8))},
+              {"progress",
+               {{"done", done},
+                {"total", all},
+                {"fraction", all > 0 ? json(static_cast<double>(done) / static_cast<double>(all))
+                                     : json(nullptr)}}}};
+  c.Reset();
+  Statement& s = conn_.Use(
+      "SELECT id, idx, name, method, settings, parameters, parameter_nominal, parameter_lo, "
+      "parameter_hi, criteria, status, summary, evaluations, "
+      "(SELECT count(*) FROM samples WHERE stage_id = stages.id), "
+      "(SELECT count(*) FROM samples WHERE stage_id = stages.id AND pass = 0), "
+      "(SELECT count(*) FROM boxes WHERE stage_id = stages.id), "
+      "(SELECT count(*) FROM probabilities WHERE stage_id = stages.id), "
+      "(SELECT count(*) FROM mu_points WHERE stage_id = stages.id), "
+      "(SELECT count(*) FROM hil_runs WHERE stage_id = stages.id) "
+      "FROM stages WHERE campaign_id = ?1 ORDER BY idx");
+  s.Bind(1, campaign_id);
+  json stages = json::array();
+  while (s.Step()) {
+    const auto names = NamesFromJson(s.Text(5));
+    const auto nominal = DoublesFromJson(s.Text(6));
+    const auto lo = DoublesFromJson(s.Text(7));
+    const auto hi = DoublesFromJson(s.Text(8));
+    json params = json::array();
+    for (std::size_t k = 0; k < names.size(); ++k)
+      params.push_back({{"name", names[k]},
+                        {"nominal", Num(At(nominal, k))},
+                        {"lo", Num(At(lo, k))},
+                        {"hi", Num(At(hi, k))}});
+    stages.push_back({{"id", s.Int(0)},
+                      {"index", s.Int(1)},
+                      {"name", s.Text(2)},
+                      {"method", s.Text(3)},
+                      {"settings", ParseStored(s.Text(4))},
+                      {"parameters", std::move(params)},
+                      {"criteria", NamesFromJson(s.Text(9))},
+                      {"status", s.Text(10)},
+                      {"summary", ParseStored(s.Text(11))},
+                      {"evaluation_count", s.Int(12)},
+                      {"counts",
+                       {{"samples", s.Int(13)},
+                        {"failing_samples", s.Int(14)},
+                        {"boxes", s.Int(15)},
+                        {"probabilities", s.Int(16)},
+                        {"mu_points", s.Int(17)},
+                        {"hil_runs", s.Int(18)}}}});
+  }
+  out["stages"] = std::move(stages);
+  return out;
+}
+
+std::optional<json> Reader::MapSlice(std::int64_t campaign_id, std::int64_t stage_id,
+                                     const std::string& x, const std::string& y,
+                                     const std::map<std::string, double>& at, std::int64_t limit,
+                                     std::int64_t offset) {
+  CheckPage(limit, offset);
+  std::lock_guard<std::mutex> lock(mu_);
+  ReadTransaction tx(conn_);
+  auto st = LoadStage(campaign_id, stage_id);
+  if (!st) return std::nullopt;
+  const auto& names = st->parameters;
+  auto find = [&](const std::string& n, const char* what) {
+    auto it = std::find(names.begin(), names.end(), n);
+    if (it == names.end()) {
+      std::string known;
+      for (const auto& k : names) known += (known.empty() ? "" : ", ") + k;
+      throw BadQuery(std::string(what) + ": unknown parameter '" + n + "' (stage parameters: " +
+                     (known.empty() ? "none" : known) + ")");
+    }
+    return static_cast<std::size_t>(it - names.begin());
+  };
+  const std::size_t ix = find(x, "x");
+  const std::size_t iy = find(y, "y");
+  if (ix == iy) throw BadQuery("x and y must be different parameters, both are '" + x + "'");
+  std::vector<double> slice(names.size(), std::numeric_limits<double>::quiet_NaN());
+  for (const auto& kv : at) {
+    const std::size_t k = find(kv.first, "at");
+    if (k == ix || k == iy)
+      throw BadQuery("at: '" + kv.first + "' is a map axis and cannot also be a slice value");
+    if (!std::isfinite(kv.second)) throw BadQuery("at: value of '" + kv.first + "' is not finite");
+    slice[k] = kv.second;
+  }
+  std::vector<std::size_t> others;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (k == ix || k == iy) continue;
+    others.push_back(k);
+    if (std::isnan(slice[k])) {
+      slice[k] = At(st->nominal, k);
+      if (!std::isfinite(slice[k]))
+        throw BadQuery("at: parameter '" + names[k] + "' has no stored nominal; give at=" +
+                       names[k] + ":VALUE");
+    }
+  }
+  auto axis = [&](std::size_t k) {
+    return json{{"name", names[k]}, {"lo", Num(At(st->lo, k))}, {"hi", Num(At(st->hi, k))}};
+  };
+  json out = {{"campaign_id", campaign_id}, {"stage_id", stage_id}, {"method", st->method},
+              {"x", axis(ix)},            {"y", axis(iy)},         {"limit", limit},
+              {"offset", offset}};
+  json items = json::array();
+  std::int64_t total = 0;
+  std::map<std::string, std::int64_t> counts;
+
+  const std::int64_t n_boxes =
+      Count(conn_, "SELECT count(*) FROM boxes WHERE stage_id = ?1", stage_id);
+  if (n_boxes > 0) {
+    out["kind"] = "boxes";
+    counts = {{"cleared", 0}, {"not_cleared", 0}, {"undetermined", 0}};
+    Statement& s = conn_.Use(
+        "SELECT idx, label, margin, fit_error, depth, lo, hi FROM boxes WHERE stage_id = ?1 "
+        "ORDER BY idx");
+    s.Bind(1, stage_id);
+    while (s.Step()) {
+      const std::vector<double> lo = s.Doubles(5), hi = s.Doubles(6);
+      if (lo.size() != names.size() || hi.size() != names.size()) continue;
+      bool inside = true;
+      for (std::size_t k : others) inside = inside && lo[k] <= slice[k] && slice[k] <= hi[k];
+      if (!inside) continue;
+      const std::string label = s.Text(1);
+      ++counts[label];
+      if (total++ < offset || static_cast<std::int64_t>(items.size()) >= limit) continue;
+      items.push_back({{"index", s.Int(0)},
+                       {"x", {lo[ix], hi[ix]}},
+                       {"y", {lo[iy], hi[iy]}},
+                       {"label", label},
+                       {"margin", Num(s.Real(2))},
+                       {"fit_error", Num(s.Real(3))},
+                       {"depth", s.Int(4)}});
+    }
+  } else if (st->method == "grid" || st->method == "nominal") {
+    out["kind"] = "cells";
+    counts = {{"cleared", 0}, {"not_cleared", 0}};
+    // Pass 1: snap each slice value to the nearest stored grid value.
+    std::vector<std::set<double>> values(names.size());
+    Statement& p = conn_.Use("SELECT params FROM samples WHERE stage_id = ?1");
+    p.Bind(1, stage_id);
+    while (p.Step()) {
+      const std::vector<double> v = p.Doubles(0);
+      if (v.size() != names.size()) continue;
+      for (std::size_t k : others) values[k].insert(v[k]);
+      values[ix].insert(v[ix]);
+      values[iy].insert(v[iy]);
+    }
+    for (std::size_t k : others) {
+      double best = slice[k], dist = std::numeric_limits<double>::infinity();
+      for (double v : values[k])
+        if (std::abs(v - slice[k]) < dist) dist = std::abs(v - slice[k]), best = v;
+      slice[k] = best;
+    }
+    // Pass 2: the samples on the slice, with bounds from the grid values on each axis.
+    const std::vector<double> xs(values[ix].begin(), values[ix].end());
+    const std::vector<double> ys(values[iy].begin(), values[iy].end());
+    const auto xb = xs.empty() ? decltype(CellBounds(xs, 0, 0)){}
+                               : CellBounds(xs, At(st->lo, ix), At(st->hi, ix));
+    const auto yb = ys.empty() ? decltype(CellBounds(ys, 0, 0)){}
+                               : CellBounds(ys, At(st->lo, iy), At(st->hi, iy));
+    Statement& s = conn_.Use(
+        "SELECT idx, pass, min_margin, params FROM samples WHERE stage_id = ?1 ORDER BY idx");
+    s.Bind(1, stage_id);
+    while (s.Step()) {
+      const std::vector<double> v = s.Doubles(3);
+      if (v.size() != names.size()) continue;
+      bool on = true;
+      for (std::size_t k : others) on = on && v[k] == slice[k];
+      if (!on) continue;
+      const bool pass = s.Int(1) != 0;
+      ++counts[pass ? "cleared" : "not_cleared"];
+      if (total++ < offset || static_cast<std::int64_t>(items.size()) >= limit) continue;
+      const auto& bx = xb[IndexOf(xs, v[ix])];
+      const auto& by = yb[IndexOf(ys, v[iy])];
+      items.push_back({{"index", s.Int(0)},
+                       {"x", {bx.first, bx.second}},
+                       {"y", {by.first, by.second}},
+                       {"x_value", v[ix]},
+                       {"y_value", v[iy]},
+                       {"label", pass ? "cleared" : "not_cleared"},
+                       {"margin", Num(s.Real(2))}});
+    }
+  } else {
+    out["kind"] = "points";
+    counts = {{"cleared", 0}, {"not_cleared", 0}};
+    Statement& s = conn_.Use(
+        "SELECT idx, pass, min_margin, params FROM samples WHERE stage_id = ?1 ORDER BY idx");
+    s.Bind(1, stage_id);
+    while (s.Step()) {
+      const bool pass = s.Int(1) != 0;
+      ++counts[pass ? "cleared" : "not_cleared"];
+      if (total++ < offset || static_cast<std::int64_t>(items.size()) >= limit) continue;
+      const std::vector<double> v = s.Doubles(3);
+      if (v.size() != names.size()) continue;
+      items.push_back({{"index", s.Int(0)},
+                       {"x_value", v[ix]},
+                       {"y_value", v[iy]},
+                       {"label", pass ? "cleared" : "not_cleared"},
+                       {"margin", Num(s.Real(2))}});
+    }
+  }
+  json at_used = json::object();
+  for (std::size_t k : others) at_used[names[k]] = slice[k];
+  out["at"] = std::move(at_used);
+  out["counts"] = counts;
+  out["items"] = std::move(items);
+  out["total"] = total;
+  return out;
+}
+
+std::optional<json> Reader::Probabilities(std::int64_t campaign_id, std::int64_t stage_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  ReadTransaction tx(conn_);
+  if (!LoadStage(campaign_id, stage_id)) return std::nullopt;
+  Statement& s = conn_.Use(
+      "SELECT candidate, criterion, rho, n, passes, p_hat, ci_lo, ci_hi, confidence, "
+      "chernoff_eps FROM probabilities WHERE stage_id = ?1 ORDER BY candidate, criterion, rho");
+  s.Bind(1, stage_id);
+  json items = json::array(), curves = json::array();
+  while (s.Step()) {
+    json e = {{"candidate", s.Text(0)}, {"criterion", s.Text(1)}, {"rho", Num(s.Real(2))},
+              {"n", s.Int(3)},          {"passes", s.Int(4)},     {"p_hat", Num(s.Real(5))},
+              {"ci_lo", Num(s.Real(6))}, {"ci_hi", Num(s.Real(7))},
+              {"confidence", Num(s.Real(8))}, {"chernoff_eps", Num(s.Real(9))}};
+    if (curves.empty() || curves.back()["candidate"] != e["candidate"] ||
+        curves.back()["criterion"] != e["criterion"])
+      curves.push_back({{"candidate", e["candidate"]},
+                        {"criterion", e["criterion"]},
+                        {"points", json::array()}});
+    curves.back()["points"].push_back({{"rho", e["rho"]},
+                                       {"n", e["n"]},
+                                       {"passes", e["passes"]},
+                                       {"p_hat", e["p_hat"]},
+                                       {"ci_lo", e["ci_lo"]},
+                                       {"ci_hi", e["ci_hi"]}});
+    items.push_back(std::move(e));
+  }
+  return json{{"campaign_id", campaign_id},
+              {"stage_id", stage_id},
+              {"items", std::move(items)},
+              {"curves", std::move(curves)}};
+}
+
+std::optional<json> Reader::Samples(std::int64_t campaign_id, std::int64_t stage_id,
+                                    VerdictFilter verdict, std::int64_t limit,
+                                    std::int64_t offset) {
+  CheckPage(limit, offset);
+  std::lock_guard<std::mutex> lock(mu_);
+  ReadTransaction tx(conn_);
+  auto st = LoadStage(campaign_id, stage_id);
+  if (!st) return std::nullopt;
+  const char* where = verdict == VerdictFilter::kFail   ? " AND pass = 0"
+                      : verdict == VerdictFilter::kPass ? " AND pass = 1"
+                                                        : "";
+  const std::int64_t total =
+      Count(conn_, std::string("SELECT count(*) FROM samples WHERE stage_id = ?1") + where,
+            stage_id);
+  Statement& s = conn_.Use(
+      std::string("SELECT idx, pass, min_margin, params, verdicts FROM samples WHERE "
+                  "stage_id = ?1") +
+      where + " ORDER BY min_margin, idx LIMIT ?2 OFFSET ?3");
+  s.Bind(1, stage_id).Bind(2, limit).Bind(3, offset);
+  json items = json::array();
+  while (s.Step()) {
+    items.push_back({{"index", s.Int(0)},
+                     {"pass", s.Int(1) != 0},
+                     {"min_margin", Num(s.Real(2))},
+                     {"params", ParamsObject(st->parameters, s.Doubles(3))},
+                     {"verdicts", VerdictsArray(st->criteria, DecodeVerdicts(s.Bytes(4)))}});
+  }
+  json out = Page(std::move(items), total, limit, offset);
+  out["verdict"] = verdict == VerdictFilter::kFail   ? "fail"
+                   : verdict == VerdictFilter::kPass ? "pass"
+                                                     : "all";
+  out["campaign_id"] = campaign_id;
+  out["stage_id"] = stage_id;
+  return out;
+}
+
+std::optional<json> Reader::Mu(std::int64_t campaign_id, std::int64_t stage_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  ReadTransaction tx(conn_);
+  if (!LoadStage(campaign_id, stage_id)) return std::nullopt;
+  struct Pt {
+    double w, up, lo;
+  };
+  std::vector<std::string> order;
+  std::map<std::string, std::map<std::string, std::vector<Pt>>> data;
+  Statement& s = conn_.Use(
+      "SELECT design_point, curve, frequency_rad_s, upper, lower FROM mu_points WHERE "
+      "stage_id = ?1 ORDER BY id");
+  s.Bind(1, stage_id);
+  while (s.Step()) {
+    const std::string dp = s.Text(0);
+    if (!data.count(dp)) order.push_back(dp);
+    data[dp][s.Text(1)].push_back({s.Real(2), s.Real(3), s.Real(4)});
+  }
+  json points = json::array();
+  for (const auto& dp : order) {
+    json curves = json::object(), peaks = json::object();
+    for (auto& kv : data[dp]) {
+      auto& pts = kv.second;
+      std::sort(pts.begin(), pts.end(), [](const Pt& a, const Pt& b) { return a.w < b.w; });
+      json w = json::array(), up = json::array(), lo = json::array();
+      const Pt* peak = nullptr;
+      for (const auto& p : pts) {
+        w.push_back(Num(p.w));
+        up.push_back(Num(p.up));
+        lo.push_back(Num(p.lo));
+        if (std::isfinite(p.up) && (!peak || p.up > peak->up)) peak = &p;
+      }
+      curves[kv.first] = {{"frequency_rad_s", std::move(w)}, {"upper", std::move(up)},
+                          {"lower", std::move(lo)}};
+      if (peak)
+        peaks[kv.first] = {{"upper", peak->up}, {"lower", Num(peak->lo)},
+                           {"frequency_rad_s", peak->w}};
+    }
+    points.push_back({{"name", dp}, {"curves", std::move(curves)}, {"peaks", std::move(peaks)}});
+  }
+  return json{{"campaign_id", campaign_id}, {"stage_id", stage_id},
+              {"design_points", std::move(points)}};
+}
+
+std::optional<json> Reader::HilRuns(std::int64_t campaign_id, std::int64_t stage_id,
+                                    std::int64_t limit, std::int64_t offset) {
+  CheckPage(limit, offset);
+  std::lock_guard<std::mutex> lock(mu_);
+  ReadTransaction tx(conn_);
+  auto st = LoadStage(campaign_id, stage_id);
+  if (!st) return std::nullopt;
+  const std::int64_t total =
+      Count(conn_, "SELECT count(*) FROM hil_runs WHERE stage_id = ?1", stage_id);
+  Statement& s = conn_.Use(
+      "SELECT id, point_index, point_label, params, verdict, margin, model_pass, model_margin, "
+      "fault FROM hil_runs WHERE stage_id = ?1 ORDER BY point_index LIMIT ?2 OFFSET ?3");
+  s.Bind(1, stage_id).Bind(2, limit).Bind(3, offset);
+  json items = json::array();
+  while (s.Step()) {
+    const std::string verdict = s.Text(4);
+    const bool model_pass = s.Int(6) != 0;
+    items.push_back({{"id", s.Int(0)},
+                     {"point_index", s.Int(1)},
+                     {"point_label", s.Text(2)},
+                     {"params", ParamsObject(st->parameters, s.Doubles(3))},
+                     {"verdict", verdict},
+                     {"margin", Num(s.Real(5))},
+                     {"model", {{"pass", model_pass}, {"margin", Num(s.Real(7))}}},
+                     {"agreement", verdict == "rig_fault"
+                                       ? json(nullptr)
+                                       : json((verdict == "pass") == model_pass)},
+                     {"fault", s.Text(8)}});
+  }
+  json out = Page(std::move(items), total, limit, offset);
+  out["campaign_id"] = campaign_id;
+  out["stage_id"] = stage_id;
+  return out;
+}
+
+std::optional<json> Reader::HilRun(std::int64_t run_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  ReadTransaction tx(conn_);
+  Statement& s = conn_.Use(
+      "SELECT r.id, r.stage_id, s.campaign_id, r.point_index, r.point_label, r.params, "
+      "r.verdict, r.margin, r.verdicts, r.model_pass, r.model_margin, r.fault, r.details, "
+      "r.channels, s.parameters, s.criteria FROM hil_runs r JOIN stages s ON s.id = r.stage_id "
+      "WHERE r.id = ?1");
+  s.Bind(1, run_id);
+  if (!s.Step()) {
+    s.Reset();
+    return std::nullopt;
+  }
+  const std::string verdict = s.Text(6);
+  const bool model_pass = s.Int(9) != 0;
+  const auto channels = NamesFromJson(s.Text(13));
+  const auto criteria = NamesFromJson(s.Text(15));
+  json out = {{"id", s.Int(0)},
+              {"stage_id", s.Int(1)},
+              {"campaign_id", s.Int(2)},
+              {"point_index", s.Int(3)},
+              {"point_label", s.Text(4)},
+              {"params", ParamsObject(NamesFromJson(s.Text(14)), s.Doubles(5))},
+              {"verdict", verdict},
+              {"margin", Num(s.Real(7))},
+              {"verdicts", VerdictsArray(criteria, DecodeVerdicts(s.Bytes(8)))},
+              {"model", {{"pass", model_pass}, {"margin", Num(s.Real(10))}}},
+              {"agreement", verdict == "rig_fault" ? json(nullptr)
+                                                   : json((verdict == "pass") == model_pass)},
+              {"fault", s.Text(11)},
+              {"details", ParseStored(s.Text(12))}};
+  s.Reset();
+  json steps = json::array(), times = json::array();
+  std::vector<json> cols(channels.size(), json::array());
+  Statement& t =
+      conn_.Use("SELECT step, time_s, vals FROM hil_trace WHERE run_id = ?1 ORDER BY step");
+  t.Bind(1, run_id);
+  while (t.Step()) {
+    steps.push_back(t.Int(0));
+    times.push_back(Num(t.Real(1)));
+    const std::vector<double> v = t.Doubles(2);
+    for (std::size_t k = 0; k < cols.size(); ++k) cols[k].push_back(Num(At(v, k)));
+  }
+  json values = json::object();
+  for (std::size_t k = 0; k < channels.size(); ++k) values[channels[k]] = std::move(cols[k]);
+  out["trace"] = {{"channels", channels}, {"step", std::move(steps)},
+                  {"time_s", std::move(times)}, {"values", std::move(values)}};
+  return out;
+}
+
+}  // namespace clearrig::db

@@ -1,0 +1,195 @@
+#include "db/sqlite_util.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <sqlite3.h>
+
+namespace clearrig::db {
+
+namespace {
+std::string ErrorText(sqlite3* db, const std::string& path, const char* what) {
+  return "results database '" + path + "': " + what + ": " +
+         (db ? sqlite3_errmsg(db) : "out of memory");
+}
+}  // namespace
+
+// ---- Statement ----
+
+Statement::Statement(sqlite3* db, const std::string& sql, const std::string& path)
+    : db_(db), path_(path) {
+  int rc = sqlite3_prepare_v3(db_, sql.c_str(), static_cast<int>(sql.size()),
+                              SQLITE_PREPARE_PERSISTENT, &stmt_, nullptr);
+  if (rc != SQLITE_OK) throw DbError(ErrorText(db_, path_, ("prepare `" + sql + "`").c_str()));
+}
+
+Statement::~Statement() { sqlite3_finalize(stmt_); }
+
+void Statement::Check(int rc, const char* what) {
+  if (rc != SQLITE_OK) throw DbError(ErrorText(db_, path_, what));
+}
+
+Statement& Statement::Bind(int i, std::int64_t v) {
+  Check(sqlite3_bind_int64(stmt_, i, v), "bind");
+  return *this;
+}
+Statement& Statement::Bind(int i, double v) {
+  if (std::isnan(v)) return BindNull(i);
+  Check(sqlite3_bind_double(stmt_, i, v), "bind");
+  return *this;
+}
+Statement& Statement::Bind(int i, const std::string& v) {
+  Check(sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT),
+        "bind");
+  return *this;
+}
+Statement& Statement::BindBlobStatic(int i, const void* data, std::size_t bytes) {
+  Check(sqlite3_bind_blob(stmt_, i, bytes ? data : "", static_cast<int>(bytes), SQLITE_STATIC),
+        "bind");
+  return *this;
+}
+Statement& Statement::BindNull(int i) {
+  Check(sqlite3_bind_null(stmt_, i), "bind");
+  return *this;
+}
+
+bool Statement::Step() {
+  int rc = sqlite3_step(stmt_);
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  std::string msg = ErrorText(db_, path_, "step");
+  sqlite3_reset(stmt_);
+  throw DbError(msg);
+}
+
+void Statement::Reset() {
+  sqlite3_reset(stmt_);
+  sqlite3_clear_bindings(stmt_);
+}
+
+std::int64_t Statement::Int(int i) const { return sqlite3_column_int64(stmt_, i); }
+double Statement::Real(int i) const {
+  if (sqlite3_column_type(stmt_, i) == SQLITE_NULL)
+    return std::numeric_limits<double>::quiet_NaN();
+  return sqlite3_column_double(stmt_, i);
+}
+std::string Statement::Text(int i) const {
+  const unsigned char* t = sqlite3_column_text(stmt_, i);
+  if (!t) return std::string();
+  return std::string(reinterpret_cast<const char*>(t),
+                     static_cast<std::size_t>(sqlite3_column_bytes(stmt_, i)));
+}
+std::vector<double> Statement::Doubles(int i) const {
+  const void* p = sqlite3_column_blob(stmt_, i);
+  auto n = static_cast<std::size_t>(sqlite3_column_bytes(stmt_, i));
+  if (!p) return {};
+  return DecodeDoubles(static_cast<const unsigned char*>(p), n);
+}
+std::vector<unsigned char> Statement::Bytes(int i) const {
+  const auto* p = static_cast<const unsigned char*>(sqlite3_column_blob(stmt_, i));
+  auto n = static_cast<std::size_t>(sqlite3_column_bytes(stmt_, i));
+  if (!p) return {};
+  return std::vector<unsigned char>(p, p + n);
+}
+bool Statement::IsNull(int i) const { return sqlite3_column_type(stmt_, i) == SQLITE_NULL; }
+
+// ---- Connection ----
+
+Connection::Connection(const std::string& path, bool read_only) : path_(path) {
+  int flags = SQLITE_OPEN_URI | SQLITE_OPEN_NOMUTEX |
+              (read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE));
+  int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
+  if (rc != SQLITE_OK) {
+    std::string msg = ErrorText(db_, path_, "open");
+    sqlite3_close_v2(db_);
+    db_ = nullptr;
+    throw DbError(msg);
+  }
+  sqlite3_extended_result_codes(db_, 1);
+}
+
+Connection::~Connection() {
+  cache_.clear();  // finalize statements before closing
+  sqlite3_close_v2(db_);
+}
+
+void Connection::Exec(const std::string& sql) {
+  char* err = nullptr;
+  int rc = sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err);
+  if (rc != SQLITE_OK) {
+    std::string msg = "results database '" + path_ + "': `" + sql.substr(0, 80) + "`: " +
+                      (err ? err : sqlite3_errmsg(db_));
+    sqlite3_free(err);
+    throw DbError(msg);
+  }
+}
+
+Statement& Connection::Use(const std::string& sql) {
+  auto it = cache_.find(sql);
+  if (it == cache_.end())
+    it = cache_.emplace(sql, std::make_unique<Statement>(db_, sql, path_)).first;
+  it->second->Reset();
+  return *it->second;
+}
+
+int Connection::UserVersion() {
+  Statement& s = Use("PRAGMA user_version");
+  s.Step();
+  auto v = static_cast<int>(s.Int(0));
+  s.Reset();
+  return v;
+}
+
+std::int64_t Connection::LastInsertId() const { return sqlite3_last_insert_rowid(db_); }
+
+// ---- transactions ----
+
+WriteTransaction::WriteTransaction(Connection& c) : c_(c) { c_.Use("BEGIN IMMEDIATE").Run(); }
+WriteTransaction::~WriteTransaction() {
+  if (!done_) {
+    try {
+      c_.Use("ROLLBACK").Run();
+    } catch (...) {  // a failed rollback leaves SQLite to roll back on close
+    }
+  }
+}
+void WriteTransaction::Commit() {
+  c_.Use("COMMIT").Run();
+  done_ = true;
+}
+
+ReadTransaction::ReadTransaction(Connection& c) : c_(c) { c_.Use("BEGIN").Run(); }
+ReadTransaction::~ReadTransaction() {
+  try {
+    c_.Use("COMMIT").Run();
+  } catch (...) {
+  }
+}
+
+// ---- blobs ----
+
+void AppendDoubles(const std::vector<double>& v, std::vector<unsigned char>& out) {
+  static_assert(std::numeric_limits<double>::is_iec559, "IEEE-754 doubles required");
+  const std::size_t at = out.size();
+  out.resize(at + 8 * v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v[k], 8);
+    for (int b = 0; b < 8; ++b)
+      out[at + 8 * k + static_cast<std::size_t>(b)] = static_cast<unsigned char>(bits >> (8 * b));
+  }
+}
+
+std::vector<double> DecodeDoubles(const unsigned char* data, std::size_t bytes) {
+  if (bytes % 8 != 0) throw DbError("corrupt float64 blob of " + std::to_string(bytes) + " bytes");
+  std::vector<double> v(bytes / 8);
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    std::uint64_t bits = 0;
+    for (int b = 7; b >= 0; --b) bits = (bits << 8) | data[8 * k + static_cast<std::size_t>(b)];
+    std::memcpy(&v[k], &bits, 8);
+  }
+  return v;
+}
+
+}  // namespace clearrig::db

@@ -1,0 +1,7 @@
+clearrig_add_gtest(test_db db
+  SOURCES
+    store_test.cc
+    migration_test.cc
+    crash_test.cc
+  LIBS clearrig_db
+  TIMEOUT 120)
