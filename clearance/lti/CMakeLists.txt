@@ -3,5 +3,9 @@ add_library(clearance_lti
   interconnect.cc
   freq_response.cc
   modal.cc
+  charpoly.cc
+  discretize.cc
+  hinf.cc
+  margins.cc
 )
 clearrig_core_library(clearance_lti)
