@@ -1,1 +1,24 @@
-# web: see DESIGN.md
+# clearrig_web: the CivetWeb JSON API and the embedded dashboard (web/assets/ compiled in).
+file(GLOB web_asset_files RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/assets CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/assets/*)
+list(SORT web_asset_files)
+set(web_asset_deps "")
+foreach(f ${web_asset_files})
+  list(APPEND web_asset_deps ${CMAKE_CURRENT_SOURCE_DIR}/assets/${f})
+endforeach()
+set(web_assets_cc ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc)
+string(REPLACE ";" "," web_asset_list "${web_asset_files}")
+add_custom_command(
+  OUTPUT ${web_assets_cc}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${web_assets_cc} -DASSET_DIR=${CMAKE_CURRENT_SOURCE_DIR}/assets
+          "-DFILES=${web_asset_list}" -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
+  DEPENDS ${web_asset_deps} ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
+  COMMENT "Embedding dashboard assets"
+  VERBATIM)
+
+add_library(clearrig_web api.cc query.cc server.cc reader_pool.cc ${web_assets_cc})
+clearrig_set_warnings(clearrig_web)
+target_include_directories(clearrig_web PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(clearrig_web PRIVATE CLEARRIG_VERSION="${CLEARRIG_VERSION}")
+target_link_libraries(clearrig_web PUBLIC nlohmann_json::nlohmann_json
+                      PRIVATE clearrig_db civetweb::civetweb Threads::Threads)

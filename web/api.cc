@@ -1,0 +1,213 @@
+#include "web/api.h"
+
+#include <exception>
+#include <map>
+#include <stdexcept>
+
+#include "web/assets.h"
+#include "web/http_error.h"
+#include "web/query.h"
+
+namespace clearrig::web {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kJsonType = "application/json; charset=utf-8";
+constexpr const char* kApiPrefix = "/api/v1";
+
+// Splits "/a/b/c" into {"a","b","c"}; an empty segment (e.g. "//" or a trailing '/') is kept
+// as "" so it fails to route instead of being silently merged.
+std::vector<std::string> Split(const std::string& path) {
+  std::vector<std::string> out;
+  std::size_t pos = 1;
+  while (pos <= path.size()) {
+    std::size_t slash = path.find('/', pos);
+    if (slash == std::string::npos) slash = path.size();
+    out.push_back(path.substr(pos, slash - pos));
+    pos = slash + 1;
+  }
+  return out;
+}
+
+// Rejects what a safe router never needs: dot segments, backslashes, control bytes.
+void CheckPath(const std::string& path) {
+  if (path.empty() || path[0] != '/') throw HttpError(400, "bad_path", "path must start with '/'");
+  if (path.size() > 1024) throw HttpError(414, "uri_too_long", "path longer than 1024 bytes");
+  for (char c : path) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f || c == '\\')
+      throw HttpError(400, "bad_path", "path contains a control character or backslash");
+  }
+  for (const auto& seg : Split(path))
+    if (seg == "." || seg == "..") throw HttpError(400, "bad_path", "path contains a dot segment");
+}
+
+[[noreturn]] void NotFound(const std::string& what) {
+  throw HttpError(404, "not_found", what + " not found");
+}
+
+json Unwrap(std::optional<json> doc, const std::string& what) {
+  if (!doc) NotFound(what);
+  return std::move(*doc);
+}
+
+Response JsonResponse(const json& doc) {
+  Response r;
+  r.content_type = kJsonType;
+  r.body = doc.dump(-1, ' ', false, json::error_handler_t::replace);
+  r.headers.emplace_back("Cache-Control", "no-store");
+  return r;
+}
+
+// Constant-time comparison so a wrong token's length of matching prefix is not observable.
+bool SameSecret(const std::string& a, const std::string& b) {
+  unsigned char diff = a.size() == b.size() ? 0 : 1;
+  const std::size_t n = b.size();
+  for (std::size_t i = 0; i < n; ++i)
+    diff |= static_cast<unsigned char>((i < a.size() ? a[i] : 0) ^ b[i]);
+  return diff == 0;
+}
+
+}  // namespace
+
+Api::Api(DataSource& data, std::string token, std::string version)
+    : data_(data), token_(std::move(token)), version_(std::move(version)) {}
+
+Response Api::ErrorResponse(int status, const std::string& code, const std::string& message) {
+  Response r = JsonResponse(json{{"error", {{"code", code}, {"message", message}}}});
+  r.status = status;
+  if (status == 401) r.headers.emplace_back("WWW-Authenticate", "Bearer realm=\"clearrig\"");
+  if (status == 405) r.headers.emplace_back("Allow", "GET, HEAD");
+  return r;
+}
+
+Response Api::Handle(const Request& request) const {
+  try {
+    return Route(request);
+  } catch (const HttpError& e) {
+    return ErrorResponse(e.status(), e.code(), e.what());
+  } catch (const std::invalid_argument& e) {
+    return ErrorResponse(400, "bad_parameter", e.what());
+  } catch (const std::exception& e) {
+    return ErrorResponse(500, "internal", e.what());
+  } catch (...) {
+    return ErrorResponse(500, "internal", "unknown error");
+  }
+}
+
+void Api::CheckToken(const std::string& authorization) const {
+  if (token_.empty()) return;
+  const std::string prefix = "Bearer ";
+  if (authorization.compare(0, prefix.size(), prefix) != 0 ||
+      !SameSecret(authorization.substr(prefix.size()), token_))
+    throw HttpError(401, "unauthorized", "missing or wrong bearer token");
+}
+
+Response Api::Route(const Request& request) const {
+  if (request.method != "GET" && request.method != "HEAD")
+    throw HttpError(405, "method_not_allowed",
+                    "method " + request.method.substr(0, 16) + " not allowed (read-only server)");
+  CheckToken(request.authorization);
+  CheckPath(request.path);
+
+  const std::string prefix = kApiPrefix;
+  if (request.path == prefix || request.path.compare(0, prefix.size() + 1, prefix + "/") == 0) {
+    std::vector<std::string> segs = Split(request.path);
+    segs.erase(segs.begin(), segs.begin() + 2);  // "api", "v1"
+    return RouteApi(segs, request.query);
+  }
+
+  const Asset* asset = FindAsset(request.path);
+  if (asset == nullptr) NotFound("path '" + request.path.substr(0, 80) + "'");
+  Query::Parse(request.query);  // still reject malformed encodings on static paths
+  Response r;
+  r.content_type = std::string(asset->content_type);
+  r.body = std::string(asset->data);
+  r.headers.emplace_back("Cache-Control", "no-cache");
+  return r;
+}
+
+Response Api::RouteApi(const std::vector<std::string>& s, const std::string& raw_query) const {
+  const Query q = Query::Parse(raw_query);
+  const std::size_t n = s.size();
+  for (const auto& seg : s)
+    if (seg.empty()) NotFound("endpoint");
+
+  if (n == 1 && s[0] == "health") {
+    q.CheckAllowed({});
+    json doc = data_.Health();
+    doc["version"] = version_;
+    return JsonResponse(doc);
+  }
+  if (n >= 1 && s[0] == "campaigns") {
+    if (n == 1) {
+      q.CheckAllowed({"limit", "offset"});
+      const Page p = ParsePage(q, kDefaultCampaignsLimit, kMaxCampaignsLimit);
+      return JsonResponse(data_.ListCampaigns(p.limit, p.offset));
+    }
+    const std::int64_t cid = ParseId(s[1], "campaign id");
+    if (n == 2) {
+      q.CheckAllowed({});
+      return JsonResponse(Unwrap(data_.Campaign(cid), "campaign " + std::to_string(cid)));
+    }
+    if (n == 5 && s[2] == "methods") {
+      const std::int64_t mid = ParseId(s[3], "method id");
+      const std::string what =
+          "method " + std::to_string(mid) + " of campaign " + std::to_string(cid);
+      const std::string& leaf = s[4];
+      if (leaf == "map") {
+        q.CheckAllowed({"x", "y", "at", "limit", "offset"}, {"at"});
+        const std::string x = ParseName(q.Required("x"), "x");
+        const std::string y = ParseName(q.Required("y"), "y");
+        if (x == y) throw HttpError(400, "bad_parameter", "x and y must be different parameters");
+        const auto ats = q.All("at");
+        if (ats.size() > kMaxAtValues)
+          throw HttpError(400, "bad_parameter", "at: more than 32 values");
+        std::map<std::string, double> at;
+        for (const auto& a : ats) {
+          const std::size_t colon = a.find(':');
+          if (colon == std::string::npos)
+            throw HttpError(400, "bad_parameter", "at: expected NAME:VALUE");
+          const std::string name = ParseName(a.substr(0, colon), "at name");
+          if (name == x || name == y)
+            throw HttpError(400, "bad_parameter", "at: '" + name + "' is a map axis");
+          if (!at.emplace(name, ParseFinite(a.substr(colon + 1), "at " + name)).second)
+            throw HttpError(400, "bad_parameter", "at: '" + name + "' given twice");
+        }
+        const Page p = ParsePage(q, kDefaultMapLimit, kMaxMapLimit);
+        return JsonResponse(
+            Unwrap(data_.MapSlice(cid, mid, x, y, at, p.limit, p.offset), what));
+      }
+      if (leaf == "probabilities") {
+        q.CheckAllowed({});
+        return JsonResponse(Unwrap(data_.Probabilities(cid, mid), what));
+      }
+      if (leaf == "samples") {
+        q.CheckAllowed({"verdict", "limit", "offset"});
+        const std::string verdict = q.Optional("verdict", "fail");
+        if (verdict != "fail" && verdict != "pass" && verdict != "all")
+          throw HttpError(400, "bad_parameter", "verdict: expected fail, pass or all");
+        const Page p = ParsePage(q, kDefaultSamplesLimit, kMaxSamplesLimit);
+        return JsonResponse(Unwrap(data_.Samples(cid, mid, verdict, p.limit, p.offset), what));
+      }
+      if (leaf == "hil-runs") {
+        q.CheckAllowed({"limit", "offset"});
+        const Page p = ParsePage(q, kDefaultHilRunsLimit, kMaxHilRunsLimit);
+        return JsonResponse(Unwrap(data_.HilRuns(cid, mid, p.limit, p.offset), what));
+      }
+      if (leaf == "mu") {
+        q.CheckAllowed({});
+        return JsonResponse(Unwrap(data_.Mu(cid, mid), what));
+      }
+    }
+  }
+  if (n == 2 && s[0] == "hil-runs") {
+    const std::int64_t id = ParseId(s[1], "hil run id");
+    q.CheckAllowed({});
+    return JsonResponse(Unwrap(data_.HilRun(id), "hil run " + std::to_string(id)));
+  }
+  NotFound("endpoint");
+}
+
+}  // namespace clearrig::web

@@ -1,0 +1,53 @@
+#pragma once
+// What the JSON API reads. The real implementation is ReaderPool (web/reader_pool.h) over
+// clearrig::db::Reader; tests may substitute a fake to exercise error paths. Every method returns
+// the JSON document of one endpoint; std::nullopt means "unknown id" (404). Methods may throw
+// HttpError (400/404), std::invalid_argument (bad name -> 400) or anything else (-> 500).
+// Implementations must be safe to call from several server threads at once.
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace clearrig::web {
+
+/// Read-only access to stored clearance results, one call per endpoint.
+class DataSource {
+ public:
+  DataSource() = default;
+  DataSource(const DataSource&) = delete;
+  DataSource& operator=(const DataSource&) = delete;
+  virtual ~DataSource() = default;
+
+  /// Health document (database reachable, schema version, ...).
+  virtual nlohmann::json Health() = 0;
+  /// Page of campaigns, newest first.
+  virtual nlohmann::json ListCampaigns(std::int64_t limit, std::int64_t offset) = 0;
+  /// One campaign with its stages and their summaries.
+  virtual std::optional<nlohmann::json> Campaign(std::int64_t id) = 0;
+  /// Map of stage `stage` of `campaign` in parameters x, y; the others fixed at `at` values
+  /// (nominal when absent).
+  virtual std::optional<nlohmann::json> MapSlice(std::int64_t campaign, std::int64_t stage,
+                                                 const std::string& x, const std::string& y,
+                                                 const std::map<std::string, double>& at,
+                                                 std::int64_t limit, std::int64_t offset) = 0;
+  /// Probabilities with intervals and degradation curves of a stage.
+  virtual std::optional<nlohmann::json> Probabilities(std::int64_t campaign,
+                                                      std::int64_t stage) = 0;
+  /// Samples of a stage with verdict "fail" | "pass" | "all", ordered by margin.
+  virtual std::optional<nlohmann::json> Samples(std::int64_t campaign, std::int64_t stage,
+                                                const std::string& verdict, std::int64_t limit,
+                                                std::int64_t offset) = 0;
+  /// mu curves of a stage.
+  virtual std::optional<nlohmann::json> Mu(std::int64_t campaign, std::int64_t stage) = 0;
+  /// HIL runs of a stage (without traces), by point index.
+  virtual std::optional<nlohmann::json> HilRuns(std::int64_t campaign, std::int64_t stage,
+                                                std::int64_t limit, std::int64_t offset) = 0;
+  /// One HIL run with its trace.
+  virtual std::optional<nlohmann::json> HilRun(std::int64_t id) = 0;
+};
+
+}  // namespace clearrig::web

@@ -1,0 +1,117 @@
+#include "web/reader_pool.h"
+
+#include <condition_variable>
+#include <mutex>
+#include <vector>
+
+#include "db/queries.h"
+
+namespace clearrig::web {
+namespace {
+
+using nlohmann::json;
+
+// Readers are checked out one per call, so concurrent requests never share a connection (each
+// Reader serializes its own calls). New Readers are opened lazily up to max_readers; beyond that
+// a call waits for a free one.
+class ReaderPool final : public DataSource {
+ public:
+  ReaderPool(std::string path, std::size_t max_readers)
+      : path_(std::move(path)), max_readers_(max_readers < 1 ? 1 : max_readers) {
+    idle_.push_back(std::make_unique<db::Reader>(path_));
+    opened_ = 1;
+  }
+
+  json Health() override {
+    json page = With([&](db::Reader& r) { return r.ListCampaigns(1, 0); });
+    return {{"status", "ok"}, {"campaigns", page.value("total", 0)}};
+  }
+  json ListCampaigns(std::int64_t limit, std::int64_t offset) override {
+    return With([&](db::Reader& r) { return r.ListCampaigns(limit, offset); });
+  }
+  std::optional<json> Campaign(std::int64_t id) override {
+    return With([&](db::Reader& r) { return r.Campaign(id); });
+  }
+  std::optional<json> MapSlice(std::int64_t campaign, std::int64_t stage, const std::string& x,
+                               const std::string& y, const std::map<std::string, double>& at,
+                               std::int64_t limit, std::int64_t offset) override {
+    return With([&](db::Reader& r) { return r.MapSlice(campaign, stage, x, y, at, limit, offset); });
+  }
+  std::optional<json> Probabilities(std::int64_t campaign, std::int64_t stage) override {
+    return With([&](db::Reader& r) { return r.Probabilities(campaign, stage); });
+  }
+  std::optional<json> Samples(std::int64_t campaign, std::int64_t stage, const std::string& verdict,
+                              std::int64_t limit, std::int64_t offset) override {
+    const db::VerdictFilter filter = db::ParseVerdictFilter(verdict);
+    return With([&](db::Reader& r) { return r.Samples(campaign, stage, filter, limit, offset); });
+  }
+  std::optional<json> Mu(std::int64_t campaign, std::int64_t stage) override {
+    return With([&](db::Reader& r) { return r.Mu(campaign, stage); });
+  }
+  std::optional<json> HilRuns(std::int64_t campaign, std::int64_t stage, std::int64_t limit,
+                              std::int64_t offset) override {
+    return With([&](db::Reader& r) { return r.HilRuns(campaign, stage, limit, offset); });
+  }
+  std::optional<json> HilRun(std::int64_t id) override {
+    return With([&](db::Reader& r) { return r.HilRun(id); });
+  }
+
+ private:
+  template <typename F>
+  auto With(F&& f) -> decltype(f(std::declval<db::Reader&>())) {
+    std::unique_ptr<db::Reader> reader = Acquire();
+    struct Return {
+      ReaderPool* pool;
+      std::unique_ptr<db::Reader>& r;
+      ~Return() { pool->Release(std::move(r)); }
+    } give_back{this, reader};
+    return f(*reader);
+  }
+
+  std::unique_ptr<db::Reader> Acquire() {
+    std::unique_lock<std::mutex> lock(mu_);
+    for (;;) {
+      if (!idle_.empty()) {
+        std::unique_ptr<db::Reader> r = std::move(idle_.back());
+        idle_.pop_back();
+        return r;
+      }
+      if (opened_ < max_readers_) {
+        ++opened_;
+        lock.unlock();
+        try {
+          return std::make_unique<db::Reader>(path_);
+        } catch (...) {
+          lock.lock();
+          --opened_;
+          throw;
+        }
+      }
+      cv_.wait(lock);
+    }
+  }
+
+  void Release(std::unique_ptr<db::Reader> r) {
+    if (!r) return;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      idle_.push_back(std::move(r));
+    }
+    cv_.notify_one();
+  }
+
+  const std::string path_;
+  const std::size_t max_readers_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::vector<std::unique_ptr<db::Reader>> idle_;
+  std::size_t opened_ = 0;
+};
+
+}  // namespace
+
+std::shared_ptr<DataSource> MakeReaderPool(const std::string& db_path, std::size_t max_readers) {
+  return std::make_shared<ReaderPool>(db_path, max_readers);
+}
+
+}  // namespace clearrig::web

@@ -1,0 +1,17 @@
+#pragma once
+// DataSource over clearrig::db::Reader: a small pool of read-only SQLite connections (one per
+// concurrent request, at most `max_readers`), so server threads never share a connection.
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "web/data_source.h"
+
+namespace clearrig::web {
+
+/// Opens one Reader on `db_path` immediately (so a missing or foreign file fails here, with the
+/// db layer's exception naming the file) and up to `max_readers` lazily. Thread-safe.
+std::shared_ptr<DataSource> MakeReaderPool(const std::string& db_path, std::size_t max_readers);
+
+}  // namespace clearrig::web
