@@ -1,0 +1,7 @@
+# Structured singular value: bounds, frequency sweeps, skewed mu, mu-sensitivities, workflows.
+add_library(clearance_mu
+  block_structure.cc
+  mu_bounds.cc
+)
+clearrig_core_library(clearance_mu)
+target_link_libraries(clearance_mu PUBLIC clearance_lti)

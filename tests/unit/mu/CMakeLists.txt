@@ -1,0 +1,1 @@
+clearrig_add_gtest(test_mu_bounds unit SOURCES mu_bounds_test.cc LIBS clearance_mu)
