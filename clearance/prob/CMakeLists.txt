@@ -5,7 +5,11 @@ add_library(clearance_prob
   sample_size.cc
   parameter_space.cc
   rsra.cc
+  degradation.cc
+  modal_spec.cc
+  pole_placement.cc
+  rgs.cc
 )
 clearrig_core_library(clearance_prob)
 find_package(Threads REQUIRED)
-target_link_libraries(clearance_prob PUBLIC clearance_lti Threads::Threads)
+target_link_libraries(clearance_prob PUBLIC Threads::Threads)

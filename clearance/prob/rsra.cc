@@ -111,6 +111,7 @@ RsraResult RunRsra(const ParameterSpace& space, const RsraOptions& options, cons
   std::atomic<bool> failed{false};
   std::exception_ptr error;
   std::mutex error_mutex;
+  std::mutex sink_mutex;
 
   auto work = [&](int w) {
     try {
@@ -118,10 +119,12 @@ RsraResult RunRsra(const ParameterSpace& space, const RsraOptions& options, cons
       Accumulator& a = acc[static_cast<std::size_t>(w)];
       Eigen::VectorXd pi(space.size());
       std::vector<CriterionVerdict> verdicts(n_crit);
+      std::vector<SampleRecord> records;
       for (;;) {
         const std::int64_t chunk = next_chunk.fetch_add(1);
         if (chunk >= n_chunks || failed.load(std::memory_order_relaxed)) break;
         const std::int64_t end = std::min(n, (chunk + 1) * kChunk);
+        if (options.on_samples) records.clear();
         for (std::int64_t j = chunk * kChunk; j < end; ++j) {
           const std::uint64_t index = options.first_index + static_cast<std::uint64_t>(j);
           space.Draw(options.seed, index, &pi);
@@ -145,6 +148,20 @@ RsraResult RunRsra(const ParameterSpace& space, const RsraOptions& options, cons
           } else {
             a.all_worst.Offer(index, all_margin, pi);
           }
+          if (options.on_samples) {
+            SampleRecord rec;
+            rec.index = static_cast<std::int64_t>(index);
+            rec.params.assign(pi.data(), pi.data() + pi.size());
+            rec.verdicts = verdicts;
+            rec.pass = all;
+            rec.min_margin = all_margin;
+            records.push_back(std::move(rec));
+          }
+        }
+        if (options.on_samples) {
+          std::lock_guard<std::mutex> lock(sink_mutex);
+          options.on_samples(std::move(records));
+          records = {};
         }
       }
     } catch (...) {
@@ -182,6 +199,22 @@ RsraResult RunRsra(const ParameterSpace& space, const RsraOptions& options, cons
   result.all.min_margin = acc[0].all_min_margin;
   result.all.worst = acc[0].all_worst.Sorted();
   return result;
+}
+
+ProbabilityRecord ToProbabilityRecord(const CriterionEstimate& est, const std::string& candidate, double rho,
+                                      double confidence) {
+  ProbabilityRecord r;
+  r.criterion = est.name;
+  r.candidate = candidate;
+  r.rho = rho;
+  r.n = est.trials;
+  r.passes = est.passes;
+  r.p_hat = est.probability;
+  r.ci_lo = est.interval.lo;
+  r.ci_hi = est.interval.hi;
+  r.confidence = confidence;
+  r.chernoff_eps = est.chernoff_accuracy;
+  return r;
 }
 
 RsraResult RunRsra(const ParameterSpace& space, const RsraOptions& options, const SampleEvaluator& evaluator) {

@@ -11,17 +11,14 @@
 #include <Eigen/Dense>
 
 #include "clearance/prob/parameter_space.h"
+#include "clearance/runner/records.h"
 #include "clearance/prob/sample_size.h"
 
 namespace clearance::prob {
 
-/// Verdict of one criterion on one sample. Margin is signed: > 0 satisfied by that much,
-/// < 0 violated by that much (criterion-specific normalised units); pass == (margin >= 0) is
-/// expected but not required.
-struct CriterionVerdict {
-  bool pass = false;   ///< criterion satisfied
-  double margin = 0.0; ///< signed distance to the criterion boundary
-};
+/// Verdict of one criterion on one sample: the runner's record type (margin > 0 inside the
+/// requirement, < 0 outside). A NaN margin is ordered as -inf.
+using CriterionVerdict = clearance::CriterionVerdict;
 
 /// Evaluates all criteria on parameter vector `pi`, writing one verdict per criterion into
 /// `out` (already sized to the number of criteria). Called concurrently from worker threads
@@ -49,6 +46,9 @@ struct RsraOptions {
   double confidence = 0.95;          ///< Clopper-Pearson confidence
   double chernoff_delta = 0.0;       ///< delta for the reported Chernoff accuracy (0: use samples.delta or 1-confidence)
   std::vector<std::string> criteria; ///< criterion names; their count sets the verdict vector size
+  /// Optional: receives every evaluated sample, one chunk of consecutive indices at a time, in
+  /// no particular chunk order; calls are serialised. Lets the runner stream verdicts to a sink.
+  std::function<void(std::vector<SampleRecord>&& chunk)> on_samples;
 };
 
 /// A failing sample kept for later stages (the rig flies these).
@@ -88,6 +88,10 @@ RsraResult RunRsra(const ParameterSpace& space, const RsraOptions& options, cons
 
 /// Same with one evaluator shared by all threads (it must be thread-safe).
 RsraResult RunRsra(const ParameterSpace& space, const RsraOptions& options, const SampleEvaluator& evaluator);
+
+/// The sink record of an estimate for candidate gain `candidate` at amplification `rho`.
+ProbabilityRecord ToProbabilityRecord(const CriterionEstimate& est, const std::string& candidate, double rho,
+                                      double confidence);
 
 /// Fills name, counts, probability, interval and accuracy of an estimate from passes/trials.
 void FinishEstimate(std::int64_t passes, std::int64_t trials, double confidence, double chernoff_delta,
