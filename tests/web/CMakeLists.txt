@@ -4,3 +4,10 @@ clearrig_add_gtest(test_web_api web
   LIBS clearrig_web clearrig_db nlohmann_json::nlohmann_json
   TIMEOUT 120)
 target_include_directories(test_web_api PRIVATE ${PROJECT_SOURCE_DIR})
+
+# The dashboard in headless Chromium (skipped when /usr/bin/chromium is missing).
+clearrig_add_gtest(test_web_page web
+  SOURCES web_page_test.cc
+  LIBS clearrig_web clearrig_db nlohmann_json::nlohmann_json
+  TIMEOUT 240)
+target_include_directories(test_web_page PRIVATE ${PROJECT_SOURCE_DIR})
