@@ -3,6 +3,7 @@
 add_library(clearrig_db
   sqlite_util.cc
   schema.cc
+  sample_chunks.cc
   sqlite_store.cc
   queries.cc
 )

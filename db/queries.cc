@@ -8,6 +8,7 @@
 
 #include "clearance/runner/records.h"
 #include "db/codec.h"
+#include "db/sample_chunks.h"
 #include "db/schema.h"
 
 namespace clearrig::db {
@@ -221,8 +222,8 @@ std::optional<json> Reader::Campaign(std::int64_t campaign_id) {
   Statement& s = conn_.Use(
       "SELECT id, idx, name, method, settings, parameters, parameter_nominal, parameter_lo, "
       "parameter_hi, criteria, status, summary, evaluations, "
-      "(SELECT count(*) FROM samples WHERE stage_id = stages.id), "
-      "(SELECT count(*) FROM samples WHERE stage_id = stages.id AND pass = 0), "
+      "(SELECT coalesce(sum(n), 0) FROM sample_chunks WHERE stage_id = stages.id), "
+      "(SELECT coalesce(sum(failing), 0) FROM sample_chunks WHERE stage_id = stages.id), "
       "(SELECT count(*) FROM boxes WHERE stage_id = stages.id), "
       "(SELECT count(*) FROM probabilities WHERE stage_id = stages.id), "
       "(SELECT count(*) FROM mu_points WHERE stage_id = stages.id), "
@@ -283,6 +284,7 @@ std::optional<json> Reader::MapSlice(std::int64_t campaign_id, std::int64_t stag
     }
     return static_cast<std::size_t>(it - names.begin());
   };
+  const std::size_t np = names.size(), nc = st->criteria.size();
   const std::size_t ix = find(x, "x");
   const std::size_t iy = find(y, "y");
   if (ix == iy) throw BadQuery("x and y must be different parameters, both are '" + x + "'");
@@ -346,15 +348,11 @@ std::optional<json> Reader::MapSlice(std::int64_t campaign_id, std::int64_t stag
     counts = {{"cleared", 0}, {"not_cleared", 0}};
     // Pass 1: snap each slice value to the nearest stored grid value.
     std::vector<std::set<double>> values(names.size());
-    Statement& p = conn_.Use("SELECT params FROM samples WHERE stage_id = ?1");
-    p.Bind(1, stage_id);
-    while (p.Step()) {
-      const std::vector<double> v = p.Doubles(0);
-      if (v.size() != names.size()) continue;
-      for (std::size_t k : others) values[k].insert(v[k]);
-      values[ix].insert(v[ix]);
-      values[iy].insert(v[iy]);
-    }
+    ForEachSample(conn_, stage_id, np, nc, [&](const clearance::SampleRecord& r) {
+      for (std::size_t k : others) values[k].insert(r.params[k]);
+      values[ix].insert(r.params[ix]);
+      values[iy].insert(r.params[iy]);
+    });
     for (std::size_t k : others) {
       double best = slice[k], dist = std::numeric_limits<double>::infinity();
       for (double v : values[k])
@@ -368,45 +366,43 @@ std::optional<json> Reader::MapSlice(std::int64_t campaign_id, std::int64_t stag
                                : CellBounds(xs, At(st->lo, ix), At(st->hi, ix));
     const auto yb = ys.empty() ? decltype(CellBounds(ys, 0, 0)){}
                                : CellBounds(ys, At(st->lo, iy), At(st->hi, iy));
-    Statement& s = conn_.Use(
-        "SELECT idx, pass, min_margin, params FROM samples WHERE stage_id = ?1 ORDER BY idx");
-    s.Bind(1, stage_id);
-    while (s.Step()) {
-      const std::vector<double> v = s.Doubles(3);
-      if (v.size() != names.size()) continue;
-      bool on = true;
-      for (std::size_t k : others) on = on && v[k] == slice[k];
-      if (!on) continue;
-      const bool pass = s.Int(1) != 0;
-      ++counts[pass ? "cleared" : "not_cleared"];
+    std::vector<clearance::SampleRecord> cells;
+    ForEachSample(conn_, stage_id, np, nc, [&](clearance::SampleRecord r) {
+      for (std::size_t k : others)
+        if (r.params[k] != slice[k]) return;
+      cells.push_back(std::move(r));
+    });
+    std::sort(cells.begin(), cells.end(),
+              [](const auto& a, const auto& b) { return a.index < b.index; });
+    for (const auto& r : cells) {
+      const std::vector<double>& v = r.params;
+      ++counts[r.pass ? "cleared" : "not_cleared"];
       if (total++ < offset || static_cast<std::int64_t>(items.size()) >= limit) continue;
       const auto& bx = xb[IndexOf(xs, v[ix])];
       const auto& by = yb[IndexOf(ys, v[iy])];
-      items.push_back({{"index", s.Int(0)},
+      items.push_back({{"index", r.index},
                        {"x", {bx.first, bx.second}},
                        {"y", {by.first, by.second}},
                        {"x_value", v[ix]},
                        {"y_value", v[iy]},
-                       {"label", pass ? "cleared" : "not_cleared"},
-                       {"margin", Num(s.Real(2))}});
+                       {"label", r.pass ? "cleared" : "not_cleared"},
+                       {"margin", Num(r.min_margin)}});
     }
   } else {
     out["kind"] = "points";
     counts = {{"cleared", 0}, {"not_cleared", 0}};
-    Statement& s = conn_.Use(
-        "SELECT idx, pass, min_margin, params FROM samples WHERE stage_id = ?1 ORDER BY idx");
-    s.Bind(1, stage_id);
-    while (s.Step()) {
-      const bool pass = s.Int(1) != 0;
-      ++counts[pass ? "cleared" : "not_cleared"];
+    std::vector<clearance::SampleRecord> pts;
+    ForEachSample(conn_, stage_id, np, nc,
+                  [&](clearance::SampleRecord r) { pts.push_back(std::move(r)); });
+    std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
+    for (const auto& r : pts) {
+      ++counts[r.pass ? "cleared" : "not_cleared"];
       if (total++ < offset || static_cast<std::int64_t>(items.size()) >= limit) continue;
-      const std::vector<double> v = s.Doubles(3);
-      if (v.size() != names.size()) continue;
-      items.push_back({{"index", s.Int(0)},
-                       {"x_value", v[ix]},
-                       {"y_value", v[iy]},
-                       {"label", pass ? "cleared" : "not_cleared"},
-                       {"margin", Num(s.Real(2))}});
+      items.push_back({{"index", r.index},
+                       {"x_value", r.params[ix]},
+                       {"y_value", r.params[iy]},
+                       {"label", r.pass ? "cleared" : "not_cleared"},
+                       {"margin", Num(r.min_margin)}});
     }
   }
   json at_used = json::object();
@@ -459,25 +455,19 @@ std::optional<json> Reader::Samples(std::int64_t campaign_id, std::int64_t stage
   ReadTransaction tx(conn_);
   auto st = LoadStage(campaign_id, stage_id);
   if (!st) return std::nullopt;
-  const char* where = verdict == VerdictFilter::kFail   ? " AND pass = 0"
-                      : verdict == VerdictFilter::kPass ? " AND pass = 1"
-                                                        : "";
-  const std::int64_t total =
-      Count(conn_, std::string("SELECT count(*) FROM samples WHERE stage_id = ?1") + where,
-            stage_id);
-  Statement& s = conn_.Use(
-      std::string("SELECT idx, pass, min_margin, params, verdicts FROM samples WHERE "
-                  "stage_id = ?1") +
-      where + " ORDER BY min_margin, idx LIMIT ?2 OFFSET ?3");
-  s.Bind(1, stage_id).Bind(2, limit).Bind(3, offset);
+  const PassFilter filter = verdict == VerdictFilter::kFail   ? PassFilter::kFailing
+                            : verdict == VerdictFilter::kPass ? PassFilter::kPassing
+                                                              : PassFilter::kAll;
+  std::int64_t total = 0;
+  const auto rows = RankedSamples(conn_, stage_id, st->parameters.size(), st->criteria.size(),
+                                  filter, limit, offset, &total);
   json items = json::array();
-  while (s.Step()) {
-    items.push_back({{"index", s.Int(0)},
-                     {"pass", s.Int(1) != 0},
-                     {"min_margin", Num(s.Real(2))},
-                     {"params", ParamsObject(st->parameters, s.Doubles(3))},
-                     {"verdicts", VerdictsArray(st->criteria, DecodeVerdicts(s.Bytes(4)))}});
-  }
+  for (const auto& r : rows)
+    items.push_back({{"index", r.index},
+                     {"pass", r.pass},
+                     {"min_margin", Num(r.min_margin)},
+                     {"params", ParamsObject(st->parameters, r.params)},
+                     {"verdicts", VerdictsArray(st->criteria, r.verdicts)}});
   json out = Page(std::move(items), total, limit, offset);
   out["verdict"] = verdict == VerdictFilter::kFail   ? "fail"
                    : verdict == VerdictFilter::kPass ? "pass"

@@ -1,14 +1,18 @@
 #include "db/schema.h"
 
 #include <string>
+#include <vector>
+
+#include "db/codec.h"
+#include "db/sample_chunks.h"
 
 namespace clearrig::db {
 
 namespace {
 
-// Version 1: campaigns, stages and per-sample verdicts. Sample vectors are packed blobs
-// (params: n float64; verdicts: n float64 margins then n pass bytes) so a batch insert is one
-// row per sample; the margin index serves "worst samples first" for every verdict filter.
+// Version 1: campaigns, stages and one row per sample (params: n float64; verdicts: n float64
+// margins then n pass bytes) with a margin index. Version 2 replaced the per-sample rows: the
+// random-order margin index dirtied one page per insert and cost ~4x the row itself.
 const char* const kV1 = R"SQL(
 CREATE TABLE campaigns (
   id INTEGER PRIMARY KEY,
@@ -48,9 +52,19 @@ CREATE TABLE samples (
 CREATE INDEX samples_by_margin ON samples(stage_id, min_margin);
 )SQL";
 
-// Version 2: progress, the stage parameter space (JSON arrays), and the tables of the later
-// methods: map boxes, probability estimates, mu curve points, HIL runs and traces.
+// Version 2: samples packed into chunk rows (db/codec.h: one row per written batch, columnar,
+// ranking prefix first), progress, the stage parameter space (JSON arrays), and the tables of
+// the later methods: map boxes, probability estimates, mu curve points, HIL runs and traces.
 const char* const kV2 = R"SQL(
+CREATE TABLE sample_chunks (
+  id INTEGER PRIMARY KEY,
+  stage_id INTEGER NOT NULL,
+  first_idx INTEGER NOT NULL,
+  n INTEGER NOT NULL,
+  failing INTEGER NOT NULL,
+  data BLOB NOT NULL
+);
+CREATE INDEX sample_chunks_by_stage ON sample_chunks(stage_id, first_idx);
 ALTER TABLE campaigns ADD COLUMN progress_done INTEGER NOT NULL DEFAULT 0;
 ALTER TABLE campaigns ADD COLUMN progress_total INTEGER NOT NULL DEFAULT 0;
 ALTER TABLE stages ADD COLUMN parameter_nominal TEXT NOT NULL DEFAULT '[]';
@@ -116,7 +130,62 @@ CREATE TABLE hil_trace (
 ) WITHOUT ROWID;
 )SQL";
 
-const char* const kMigrations[] = {kV1, kV2};  // kMigrations[v] takes version v to v + 1
+// Version 1 -> 2 data step: packs each stage's sample rows into chunks, then drops them.
+void PackVersion1Samples(Connection& c) {
+  std::vector<std::int64_t> stages;
+  {
+    Statement& s = c.Use("SELECT DISTINCT stage_id FROM samples ORDER BY stage_id");
+    while (s.Step()) stages.push_back(s.Int(0));
+  }
+  std::vector<clearance::SampleRecord> rows;
+  std::vector<unsigned char> blob;
+  auto flush = [&](std::int64_t stage_id) {
+    if (rows.empty()) return;
+    std::vector<const clearance::SampleRecord*> ptrs;
+    std::int64_t failing = 0;
+    for (const auto& r : rows) {
+      ptrs.push_back(&r);
+      failing += r.pass ? 0 : 1;
+    }
+    EncodeChunk(ptrs, rows[0].params.size(), rows[0].verdicts.size(), blob);
+    Statement& ins = c.Use(
+        "INSERT INTO sample_chunks (stage_id, first_idx, n, failing, data) VALUES (?1, ?2, ?3, "
+        "?4, ?5)");
+    ins.Bind(1, stage_id).Bind(2, rows[0].index).Bind(3, static_cast<std::int64_t>(rows.size()));
+    ins.Bind(4, failing).BindBlobStatic(5, blob.data(), blob.size());
+    ins.Run();
+    rows.clear();
+  };
+  for (std::int64_t stage_id : stages) {
+    Statement& s = c.Use(
+        "SELECT idx, pass, min_margin, params, verdicts FROM samples WHERE stage_id = ?1 "
+        "ORDER BY idx");
+    s.Bind(1, stage_id);
+    while (s.Step()) {
+      clearance::SampleRecord r;
+      r.index = s.Int(0);
+      r.pass = s.Int(1) != 0;
+      r.min_margin = s.Real(2);
+      r.params = s.Doubles(3);
+      r.verdicts = DecodeVerdicts(s.Bytes(4));
+      if (!rows.empty() && (r.params.size() != rows[0].params.size() ||
+                            r.verdicts.size() != rows[0].verdicts.size()))
+        throw SchemaError("results database '" + c.path() + "': stage " +
+                          std::to_string(stage_id) + " has samples of different sizes");
+      rows.push_back(std::move(r));
+      if (rows.size() == kChunkSamples) flush(stage_id);
+    }
+    flush(stage_id);
+  }
+  c.Exec("DROP INDEX samples_by_margin; DROP TABLE samples;");
+}
+
+struct Migration {
+  const char* sql;             // schema change
+  void (*data)(Connection&);   // data step after it, or nullptr
+};
+// kMigrations[v] takes version v to v + 1.
+const Migration kMigrations[] = {{kV1, nullptr}, {kV2, PackVersion1Samples}};
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion,
               "one migration per schema version");
 
@@ -148,7 +217,8 @@ void Migrate(Connection& c) {
     if (v < 0 || (v == 0 && HasTables(c)))
       throw SchemaError("'" + c.path() + "' is not a ClearRig results database (user_version " +
                         std::to_string(v) + " with foreign tables)");
-    c.Exec(kMigrations[v]);
+    c.Exec(kMigrations[v].sql);
+    if (kMigrations[v].data) kMigrations[v].data(c);
     c.Exec("PRAGMA user_version = " + std::to_string(v + 1));
     tx.Commit();
   }

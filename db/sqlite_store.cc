@@ -1,12 +1,15 @@
 #include "db/sqlite_store.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "db/codec.h"
+#include "db/sample_chunks.h"
 #include "db/schema.h"
 
 namespace clearrig::db {
@@ -68,9 +71,13 @@ CampaignRecord CampaignFromRow(const Statement& s) {
 SqliteStore::SqliteStore(const std::string& path, StoreOptions options)
     : conn_(path, /*read_only=*/false) {
   conn_.Exec("PRAGMA busy_timeout = " + std::to_string(options.busy_timeout_ms));
+  // 16 KiB pages (new files only): chunk blobs span fewer overflow pages and WAL frames, which
+  // measured ~30% less CPU per stored sample than 4 KiB (docs/benchmarks.md).
+  conn_.Exec("PRAGMA page_size = 16384");
   conn_.Exec("PRAGMA journal_mode = WAL");
   conn_.Exec(options.synchronous_full ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = NORMAL");
   conn_.Exec("PRAGMA foreign_keys = ON");
+  conn_.Exec("PRAGMA cache_size = -65536");  // 64 MiB: keeps the margin index in memory
   Migrate(conn_);
 }
 
@@ -250,6 +257,48 @@ void SqliteStore::FinishStage(std::int64_t stage_id, StageStatus status,
 
 // ---- batches ----
 
+SqliteStore::IntervalSet& SqliteStore::Stored(std::int64_t stage_id, const StageShape& shape) {
+  auto it = stored_.find(stage_id);
+  if (it != stored_.end()) return it->second;
+  IntervalSet set;
+  for (std::int64_t i : db::StoredSampleIndices(conn_, stage_id, shape.parameters, shape.criteria)) {
+    if (!set.empty() && std::prev(set.end())->second == i) std::prev(set.end())->second = i + 1;
+    else set.emplace(i, i + 1);
+  }
+  return stored_.emplace(stage_id, std::move(set)).first->second;
+}
+
+namespace {
+bool Contains(const std::map<std::int64_t, std::int64_t>& set, std::int64_t i) {
+  auto it = set.upper_bound(i);
+  if (it == set.begin()) return false;
+  --it;
+  return i < it->second;
+}
+void Insert(std::map<std::int64_t, std::int64_t>& set, std::int64_t i) {
+  auto next = set.upper_bound(i);
+  if (next != set.begin()) {
+    auto prev = std::prev(next);
+    if (i < prev->second) return;
+    if (prev->second == i) {
+      prev->second = i + 1;
+      if (next != set.end() && next->first == i + 1) {
+        prev->second = next->second;
+        set.erase(next);
+      }
+      return;
+    }
+  }
+  if (next != set.end() && next->first == i + 1) {
+    const std::int64_t last = next->second;
+    set.erase(next);
+    set.emplace(i, last);
+    return;
+  }
+  set.emplace(i, i + 1);
+}
+}  // namespace
+
 void SqliteStore::WriteSamples(std::int64_t stage_id, const std::vector<SampleRecord>& samples) {
   std::lock_guard<std::mutex> lock(mu_);
   const StageShape shape = Shape(stage_id);
@@ -261,22 +310,41 @@ void SqliteStore::WriteSamples(std::int64_t stage_id, const std::vector<SampleRe
                                   std::to_string(r.verdicts.size()) + " verdicts, expected " +
                                   std::to_string(shape.parameters) + " and " +
                                   std::to_string(shape.criteria));
+  IntervalSet& stored = Stored(stage_id, shape);
+  // Drop indices already stored or repeated in this batch (results are deterministic).
+  IntervalSet batch_set;
+  std::vector<const SampleRecord*> fresh;
+  fresh.reserve(samples.size());
+  for (const auto& r : samples) {
+    if (Contains(stored, r.index) || Contains(batch_set, r.index)) continue;
+    Insert(batch_set, r.index);
+    fresh.push_back(&r);
+  }
+  if (fresh.empty()) return;
   WriteTransaction tx(conn_);
   Statement& s = conn_.Use(
-      "INSERT OR IGNORE INTO samples (stage_id, idx, pass, min_margin, params, verdicts) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
-  const std::size_t params_bytes = 8 * shape.parameters;
-  for (const auto& r : samples) {
-    buf_.clear();
-    AppendDoubles(r.params, buf_);
-    AppendVerdicts(r.verdicts, buf_);
-    s.Bind(1, stage_id).Bind(2, r.index).Bind(3, r.pass ? 1 : 0).Bind(4, r.min_margin);
-    s.BindBlobStatic(5, buf_.data(), params_bytes);
-    s.BindBlobStatic(6, buf_.data() + params_bytes, buf_.size() - params_bytes);
+      "INSERT INTO sample_chunks (stage_id, first_idx, n, failing, data) VALUES (?1, ?2, ?3, ?4, "
+      "?5)");
+  for (std::size_t at = 0; at < fresh.size(); at += kChunkSamples) {
+    const std::vector<const SampleRecord*> chunk(
+        fresh.begin() + static_cast<std::ptrdiff_t>(at),
+        fresh.begin() + static_cast<std::ptrdiff_t>(std::min(fresh.size(), at + kChunkSamples)));
+    std::int64_t first = chunk[0]->index, failing = 0;
+    for (const auto* r : chunk) {
+      first = std::min(first, r->index);
+      failing += r->pass ? 0 : 1;
+    }
+    EncodeChunk(chunk, shape.parameters, shape.criteria, buf_);
+    s.Bind(1, stage_id)
+        .Bind(2, first)
+        .Bind(3, static_cast<std::int64_t>(chunk.size()))
+        .Bind(4, failing);
+    s.BindBlobStatic(5, buf_.data(), buf_.size());
     s.Run();
     s.Reset();
   }
   tx.Commit();
+  for (const auto* r : fresh) Insert(stored, r->index);
 }
 
 void SqliteStore::WriteBoxes(std::int64_t stage_id, const std::vector<BoxRecord>& boxes) {
@@ -424,11 +492,8 @@ std::int64_t SqliteStore::WriteHilRun(std::int64_t stage_id, const HilRunRecord&
 
 std::vector<std::int64_t> SqliteStore::StoredSampleIndices(std::int64_t stage_id) {
   std::lock_guard<std::mutex> lock(mu_);
-  Statement& s = conn_.Use("SELECT idx FROM samples WHERE stage_id = ?1 ORDER BY idx");
-  s.Bind(1, stage_id);
-  std::vector<std::int64_t> out;
-  while (s.Step()) out.push_back(s.Int(0));
-  return out;
+  const StageShape shape = Shape(stage_id);
+  return db::StoredSampleIndices(conn_, stage_id, shape.parameters, shape.criteria);
 }
 
 std::vector<std::int64_t> SqliteStore::StoredHilPointIndices(std::int64_t stage_id) {
@@ -443,21 +508,10 @@ std::vector<std::int64_t> SqliteStore::StoredHilPointIndices(std::int64_t stage_
 
 std::vector<SampleRecord> SqliteStore::WorstSamples(std::int64_t stage_id, std::int64_t limit) {
   std::lock_guard<std::mutex> lock(mu_);
-  Statement& s = conn_.Use(
-      "SELECT idx, pass, min_margin, params, verdicts FROM samples WHERE stage_id = ?1 AND "
-      "pass = 0 ORDER BY min_margin, idx LIMIT ?2");
-  s.Bind(1, stage_id).Bind(2, limit < 0 ? std::int64_t{-1} : limit);
-  std::vector<SampleRecord> out;
-  while (s.Step()) {
-    SampleRecord r;
-    r.index = s.Int(0);
-    r.pass = s.Int(1) != 0;
-    r.min_margin = s.Real(2);
-    r.params = s.Doubles(3);
-    r.verdicts = DecodeVerdicts(s.Bytes(4));
-    out.push_back(std::move(r));
-  }
-  return out;
+  const StageShape shape = Shape(stage_id);
+  ReadTransaction tx(conn_);
+  return RankedSamples(conn_, stage_id, shape.parameters, shape.criteria, PassFilter::kFailing,
+                       limit, 0, nullptr);
 }
 
 std::string SqliteStore::IntegrityCheck() {

@@ -5,6 +5,7 @@
 // StoreOptions::synchronous_full also across power loss).
 
 #include <cstdint>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -25,7 +26,8 @@ struct StoreOptions {
   bool synchronous_full = false;  ///< fsync every commit (power-loss durability; slower)
 };
 
-/// SQLite-backed ResultSink. Thread-safe (calls serialized by a mutex); not copyable.
+/// SQLite-backed ResultSink. Thread-safe (calls serialized by a mutex); not copyable. One
+/// store (one process) writes a given campaign at a time: it caches the stored sample indices.
 class SqliteStore final : public clearance::ResultSink {
  public:
   /// Opens or creates `path` (file path, ":memory:" or file: URI) and migrates its schema.
@@ -68,12 +70,16 @@ class SqliteStore final : public clearance::ResultSink {
     std::size_t parameters = 0;
     std::size_t criteria = 0;
   };
+  // Half-open index intervals [first, last) already stored for a stage (duplicate filter).
+  using IntervalSet = std::map<std::int64_t, std::int64_t>;
   const StageShape& Shape(std::int64_t stage_id);  // throws std::invalid_argument if unknown
+  IntervalSet& Stored(std::int64_t stage_id, const StageShape& shape);
   void RequireCampaign(std::int64_t campaign_id);
 
   std::mutex mu_;
   Connection conn_;
   std::unordered_map<std::int64_t, StageShape> shapes_;
+  std::unordered_map<std::int64_t, IntervalSet> stored_;
   std::vector<unsigned char> buf_;  // reused blob buffer
 };
 

@@ -143,6 +143,36 @@ int Connection::UserVersion() {
 
 std::int64_t Connection::LastInsertId() const { return sqlite3_last_insert_rowid(db_); }
 
+// ---- BlobReader ----
+
+BlobReader::BlobReader(Connection& c, std::string table, std::string column)
+    : c_(c), table_(std::move(table)), column_(std::move(column)) {}
+
+BlobReader::~BlobReader() {
+  if (blob_) sqlite3_blob_close(blob_);
+}
+
+std::size_t BlobReader::Open(std::int64_t rowid) {
+  int rc = blob_ ? sqlite3_blob_reopen(blob_, rowid)
+                 : sqlite3_blob_open(c_.raw(), "main", table_.c_str(), column_.c_str(), rowid,
+                                     /*flags=*/0, &blob_);
+  if (rc != SQLITE_OK) {
+    std::string msg = ErrorText(c_.raw(), c_.path(), ("open blob " + table_ + "." + column_ +
+                                                      " row " + std::to_string(rowid)).c_str());
+    if (blob_) sqlite3_blob_close(blob_);
+    blob_ = nullptr;
+    throw DbError(msg);
+  }
+  return static_cast<std::size_t>(sqlite3_blob_bytes(blob_));
+}
+
+void BlobReader::Read(void* out, std::size_t bytes, std::size_t offset) {
+  if (!blob_) throw DbError("results database '" + c_.path() + "': blob read before open");
+  if (bytes == 0) return;
+  int rc = sqlite3_blob_read(blob_, out, static_cast<int>(bytes), static_cast<int>(offset));
+  if (rc != SQLITE_OK) throw DbError(ErrorText(c_.raw(), c_.path(), "read blob"));
+}
+
 // ---- transactions ----
 
 WriteTransaction::WriteTransaction(Connection& c) : c_(c) { c_.Use("BEGIN IMMEDIATE").Run(); }

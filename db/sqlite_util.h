@@ -12,6 +12,7 @@
 
 struct sqlite3;
 struct sqlite3_stmt;
+struct sqlite3_blob;
 
 namespace clearrig::db {
 
@@ -103,6 +104,26 @@ class Connection {
   sqlite3* db_ = nullptr;
   std::string path_;
   std::unordered_map<std::string, std::unique_ptr<Statement>> cache_;
+};
+
+/// Incremental reads of one blob column (sqlite3_blob_*): reads a byte range of the value in
+/// row `rowid` without loading the rest of it. Valid inside the caller's transaction.
+class BlobReader {
+ public:
+  /// Prepares reads of table.column; no row is opened yet.
+  BlobReader(Connection& c, std::string table, std::string column);
+  ~BlobReader();
+  BlobReader(const BlobReader&) = delete;
+  BlobReader& operator=(const BlobReader&) = delete;
+  /// Points the reader at `rowid`; returns the blob size in bytes. Throws DbError.
+  std::size_t Open(std::int64_t rowid);
+  /// Reads `bytes` bytes at `offset` of the open blob into out. Throws DbError.
+  void Read(void* out, std::size_t bytes, std::size_t offset);
+
+ private:
+  Connection& c_;
+  std::string table_, column_;
+  sqlite3_blob* blob_ = nullptr;
 };
 
 /// BEGIN IMMEDIATE on construction, ROLLBACK on destruction unless Commit() was called.
