@@ -2,6 +2,11 @@
 add_library(clearance_mu
   block_structure.cc
   mu_bounds.cc
+  sweep.cc
+  skewed_mu.cc
+  weight_fit.cc
+  qtw_robustness.cc
+  parametric_lft.cc
 )
 clearrig_core_library(clearance_mu)
 target_link_libraries(clearance_mu PUBLIC clearance_lti)

@@ -1,0 +1,55 @@
+#pragma once
+// Frequency sweeps of mu bounds and scalar gains on a log grid, with a golden-section refinement
+// around every local maximum so that a peak between grid points is not missed.
+
+#include <functional>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "clearance/mu/mu_bounds.h"
+
+namespace clearance::mu {
+
+/// Grid and refinement settings. Plain config struct.
+struct SweepOptions {
+  double w_min_rad_s = 1e-2;     ///< first grid frequency, rad/s
+  double w_max_rad_s = 1e2;      ///< last grid frequency, rad/s
+  int points = 300;              ///< log-spaced grid points
+  int max_peaks = 3;             ///< local maxima refined (largest first)
+  int refine_iterations = 30;    ///< golden-section steps per peak (on log w)
+  bool lower_at_peak = true;     ///< compute the lower bound (and worst Delta) at the peak
+  MuOptions mu;                  ///< options of each bound computation
+};
+
+/// The maximum of a function of frequency. Plain value type.
+struct Peak {
+  double value = 0.0;   ///< maximum found (grid and refinement)
+  double w_rad_s = 0.0; ///< frequency of the maximum, rad/s
+};
+
+/// Result of a mu sweep. Plain value type.
+struct MuSweepResult {
+  std::vector<double> w_rad_s;  ///< the grid, rad/s
+  std::vector<double> upper;    ///< upper bound at each grid frequency
+  Peak peak;                    ///< refined peak of the upper bound
+  MuResult at_peak;             ///< both bounds at the peak frequency (lower only if requested)
+};
+
+/// A matrix-valued function of frequency (rad/s), e.g. M(j w) of an LFT.
+using MatrixOfFrequency = std::function<Eigen::MatrixXcd(double w_rad_s)>;
+
+/// n log-spaced frequencies from opt.w_min_rad_s to opt.w_max_rad_s. Throws std::invalid_argument
+/// unless 0 < w_min < w_max and points >= 2.
+std::vector<double> LogGrid(const SweepOptions& opt);
+
+/// Refines the maxima of f given its values on `grid`: golden-section search on log w between the
+/// neighbours of each of the `max_peaks` largest local maxima. Returns the best point found.
+Peak RefinePeak(const std::function<double(double)>& f, const std::vector<double>& grid,
+                const std::vector<double>& values, int max_peaks, int iterations);
+
+/// Upper bound of mu on the grid (warm-started from the previous frequency), refined peak, and
+/// both bounds at the peak. Throws what m or MuUpperBound throw.
+MuSweepResult MuSweep(const MatrixOfFrequency& m, const BlockStructure& s, const SweepOptions& opt);
+
+}  // namespace clearance::mu
