@@ -163,6 +163,9 @@ void Server::Start() {
                           "enable_keep_alive",  "yes",
                           "keep_alive_timeout_ms", "5000",
                           "decode_url",         "yes",
+                          // Headers and body go out in two writes; without TCP_NODELAY, Nagle
+                          // plus delayed ACK stalls every keep-alive response by ~40 ms.
+                          "tcp_nodelay",        "1",
                           nullptr};
   mg_callbacks callbacks{};
   callbacks.http_error = HandleCivetError;
