@@ -22,6 +22,7 @@ add_library(clearance_models
   static_feedback_scas.cc
   qtw_model.cc
   mh1000_model.cc
+  fast_evaluator.cc
   model_registry.cc
 )
 clearrig_core_library(clearance_models)

@@ -1,0 +1,3 @@
+add_executable(bench_models bench_models.cc)
+clearrig_set_warnings(bench_models)
+target_link_libraries(bench_models PRIVATE clearance_models benchmark::benchmark)
