@@ -11,3 +11,9 @@ clearrig_add_gtest(test_web_page web
   LIBS clearrig_web clearrig_db nlohmann_json::nlohmann_json
   TIMEOUT 240)
 target_include_directories(test_web_page PRIVATE ${PROJECT_SOURCE_DIR})
+
+# Not a test: serves the demo data by hand (see docs/api.md).
+add_executable(web_fixture_server fixture_server_main.cc)
+clearrig_set_warnings(web_fixture_server)
+target_include_directories(web_fixture_server PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(web_fixture_server PRIVATE clearrig_web clearrig_db)

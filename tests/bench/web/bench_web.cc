@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
   std::printf("| endpoint | req/s | p99 (ms) | MB/s | req/s vs static | non-2xx |\n");
   std::printf("|---|---:|---:|---:|---:|---:|\n");
   for (const auto& row : rows)
-    std::printf("| %s | %.0f | %.2f | %.1f | %.3f | %ld |\n", row.name.c_str(),
+    std::printf("| %s | %.0f | %.2f | %.1f | %.4f | %ld |\n", row.name.c_str(),
                 row.r.requests_per_s, row.r.p99_ms, row.r.transfer_mb_s,
                 ref > 0 ? row.r.requests_per_s / ref : 0.0, row.r.non_2xx);
   bool ok = true;
