@@ -402,6 +402,42 @@ TEST_F(StoreTest, reader_sees_a_consistent_snapshot_while_the_store_writes) {
   }
 }
 
+TEST_F(StoreTest, large_batches_split_into_chunks_and_rank_across_them) {
+  SqliteStore store(path_);
+  const auto cid = store.BeginCampaign(MakeCampaign());
+  const auto sid = store.BeginStage(MakeStage(cid, 0, MethodKind::kProbabilistic));
+  // 10 000 samples in reverse index order, margins -(i mod 1000) / 100, one NaN margin,
+  // and duplicates inside the batch.
+  std::vector<SampleRecord> batch;
+  for (std::int64_t i = 9999; i >= 0; --i) {
+    SampleRecord s = Sample(i, 30.0, 4.0, 100.0);
+    s.min_margin = -static_cast<double>(i % 1000) / 100.0;
+    if (i == 4321) s.min_margin = kNaN;
+    batch.push_back(s);
+  }
+  batch.push_back(batch.front());
+  store.WriteSamples(sid, batch);
+  const auto idx = store.StoredSampleIndices(sid);
+  ASSERT_EQ(idx.size(), 10000u);
+  EXPECT_EQ(idx.front(), 0);
+  EXPECT_EQ(idx.back(), 9999);
+  auto worst = store.WorstSamples(sid, 12);
+  ASSERT_EQ(worst.size(), 12u);
+  EXPECT_EQ(worst[0].index, 4321);  // unknown margin ranks worst
+  // then margin -9.99 at i = 999, 1999, ..., 9999 (ties by index)
+  EXPECT_EQ(worst[1].index, 999);
+  EXPECT_EQ(worst[10].index, 9999);
+  EXPECT_DOUBLE_EQ(worst[11].min_margin, -9.98);
+  EXPECT_EQ(worst[11].index, 998);
+  EXPECT_EQ(worst[5].params, (std::vector<double>{30.0, 4.0, 100.0}));
+  Reader reader(path_);
+  auto page = reader.Samples(cid, sid, VerdictFilter::kAll, 3, 9997);
+  ASSERT_EQ((*page)["items"].size(), 3u);
+  EXPECT_EQ((*page)["items"][2]["min_margin"], 0.0);
+  EXPECT_EQ((*page)["items"][2]["index"], 9000);
+  EXPECT_EQ((*reader.Campaign(cid))["stages"][0]["counts"]["samples"], 10000);
+}
+
 TEST(StoreMemoryTest, in_memory_database_works_for_functional_tests) {
   SqliteStore store(":memory:");
   const auto cid = store.BeginCampaign(MakeCampaign());
