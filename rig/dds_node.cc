@@ -1,0 +1,82 @@
+#include "rig/dds_node.h"
+
+#include <stdexcept>
+
+namespace clearrig::rig {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+DdsNode::DdsNode(const DdsNodeOptions& options)
+    : profile_path_(ResolveDdsProfilePath(options.profile_path)) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  // The profile may already be loaded (FASTRTPS_DEFAULT_PROFILES_FILE or an earlier node);
+  // loading the same profiles twice only logs errors, so load only when it is missing.
+  factory->load_profiles();  // FASTRTPS_DEFAULT_PROFILES_FILE first, so it is not loaded after ours
+  dds::DomainParticipantQos qos;
+  ReturnCode_t loaded = ReturnCode_t::RETCODE_OK;
+  if (factory->get_participant_qos_from_profile(options.participant_profile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    loaded = factory->load_XML_profiles_file(profile_path_);
+  }
+  if (factory->get_participant_qos_from_profile(options.participant_profile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("DDS profile '" + options.participant_profile + "' not found in '" +
+                             profile_path_ + "'" +
+                             (loaded == ReturnCode_t::RETCODE_OK ? "" : " (file failed to load)"));
+  }
+  qos.name(options.name);
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options.domain), qos);
+  if (participant_ == nullptr) {
+    throw std::runtime_error("cannot create DDS participant from profile '" +
+                             options.participant_profile + "' on domain " +
+                             std::to_string(options.domain));
+  }
+  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    throw std::runtime_error("cannot create DDS publisher/subscriber");
+  }
+}
+
+DdsNode::~DdsNode() {
+  if (participant_ != nullptr) {
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+}
+
+dds::Topic* DdsNode::GetTopic(const std::string& topic, dds::TypeSupport type) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = topics_.find(topic);
+  if (it != topics_.end()) return it->second;
+  type.register_type(participant_);  // idempotent for the same type name
+  dds::Topic* t = participant_->create_topic(topic, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw std::runtime_error("cannot create DDS topic '" + topic + "'");
+  topics_[topic] = t;
+  return t;
+}
+
+dds::DataWriter* DdsNode::CreateWriter(dds::Topic* topic, const std::string& qos_profile) {
+  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+  if (publisher_->get_datawriter_qos_from_profile(topic->get_name(), qos) != ReturnCode_t::RETCODE_OK &&
+      publisher_->get_datawriter_qos_from_profile(qos_profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("no data_writer profile '" + qos_profile + "' in " + profile_path_);
+  }
+  dds::DataWriter* w = publisher_->create_datawriter(topic, qos);
+  if (w == nullptr) throw std::runtime_error("cannot create writer on '" + topic->get_name() + "'");
+  return w;
+}
+
+dds::DataReader* DdsNode::CreateReader(dds::Topic* topic, const std::string& qos_profile) {
+  dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
+  if (subscriber_->get_datareader_qos_from_profile(topic->get_name(), qos) != ReturnCode_t::RETCODE_OK &&
+      subscriber_->get_datareader_qos_from_profile(qos_profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("no data_reader profile '" + qos_profile + "' in " + profile_path_);
+  }
+  dds::DataReader* r = subscriber_->create_datareader(topic, qos);
+  if (r == nullptr) throw std::runtime_error("cannot create reader on '" + topic->get_name() + "'");
+  return r;
+}
+
+}  // namespace clearrig::rig

@@ -1,0 +1,197 @@
+#pragma once
+// A DDS participant created from the project's profile, and typed writers/readers on the
+// clearrig/ topics with QoS from the profile's per-topic data_writer/data_reader profiles.
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "rig/dds_profile.h"
+#include "rig/topics.h"
+
+namespace clearrig::rig {
+
+/// Options of a DdsNode. Plain struct.
+struct DdsNodeOptions {
+  int domain = 0;                               ///< DDS domain id (one per rig)
+  std::string profile_path;                     ///< profile file; empty: ResolveDdsProfilePath()
+  std::string participant_profile = kLoopbackProfile;  ///< participant profile name
+  std::string name = "clearrig";                ///< participant name (shown in discovery)
+};
+
+template <class T>
+class Writer;
+template <class T>
+class Reader;
+
+/// One DDS participant with a publisher and a subscriber. Never created without the project's
+/// profile. Not copyable or movable. Writers/readers it makes must be destroyed before it.
+class DdsNode {
+ public:
+  /// Loads the profile file and creates the participant from the named profile.
+  /// Throws std::runtime_error when the profile cannot be loaded or the participant not created.
+  explicit DdsNode(const DdsNodeOptions& options);
+  ~DdsNode();
+  DdsNode(const DdsNode&) = delete;
+  DdsNode& operator=(const DdsNode&) = delete;
+
+  /// Writer on T's default topic (or `topic`), QoS from the profile named after the topic
+  /// (falls back to the profile of T's default topic). Throws std::runtime_error on failure.
+  template <class T>
+  std::unique_ptr<Writer<T>> MakeWriter(const std::string& topic = TopicTraits<T>::kTopic);
+  /// Reader on T's default topic (or `topic`); see MakeWriter.
+  template <class T>
+  std::unique_ptr<Reader<T>> MakeReader(const std::string& topic = TopicTraits<T>::kTopic);
+
+  /// The underlying participant (owned by this node).
+  eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
+  /// The profile file that was loaded.
+  const std::string& profile_path() const { return profile_path_; }
+
+ private:
+  eprosima::fastdds::dds::Topic* GetTopic(const std::string& topic,
+                                          eprosima::fastdds::dds::TypeSupport type);
+  eprosima::fastdds::dds::DataWriter* CreateWriter(eprosima::fastdds::dds::Topic* topic,
+                                                   const std::string& qos_profile);
+  eprosima::fastdds::dds::DataReader* CreateReader(eprosima::fastdds::dds::Topic* topic,
+                                                   const std::string& qos_profile);
+
+  std::string profile_path_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+/// Typed DataWriter. Not copyable. Write() is real-time safe in the sense of returning a
+/// status (it may block up to the reliability max_blocking_time when the history is full).
+template <class T>
+class Writer {
+ public:
+  Writer(eprosima::fastdds::dds::Publisher* pub, eprosima::fastdds::dds::DataWriter* w)
+      : pub_(pub), writer_(w) {}
+  ~Writer() { pub_->delete_datawriter(writer_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  /// Publishes one sample; returns false when the middleware refuses it.
+  bool Write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
+  /// Asserts liveliness (MANUAL_BY_TOPIC writers); returns false on error.
+  bool AssertLiveliness() {
+    return writer_->assert_liveliness() == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+  /// Number of matched readers now.
+  int matched() const {
+    eprosima::fastdds::dds::PublicationMatchedStatus st;
+    writer_->get_publication_matched_status(st);
+    return st.current_count;
+  }
+  /// Waits until at least `n` readers are matched; returns false on timeout.
+  bool WaitForMatched(int n, std::chrono::milliseconds timeout) {
+    auto end = std::chrono::steady_clock::now() + timeout;
+    while (matched() < n) {
+      if (std::chrono::steady_clock::now() > end) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return true;
+  }
+  /// The underlying DataWriter.
+  eprosima::fastdds::dds::DataWriter* raw() { return writer_; }
+
+ private:
+  eprosima::fastdds::dds::Publisher* pub_;
+  eprosima::fastdds::dds::DataWriter* writer_;
+};
+
+/// Typed DataReader. Not copyable.
+template <class T>
+class Reader {
+ public:
+  Reader(eprosima::fastdds::dds::Subscriber* sub, eprosima::fastdds::dds::DataReader* r)
+      : sub_(sub), reader_(r) {}
+  ~Reader() { sub_->delete_datareader(reader_); }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  /// Takes the next valid sample into `out`; returns false when none is available.
+  bool Take(T& out) {
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader_->take_next_sample(&out, &info) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) return true;
+    }
+    return false;
+  }
+  /// Blocks until an unread sample is available or `timeout` passes; returns true when one is.
+  bool Wait(std::chrono::nanoseconds timeout) {
+    const auto ns = timeout.count();
+    eprosima::fastrtps::Duration_t d(static_cast<int32_t>(ns / 1000000000),
+                                     static_cast<uint32_t>(ns % 1000000000));
+    return reader_->wait_for_unread_message(d);
+  }
+  /// Number of matched writers now.
+  int matched() const {
+    eprosima::fastdds::dds::SubscriptionMatchedStatus st;
+    reader_->get_subscription_matched_status(st);
+    return st.current_count;
+  }
+  /// Waits until at least `n` writers are matched; returns false on timeout.
+  bool WaitForMatched(int n, std::chrono::milliseconds timeout) {
+    auto end = std::chrono::steady_clock::now() + timeout;
+    while (matched() < n) {
+      if (std::chrono::steady_clock::now() > end) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return true;
+  }
+  /// Number of matched writers currently alive (liveliness QoS).
+  int alive_writers() const {
+    eprosima::fastdds::dds::LivelinessChangedStatus st;
+    reader_->get_liveliness_changed_status(st);
+    return st.alive_count;
+  }
+  /// Total requested-deadline misses so far.
+  int deadline_misses() const {
+    eprosima::fastdds::dds::RequestedDeadlineMissedStatus st;
+    reader_->get_requested_deadline_missed_status(st);
+    return st.total_count;
+  }
+  /// The underlying DataReader.
+  eprosima::fastdds::dds::DataReader* raw() { return reader_; }
+
+ private:
+  eprosima::fastdds::dds::Subscriber* sub_;
+  eprosima::fastdds::dds::DataReader* reader_;
+};
+
+template <class T>
+std::unique_ptr<Writer<T>> DdsNode::MakeWriter(const std::string& topic) {
+  using Traits = TopicTraits<T>;
+  auto* t = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new typename Traits::PubSubType()));
+  return std::make_unique<Writer<T>>(publisher_, CreateWriter(t, Traits::kTopic));
+}
+
+template <class T>
+std::unique_ptr<Reader<T>> DdsNode::MakeReader(const std::string& topic) {
+  using Traits = TopicTraits<T>;
+  auto* t = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new typename Traits::PubSubType()));
+  return std::make_unique<Reader<T>>(subscriber_, CreateReader(t, Traits::kTopic));
+}
+
+}  // namespace clearrig::rig
