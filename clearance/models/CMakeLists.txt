@@ -23,6 +23,7 @@ add_library(clearance_models
   qtw_model.cc
   mh1000_model.cc
   fast_evaluator.cc
+  discrete_scas.cc
   model_registry.cc
 )
 clearrig_core_library(clearance_models)
