@@ -118,7 +118,7 @@ TEST(WebPageTest, DashboardDrawsTheBoxesTheApiReturned) {
   std::filesystem::create_directories(std::filesystem::path(shot).parent_path());
   std::filesystem::remove(shot);
   RunShell(ChromiumCommand(dir.File("profile2")) + " --virtual-time-budget=15000 --hide-scrollbars"
-          " --window-size=1400,2600 --screenshot=" + shot + " '" + url + "' >/dev/null 2>&1",
+          " --window-size=1400,3200 --screenshot=" + shot + " '" + url + "' >/dev/null 2>&1",
       &code);
   EXPECT_EQ(code, 0);
   ASSERT_TRUE(std::filesystem::exists(shot));

@@ -206,24 +206,41 @@ function asyncPanel(load, render) {
 // ---------- clearance map ----------
 function mapPanel(base, s) {
   const names = s.parameters.map(p => p.name);
-  const pick = (id, sel) => el('select', { id }, ...names.map(nm => {
+  const pick = (axis, sel) => el('select', { class: 'axis-' + axis }, ...names.map(nm => {
     const o = el('option', { value: nm }, nm);
     if (nm === sel) o.selected = true;
     return o;
   }));
   const xs = pick('x', names[0]), ys = pick('y', names[1]);
   const holder = el('div');
+  // Slice values of the other parameters (nominal by default), sent as at=NAME:VALUE.
+  const slice = el('span', { class: 'controls' });
+  const atInputs = {};
+  for (const p of s.parameters) {
+    const step = Number.isFinite(p.hi - p.lo) && p.hi > p.lo ? String((p.hi - p.lo) / 20) : 'any';
+    atInputs[p.name] = el('input', { type: 'number', size: 6, step, value: p.nominal ?? '',
+                                     min: p.lo ?? '', max: p.hi ?? '', 'data-param': p.name });
+  }
   const draw = () => {
     if (xs.value === ys.value) { holder.replaceChildren(el('span', { class: 'error' }, 'choose two parameters')); return; }
-    getJson(`${base}/map?x=${encodeURIComponent(xs.value)}&y=${encodeURIComponent(ys.value)}`)
+    slice.replaceChildren();
+    let q = `x=${encodeURIComponent(xs.value)}&y=${encodeURIComponent(ys.value)}`;
+    for (const [name, input] of Object.entries(atInputs)) {
+      if (name === xs.value || name === ys.value) continue;
+      slice.append(el('label', {}, name), input);
+      if (input.value !== '' && Number.isFinite(Number(input.value)))
+        q += `&at=${encodeURIComponent(name + ':' + Number(input.value))}`;
+    }
+    getJson(`${base}/map?${q}`)
         .then(m => holder.replaceChildren(drawMap(m, s)))
         .catch(e => holder.replaceChildren(el('span', { class: 'error' }, e.message)));
   };
   xs.addEventListener('change', draw);
   ys.addEventListener('change', draw);
+  for (const input of Object.values(atInputs)) input.addEventListener('change', draw);
   draw();
   return el('div', { class: 'panel' },
-      el('div', { class: 'controls' }, el('label', {}, 'x'), xs, el('label', {}, 'y'), ys),
+      el('div', { class: 'controls' }, el('label', {}, 'x'), xs, el('label', {}, 'y'), ys, slice),
       holder);
 }
 
