@@ -29,6 +29,16 @@ namespace {
 /// A finite double as a JSON number, anything else as null.
 json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+/// [a, b] as a JSON array.
+json Pair(double a, double b) {
+  json j(json::value_t::array);
+  auto& arr = j.get_ref<json::array_t&>();
+  arr.reserve(2);
+  arr.emplace_back(a);
+  arr.emplace_back(b);
+  return j;
+}
+
 /// Stored JSON text as JSON; text that does not parse is returned as a string.
 json ParseStored(const std::string& text) {
   json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
@@ -335,13 +345,17 @@ std::optional<json> Reader::MapSlice(std::int64_t campaign_id, std::int64_t stag
       const std::string label = s.Text(1);
       ++counts[label];
       if (total++ < offset || static_cast<std::int64_t>(items.size()) >= limit) continue;
-      items.push_back({{"index", s.Int(0)},
-                       {"x", {lo[ix], hi[ix]}},
-                       {"y", {lo[iy], hi[iy]}},
-                       {"label", label},
-                       {"margin", Num(s.Real(2))},
-                       {"fit_error", Num(s.Real(3))},
-                       {"depth", s.Int(4)}});
+      // Built by emplace, not initializer lists: this loop serves 10 000-box maps.
+      json item(json::value_t::object);
+      auto& o = item.get_ref<json::object_t&>();
+      o.emplace("index", s.Int(0));
+      o.emplace("x", Pair(lo[ix], hi[ix]));
+      o.emplace("y", Pair(lo[iy], hi[iy]));
+      o.emplace("label", label);
+      o.emplace("margin", Num(s.Real(2)));
+      o.emplace("fit_error", Num(s.Real(3)));
+      o.emplace("depth", s.Int(4));
+      items.get_ref<json::array_t&>().push_back(std::move(item));
     }
   } else if (st->method == "grid" || st->method == "nominal") {
     out["kind"] = "cells";

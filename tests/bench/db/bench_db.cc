@@ -140,6 +140,50 @@ void BM_ReaderWorstSamples(benchmark::State& state) {
   RemoveDb(path);
 }
 
+// Read side: a 10 000-box map of a 3-parameter polynomial stage (what GET .../map serves).
+void BM_ReaderMapSlice10000Boxes(benchmark::State& state) {
+  const std::string path = TempDbPath();
+  RemoveDb(path);
+  std::int64_t cid = 0, sid = 0;
+  {
+    clearrig::db::SqliteStore store(path);
+    clearance::CampaignRecord c;
+    c.name = "map";
+    c.text = "map";
+    cid = store.BeginCampaign(c);
+    clearance::StageRecord st;
+    st.campaign_id = cid;
+    st.method = clearance::MethodKind::kPolynomial;
+    st.parameter_names = {"x", "y", "z"};
+    st.parameter_nominal = {0.5, 0.5, 0.5};
+    st.criterion_names = {"d_stability"};
+    sid = store.BeginStage(st);
+    std::vector<clearance::BoxRecord> boxes;
+    for (int i = 0; i < 100; ++i)
+      for (int j = 0; j < 100; ++j) {
+        clearance::BoxRecord b;
+        b.index = i * 100 + j;
+        b.lo = {0.01 * i, 0.01 * j, 0.0};
+        b.hi = {0.01 * (i + 1), 0.01 * (j + 1), 1.0};
+        b.label = (i + j) % 3 == 0 ? clearance::BoxLabel::kNotCleared : clearance::BoxLabel::kCleared;
+        b.margin = 0.01 * (i - j);
+        b.fit_error = 1e-3;
+        b.depth = 7;
+        boxes.push_back(b);
+      }
+    store.WriteBoxes(sid, boxes);
+  }
+  {
+    clearrig::db::Reader reader(path);
+    for (auto _ : state) {
+      auto map = reader.MapSlice(cid, sid, "x", "y", {}, clearrig::db::kMaxLimit, 0);
+      benchmark::DoNotOptimize(map);
+      if (state.range(0)) benchmark::DoNotOptimize(map->dump());
+    }
+  }
+  RemoveDb(path);
+}
+
 // Baseline: the same records built, no store.
 void BM_BuildRecordsNoStore(benchmark::State& state) {
   std::vector<clearance::SampleRecord> batch(static_cast<std::size_t>(state.range(0)));
@@ -191,5 +235,6 @@ BENCHMARK(BM_BuildRecordsNoStore)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BuildAndStore)->Arg(1)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EvaluateNoStore)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EvaluateAndStore)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ReaderMapSlice10000Boxes)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReaderWorstSamples)->Arg(100)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
