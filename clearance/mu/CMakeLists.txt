@@ -7,6 +7,7 @@ add_library(clearance_mu
   weight_fit.cc
   qtw_robustness.cc
   parametric_lft.cc
+  model_studies.cc
 )
 clearrig_core_library(clearance_mu)
-target_link_libraries(clearance_mu PUBLIC clearance_lti)
+target_link_libraries(clearance_mu PUBLIC clearance_lti clearance_models)
