@@ -1,0 +1,10 @@
+# Polynomial (parameter-space D-stability) clearance method, seed 001.
+add_library(clearance_poly
+  d_region.cc
+  polynomial_roots.cc
+  zero_exclusion.cc
+  affine_fit.cc
+  polynomial_method.cc
+)
+clearrig_core_library(clearance_poly)
+target_link_libraries(clearance_poly PUBLIC clearance_lti)

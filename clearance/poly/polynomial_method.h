@@ -1,0 +1,109 @@
+#pragma once
+// The polynomial clearance method of seed 001 (Corraro, De Lellis, Giovannini, Marrone): Procedure 1
+// (adaptive partition of the normalised box with affine least-squares fits of the characteristic
+// polynomial coefficients) and Procedure 2 (per box, exact zero exclusion of the affine family on
+// the boundary of D, then one root check at the centre), plus validation of every cleared box
+// against the true coefficient function.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "clearance/poly/d_region.h"
+
+namespace clearance::poly {
+
+/// Characteristic-polynomial coefficients at a parameter vector (original units), descending
+/// powers, length n + 1, same n at every point; a leading coefficient other than 1 is divided out.
+/// A point where the model is undefined (e.g. no trim) throws std::domain_error or returns
+/// non-finite values; any other exception propagates out of RunPolynomialMethod.
+using CoefficientFunction = std::function<Eigen::VectorXd(const Eigen::VectorXd& params)>;
+
+/// The uncertain parameter box in original units. Plain value type.
+struct ParameterSpace {
+  std::vector<std::string> names;  ///< k parameter names
+  Eigen::VectorXd lower;           ///< k lower bounds
+  Eigen::VectorXd upper;           ///< k upper bounds (> lower)
+
+  /// Number of parameters k.
+  int size() const { return static_cast<int>(lower.size()); }
+  /// Throws std::invalid_argument (naming the field) unless 1 <= k <= 10, sizes agree, bounds
+  /// are finite and lower < upper. Empty names are filled with p0, p1, ...
+  void Validate();
+};
+
+/// Tuning of the method. Sizes are fractions of the unit (normalised) range. Plain config struct.
+struct PolynomialOptions {
+  double eps1 = 0.0313;   ///< Procedure 1 stops splitting boxes of this size (seed: 1/32)
+  double d_eps = 0.04;    ///< Procedure 1 splits boxes whose relative fit error exceeds this
+  double eps2 = 0.0156;   ///< Procedure 2 resolution: smaller undecided boxes are undetermined
+  double boundary_d_eps = 0.005;  ///< beyond seed: a box that straddles the D boundary and is
+                                  ///< not smaller than eps1 is refitted from its own vertices and
+                                  ///< centre while its fit error exceeds this
+  int undetermined_levels = 2;    ///< beyond seed: undetermined boxes are split this many more
+                                  ///< levels on the affine fit alone (no evaluations), so the
+                                  ///< centre margins give a finer map verdict; they stay
+                                  ///< undetermined. Applied for k <= 2; at most 1 for k = 3; 0 above
+  bool validate_cleared = true;        ///< check cleared boxes on the true model (beyond seed)
+  int validation_interior_points = 2;  ///< interior points per cleared box not smaller than
+                                       ///< eps1 (quarter points), 0 .. 2^k
+  int max_evaluations = 1000000;       ///< evaluation budget; beyond it points count as undefined
+};
+
+/// Verdict of a box.
+enum class BoxLabel { kCleared, kNotCleared, kUndetermined };
+/// "cleared" | "not_cleared" | "undetermined".
+const char* ToString(BoxLabel label);
+
+/// One final box. Plain value type.
+struct ResultBox {
+  Eigen::VectorXd lower;      ///< k, original units
+  Eigen::VectorXd upper;      ///< k, original units
+  BoxLabel label = BoxLabel::kUndetermined;
+  double centre_margin = 0.0;      ///< D margin of the worst root at the centre (region units)
+  bool centre_margin_true = false; ///< margin from the true model (else from the affine fit)
+  double fit_error = 0.0;          ///< relative error of the affine fit used for the box [-]
+  int depth = 0;                   ///< side = 2^-depth of each normalised range
+  bool validated = false;          ///< cleared and checked on the true model
+};
+
+/// One evaluation of the coefficient function. Plain value type.
+struct EvaluatedPoint {
+  Eigen::VectorXd params;        ///< k, original units
+  Eigen::VectorXd coefficients;  ///< n + 1, monic, descending; empty when undefined
+  bool defined = false;          ///< the model could be evaluated
+  bool in_d = false;             ///< every root of the true polynomial inside D
+  double margin = 0.0;           ///< D margin of the worst root (-inf when undefined)
+  bool for_validation = false;   ///< first requested by the validation of a cleared box
+};
+
+/// Everything the method produced. Plain value type.
+struct PolynomialResult {
+  ParameterSpace space;                 ///< the box that was analysed
+  std::vector<ResultBox> boxes;         ///< disjoint boxes covering the space
+  std::vector<EvaluatedPoint> points;   ///< every model evaluation, in order
+  int evaluations = 0;                  ///< calls of the coefficient function (= points.size())
+  int fit_evaluations = 0;              ///< of which for Procedure 1 / refits
+  int validation_evaluations = 0;       ///< of which first asked for by validation
+  int partition_boxes = 0;              ///< leaves of Procedure 1
+  int validation_failures = 0;          ///< cleared candidates rejected by the true model
+  bool budget_exhausted = false;        ///< max_evaluations was reached
+
+  /// Normalised volume fraction of boxes with this label.
+  double Fraction(BoxLabel label) const;
+  /// The box containing params (original units; half-open except at the upper bound), or
+  /// nullptr when params is outside the space.
+  const ResultBox* Find(const Eigen::VectorXd& params) const;
+  /// Boxes meeting the 2-D slice through `at` spanned by axes axis_x, axis_y (other coordinates
+  /// fixed at at[i]). Throws std::out_of_range for a bad axis or std::invalid_argument for size.
+  std::vector<ResultBox> Slice(int axis_x, int axis_y, const Eigen::VectorXd& at) const;
+};
+
+/// Runs Procedures 1 and 2 and the validation. Throws std::invalid_argument for a bad space or
+/// options (naming the field) and std::runtime_error when the polynomial degree changes.
+PolynomialResult RunPolynomialMethod(const CoefficientFunction& coefficients, ParameterSpace space,
+                                     const DRegion& region, const PolynomialOptions& options = {});
+
+}  // namespace clearance::poly

@@ -1,0 +1,238 @@
+// bench_poly: the polynomial method (seed 001) against a 65 x 65 grid on the analytic families,
+// both scored against a 513 x 513 closed-form ground truth (misclassified area fraction).
+// Usage: bench_poly [google-benchmark flags] [--summary] [--ascii=FAMILY]
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "clearance/poly/polynomial_method.h"
+#include "clearance/poly/polynomial_roots.h"
+#include "tests/unit/poly/analytic_families.h"
+
+namespace {
+
+using clearance::poly::BoxLabel;
+using clearance::poly::PolynomialResult;
+using clearance::poly::testing::AnalyticFamily;
+
+constexpr int kTruth = 513;
+constexpr int kGrid = 65;
+
+Eigen::VectorXd At(const AnalyticFamily& f, double u, double v) {
+  return f.space.lower + Eigen::Vector2d(u, v).cwiseProduct(f.space.upper - f.space.lower);
+}
+
+std::vector<char> Truth(const AnalyticFamily& f) {
+  std::vector<char> t(kTruth * kTruth);
+  for (int i = 0; i < kTruth; ++i) {
+    for (int j = 0; j < kTruth; ++j) {
+      t[static_cast<size_t>(i * kTruth + j)] = f.truth(At(f, i / 512.0, j / 512.0)) ? 1 : 0;
+    }
+  }
+  return t;
+}
+
+// The grid method: one model evaluation and one root check per node.
+std::vector<char> GridVerdicts(const AnalyticFamily& f, int* evaluations) {
+  std::vector<char> g(kGrid * kGrid);
+  *evaluations = 0;
+  for (int i = 0; i < kGrid; ++i) {
+    for (int j = 0; j < kGrid; ++j) {
+      const Eigen::VectorXd c = f.coefficients(At(f, i / 64.0, j / 64.0));
+      ++*evaluations;
+      g[static_cast<size_t>(i * kGrid + j)] =
+          f.region.ContainsAll(clearance::poly::PolynomialRoots(c)) ? 1 : 0;
+    }
+  }
+  return g;
+}
+
+struct Score {
+  double misclassified = 0.0;  // area fraction
+  double undetermined = 0.0;   // area fraction (scored by the centre margin)
+};
+
+Score ScoreGrid(const std::vector<char>& truth, const std::vector<char>& grid) {
+  Score s;
+  for (int i = 0; i < kTruth; ++i) {
+    for (int j = 0; j < kTruth; ++j) {
+      const int gi = (i + 4) / 8, gj = (j + 4) / 8;  // nearest node (ties to the upper node)
+      if (grid[static_cast<size_t>(gi * kGrid + gj)] != truth[static_cast<size_t>(i * kTruth + j)]) {
+        s.misclassified += 1.0;
+      }
+    }
+  }
+  s.misclassified /= kTruth * kTruth;
+  return s;
+}
+
+// Rasterises the boxes: 1 cleared, 0 not cleared, 2/3 undetermined with negative/positive margin.
+std::vector<char> Raster(const AnalyticFamily& f, const PolynomialResult& r) {
+  std::vector<char> out(kTruth * kTruth, 0);
+  const Eigen::VectorXd range = f.space.upper - f.space.lower;
+  for (const auto& b : r.boxes) {
+    const Eigen::VectorXd lo = (b.lower - f.space.lower).cwiseQuotient(range) * 512.0;
+    const Eigen::VectorXd hi = (b.upper - f.space.lower).cwiseQuotient(range) * 512.0;
+    const int i0 = static_cast<int>(std::ceil(lo[0] - 1e-9)), j0 = static_cast<int>(std::ceil(lo[1] - 1e-9));
+    int i1 = static_cast<int>(std::ceil(hi[0] - 1e-9)) - 1, j1 = static_cast<int>(std::ceil(hi[1] - 1e-9)) - 1;
+    if (hi[0] > 511.5) i1 = 512;
+    if (hi[1] > 511.5) j1 = 512;
+    char v = 0;
+    if (b.label == BoxLabel::kCleared) v = 1;
+    if (b.label == BoxLabel::kUndetermined) v = b.centre_margin > 0.0 ? 3 : 2;
+    for (int i = i0; i <= i1; ++i) {
+      for (int j = j0; j <= j1; ++j) out[static_cast<size_t>(i * kTruth + j)] = v;
+    }
+  }
+  return out;
+}
+
+Score ScorePoly(const std::vector<char>& truth, const std::vector<char>& raster) {
+  Score s;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    const char v = raster[i];
+    const char said = (v == 1 || v == 3) ? 1 : 0;
+    if (said != truth[i]) s.misclassified += 1.0;
+    if (v >= 2) s.undetermined += 1.0;
+  }
+  s.misclassified /= static_cast<double>(truth.size());
+  s.undetermined /= static_cast<double>(truth.size());
+  return s;
+}
+
+void BM_Polynomial(benchmark::State& state) {
+  const AnalyticFamily f = clearance::poly::testing::AllFamilies2D().at(static_cast<size_t>(state.range(0)));
+  PolynomialResult r;
+  for (auto _ : state) {
+    r = clearance::poly::RunPolynomialMethod(f.coefficients, f.space, f.region);
+    benchmark::DoNotOptimize(r.boxes.data());
+  }
+  const Score s = ScorePoly(Truth(f), Raster(f, r));
+  state.SetLabel(f.name);
+  state.counters["evaluations"] = r.evaluations;
+  state.counters["misclassified"] = s.misclassified;
+  state.counters["undetermined"] = s.undetermined;
+}
+
+void BM_Grid65(benchmark::State& state) {
+  const AnalyticFamily f = clearance::poly::testing::AllFamilies2D().at(static_cast<size_t>(state.range(0)));
+  std::vector<char> g;
+  int evaluations = 0;
+  for (auto _ : state) {
+    g = GridVerdicts(f, &evaluations);
+    benchmark::DoNotOptimize(g.data());
+  }
+  const Score s = ScoreGrid(Truth(f), g);
+  state.SetLabel(f.name);
+  state.counters["evaluations"] = evaluations;
+  state.counters["misclassified"] = s.misclassified;
+}
+
+BENCHMARK(BM_Polynomial)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Grid65)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+
+double Millis(const std::function<void()>& fn, int reps) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < reps; ++i) fn();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / reps;
+}
+
+// One markdown table row per family, both methods run in this process.
+void Summary() {
+  std::printf("| case | poly evals (fit+valid.) | grid evals | eval ratio | poly misclassified | grid misclassified | poly undetermined | poly ms | grid ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& f : clearance::poly::testing::AllFamilies2D()) {
+    PolynomialResult r;
+    const double poly_ms = Millis([&] { r = clearance::poly::RunPolynomialMethod(f.coefficients, f.space, f.region); }, 3);
+    std::vector<char> g;
+    int ge = 0;
+    const double grid_ms = Millis([&] { g = GridVerdicts(f, &ge); }, 3);
+    const auto truth = Truth(f);
+    const Score ps = ScorePoly(truth, Raster(f, r));
+    const Score gs = ScoreGrid(truth, g);
+    std::printf("| %s | %d (%d+%d) | %d | %.1fx | %.5f | %.5f | %.5f | %.2f | %.2f |\n", f.name.c_str(),
+                r.evaluations, r.fit_evaluations, r.validation_evaluations, ge,
+                static_cast<double>(ge) / r.evaluations, ps.misclassified, gs.misclassified,
+                ps.undetermined, poly_ms, grid_ms);
+  }
+}
+
+// Trade-off table over the method's options (not part of the recorded benchmark).
+void Sweep() {
+  std::printf("case d_eps eps2 interior validate | evals fit valid | miscl undet\n");
+  for (const auto& f : clearance::poly::testing::AllFamilies2D()) {
+    for (double d_eps : {0.04, 0.01, 0.0025}) {
+      for (double eps2 : {0.0156}) {
+        for (int interior : {0, 2}) {
+          clearance::poly::PolynomialOptions o;
+          o.boundary_d_eps = d_eps;
+          o.eps2 = eps2;
+          o.validation_interior_points = interior;
+          const PolynomialResult r = clearance::poly::RunPolynomialMethod(f.coefficients, f.space, f.region, o);
+          const Score s = ScorePoly(Truth(f), Raster(f, r));
+          std::printf("%-9s %.4f %.4f %d | %5d %5d %5d | %.5f %.5f\n", f.name.c_str(), d_eps, eps2,
+                      interior, r.evaluations, r.fit_evaluations, r.validation_evaluations,
+                      s.misclassified, s.undetermined);
+        }
+      }
+    }
+  }
+}
+
+void Ascii(const std::string& name) {
+  for (const auto& f : clearance::poly::testing::AllFamilies2D()) {
+    if (f.name != name) continue;
+    const PolynomialResult r = clearance::poly::RunPolynomialMethod(f.coefficients, f.space, f.region);
+    const auto truth = Truth(f);
+    const auto raster = Raster(f, r);
+    // Rows: q from top to bottom; columns: p. '#' cleared ok, '.' not cleared ok, 'X' cleared but
+    // unstable, 'o' not cleared but stable, '?' undetermined.
+    for (int j = kTruth - 1; j >= 0; j -= 8) {
+      for (int i = 0; i < kTruth; i += 4) {
+        const size_t at = static_cast<size_t>(i * kTruth + j);
+        const char v = raster[at], t = truth[at];
+        char c = v >= 2 ? '?' : (v == 1 ? (t ? '#' : 'X') : (t ? 'o' : '.'));
+        std::putchar(c);
+      }
+      std::putchar('\n');
+    }
+    std::printf("evaluations %d, boxes %zu, partition %d, validation failures %d\n", r.evaluations,
+                r.boxes.size(), r.partition_boxes, r.validation_failures);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool summary = false;
+  std::string ascii;
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--summary") == 0) {
+      summary = true;
+    } else if (std::strcmp(argv[i], "--sweep") == 0) {
+      Sweep();
+      return 0;
+    } else if (std::strncmp(argv[i], "--ascii=", 8) == 0) {
+      ascii = argv[i] + 8;
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  if (!ascii.empty()) {
+    Ascii(ascii);
+    return 0;
+  }
+  if (summary) {
+    Summary();
+    return 0;
+  }
+  int n = static_cast<int>(rest.size());
+  benchmark::Initialize(&n, rest.data());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
