@@ -34,8 +34,13 @@ Sweep Sample(const FrequencyFunction& f, double w_min, double w_max, int points_
   s.phase_deg.resize(s.w.size());
   for (size_t i = 0; i < s.w.size(); ++i) {
     s.mag_db[i] = Db(s.l[i]);
-    s.phase_deg[i] = i == 0 ? std::arg(s.l[0]) * kDegPerRad
-                            : s.phase_deg[i - 1] + std::arg(s.l[i] / s.l[i - 1]) * kDegPerRad;
+    if (i == 0) {
+      // Start in (-270, 90] deg: a phase lag reads as negative (e.g. K/s^2 starts at -180).
+      s.phase_deg[0] = std::arg(s.l[0]) * kDegPerRad;
+      if (s.phase_deg[0] > 90.0) s.phase_deg[0] -= 360.0;
+    } else {
+      s.phase_deg[i] = s.phase_deg[i - 1] + std::arg(s.l[i] / s.l[i - 1]) * kDegPerRad;
+    }
   }
   return s;
 }
@@ -114,7 +119,11 @@ PitchBandwidth BandwidthOf(const FrequencyFunction& f, const Sweep& s) {
   PitchBandwidth bw;
   const std::vector<double> w135 = PhaseLevelCrossings(f, s, -135.0);
   const std::vector<double> w180 = PhaseLevelCrossings(f, s, -180.0);
-  if (!w135.empty()) bw.phase_bandwidth_rad_s = w135.front();
+  if (s.phase_deg.front() <= -135.0) {
+    bw.phase_bandwidth_rad_s = 0.0;  // no 45 deg phase margin at any frequency of the grid
+  } else if (!w135.empty()) {
+    bw.phase_bandwidth_rad_s = w135.front();
+  }
   if (!w180.empty()) {
     const double w_180 = w180.front();
     bw.w180_rad_s = w_180;

@@ -51,6 +51,7 @@ struct Margins {
 };
 
 /// Margins of the loop given by its frequency response on [w_min, w_max] (both required > 0).
+/// The continuous phase starts in (-270, 90] deg at w_min (a lag reads as negative).
 /// Throws std::invalid_argument on a bad grid.
 Margins ComputeMargins(const FrequencyFunction& loop, const MarginOptions& options);
 
@@ -71,7 +72,8 @@ Margins ComputeMargins(const StateSpace& loop, const MarginOptions& options = {}
 /// 57.3 is the degree-per-radian factor; the code uses 180/pi exactly.
 struct PitchBandwidth {
   double bandwidth_rad_s = 0.0;  ///< w_bw = min(gain, phase) (rad/s)
-  /// w_bw_phase (rad/s); +infinity when the phase never reaches -135 deg on the grid.
+  /// w_bw_phase (rad/s); +infinity when the phase never reaches -135 deg on the grid, 0 when it
+  /// starts at or below -135 deg.
   double phase_bandwidth_rad_s = std::numeric_limits<double>::infinity();
   /// w_bw_gain (rad/s); +infinity when w180 does not exist, 0 when the gain is below
   /// |G(j w180)| + 6 dB at every frequency below w180.
@@ -84,7 +86,7 @@ struct PitchBandwidth {
 };
 
 /// Pitch bandwidth and phase delay of an attitude frequency response. The phase is unwrapped
-/// continuously from w_min, starting in (-180, 180] deg. The grid must reach 2 w180.
+/// continuously from w_min, starting in (-270, 90] deg. The grid must reach 2 w180 for tau_p.
 /// Throws std::invalid_argument on a bad grid.
 PitchBandwidth ComputePitchBandwidth(const FrequencyFunction& attitude, const MarginOptions& options);
 

@@ -40,18 +40,17 @@ Eigen::VectorXcd Eigenvalues(const Eigen::MatrixXd& a) {
   return lambda;
 }
 
-std::vector<Mode> ClassifyModes(const Eigen::VectorXcd& lambda_in, const ModalOptions& options) {
-  std::vector<std::complex<double>> lambda(lambda_in.data(), lambda_in.data() + lambda_in.size());
-  std::sort(lambda.begin(), lambda.end(), ModeOrder);
-  std::vector<Mode> modes(lambda.size());
-  std::vector<size_t> upper;  // complex eigenvalues with Im > 0: one per oscillatory pair
-  for (size_t i = 0; i < lambda.size(); ++i) {
-    Mode& m = modes[i];
-    m.eigenvalue = lambda[i];
-    m.wn_rad_s = std::abs(lambda[i]);
-    m.zeta = m.wn_rad_s > 0.0 ? -lambda[i].real() / m.wn_rad_s : 1.0;
-    m.unstable = lambda[i].real() > 0.0;
-    const bool is_real = std::abs(lambda[i].imag()) <= options.real_tol * std::max(1.0, m.wn_rad_s);
+void ClassifyModes(const std::complex<double>* lambda, int n, Mode* out, const ModalOptions& options) {
+  for (int i = 0; i < n; ++i) out[i] = Mode{lambda[i]};
+  std::sort(out, out + n, [](const Mode& x, const Mode& y) { return ModeOrder(x.eigenvalue, y.eigenvalue); });
+  int highest = -1, lowest = -1, pairs = 0;  // upper members (Im > 0) of the oscillatory pairs
+  for (int i = 0; i < n; ++i) {
+    Mode& m = out[i];
+    const std::complex<double> l = m.eigenvalue;
+    m.wn_rad_s = std::abs(l);
+    m.zeta = m.wn_rad_s > 0.0 ? -l.real() / m.wn_rad_s : 1.0;
+    m.unstable = l.real() > 0.0;
+    const bool is_real = std::abs(l.imag()) <= options.real_tol * std::max(1.0, m.wn_rad_s);
     if (m.wn_rad_s <= options.integrator_tol) {
       m.kind = ModeKind::kIntegrator;
       m.unstable = false;
@@ -60,26 +59,39 @@ std::vector<Mode> ClassifyModes(const Eigen::VectorXcd& lambda_in, const ModalOp
       m.kind = m.unstable ? ModeKind::kDivergent : ModeKind::kAperiodic;
     } else {
       m.kind = ModeKind::kOscillatory;
-      if (lambda[i].imag() > 0.0) upper.push_back(i);
-    }
-  }
-  // Rank the pairs by natural frequency: highest = short period, lowest = phugoid.
-  std::sort(upper.begin(), upper.end(),
-            [&](size_t x, size_t y) { return modes[x].wn_rad_s > modes[y].wn_rad_s; });
-  if (!upper.empty()) modes[upper.front()].kind = ModeKind::kShortPeriod;
-  if (upper.size() >= 2) modes[upper.back()].kind = ModeKind::kPhugoid;
-  // The lower member of each pair takes the kind of its nearest upper partner.
-  for (size_t i = 0; i < modes.size(); ++i) {
-    if (modes[i].kind != ModeKind::kOscillatory || modes[i].eigenvalue.imag() >= 0.0) continue;
-    double best = std::numeric_limits<double>::infinity();
-    for (size_t u : upper) {
-      const double dist = std::abs(std::conj(modes[u].eigenvalue) - modes[i].eigenvalue);
-      if (dist < best) {
-        best = dist;
-        modes[i].kind = modes[u].kind;
+      if (l.imag() > 0.0) {
+        ++pairs;
+        // Sorted by ascending wn, so the last upper member seen is the highest.
+        if (lowest < 0) lowest = i;
+        highest = i;
       }
     }
   }
+  // Highest-frequency pair = short period; lowest (when there are >= 2 pairs) = phugoid.
+  if (pairs >= 1) out[highest].kind = ModeKind::kShortPeriod;
+  if (pairs >= 2) out[lowest].kind = ModeKind::kPhugoid;
+  // The lower member of each pair takes the kind of its nearest upper partner.
+  for (int i = 0; i < n; ++i) {
+    if (out[i].kind != ModeKind::kOscillatory || out[i].eigenvalue.imag() >= 0.0) continue;
+    double best = std::numeric_limits<double>::infinity();
+    ModeKind kind = ModeKind::kOscillatory;
+    for (int u = 0; u < n; ++u) {
+      if (out[u].eigenvalue.imag() <= 0.0 || out[u].kind == ModeKind::kAperiodic ||
+          out[u].kind == ModeKind::kDivergent || out[u].kind == ModeKind::kIntegrator)
+        continue;
+      const double dist = std::abs(std::conj(out[u].eigenvalue) - out[i].eigenvalue);
+      if (dist < best) {
+        best = dist;
+        kind = out[u].kind;
+      }
+    }
+    out[i].kind = kind;
+  }
+}
+
+std::vector<Mode> ClassifyModes(const Eigen::VectorXcd& lambda, const ModalOptions& options) {
+  std::vector<Mode> modes(static_cast<size_t>(lambda.size()));
+  ClassifyModes(lambda.data(), static_cast<int>(lambda.size()), modes.data(), options);
   return modes;
 }
 

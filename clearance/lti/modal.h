@@ -4,7 +4,9 @@
 // lineage, Golub & Van Loan, Matrix Computations, 4th ed., sec. 7.5). Complex pairs are made
 // exact conjugates afterwards.
 
+#include <array>
 #include <complex>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -51,6 +53,22 @@ Eigen::VectorXcd Eigenvalues(const Eigen::MatrixXd& a);
 /// Modal data of the eigenvalues lambda (any order; pairs need not be exact conjugates).
 /// Result sorted as Eigenvalues(). Never throws for finite input.
 std::vector<Mode> ClassifyModes(const Eigen::VectorXcd& lambda, const ModalOptions& options = {});
+
+/// Allocation-free form of ClassifyModes for hot paths: writes n modes to out (sorted as
+/// Eigenvalues()). lambda and out must each hold n entries and must not overlap.
+void ClassifyModes(const std::complex<double>* lambda, int n, Mode* out, const ModalOptions& options = {});
+
+/// Modal data of a fixed-size N x N matrix without heap allocation (Eigen fixed-size EigenSolver).
+/// Throws std::runtime_error when the QR iteration fails to converge.
+template <int N>
+std::array<Mode, N> ModesFixed(const Eigen::Matrix<double, N, N>& a, const ModalOptions& options = {}) {
+  Eigen::EigenSolver<Eigen::Matrix<double, N, N>> es(a, /*computeEigenvectors=*/false);
+  if (es.info() != Eigen::Success) throw std::runtime_error("ModesFixed: QR iteration did not converge");
+  const Eigen::Matrix<std::complex<double>, N, 1> lambda = es.eigenvalues();
+  std::array<Mode, N> out;
+  ClassifyModes(lambda.data(), N, out.data(), options);
+  return out;
+}
 
 /// Eigenvalues of a with their modal data. Throws as Eigenvalues().
 std::vector<Mode> Modes(const Eigen::MatrixXd& a, const ModalOptions& options = {});

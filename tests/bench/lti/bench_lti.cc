@@ -120,6 +120,25 @@ void BM_Modes8(benchmark::State& state) {
 }
 BENCHMARK(BM_Modes8);
 
+Eigen::Matrix4d Longitudinal4() {
+  Eigen::Matrix4d a;
+  a << -0.02, 0.1, 0.0, -9.81, -0.3, -1.2, 30.0, 0.0, 0.001, -0.05, -2.0, 0.0, 0.0, 0.0, 1.0, 0.0;
+  return a;
+}
+
+void BM_ModesFixed4(benchmark::State& state) {
+  const Eigen::Matrix4d a = Longitudinal4();
+  for (auto _ : state) benchmark::DoNotOptimize(ModesFixed<4>(a)[0].wn_rad_s);
+}
+BENCHMARK(BM_ModesFixed4);
+
+// Baseline: the dynamic-size path on the same 4 x 4 matrix.
+void BM_ModesDynamic4Baseline(benchmark::State& state) {
+  const Eigen::MatrixXd a = Longitudinal4();
+  for (auto _ : state) benchmark::DoNotOptimize(Modes(a)[0].wn_rad_s);
+}
+BENCHMARK(BM_ModesDynamic4Baseline);
+
 }  // namespace
 }  // namespace clearance
 

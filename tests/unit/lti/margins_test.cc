@@ -136,3 +136,19 @@ TEST(PitchBandwidth, NoPhaseCrossoverLeavesPhaseDelayUndefined) {
 
 }  // namespace
 }  // namespace clearance
+
+namespace clearance {
+namespace {
+
+TEST(PitchBandwidth, DoubleIntegratorHasNoPhaseBandwidth) {
+  // G = 1/(s^2 (s+1)): the phase starts at -180 and only falls, so no frequency has 45 deg margin.
+  const StateSpace dbl = testing::Ss((Eigen::MatrixXd(2, 2) << 0, 1, 0, 0).finished(),
+                                     (Eigen::MatrixXd(2, 1) << 0, 1).finished(),
+                                     (Eigen::MatrixXd(1, 2) << 1, 0).finished(), Eigen::MatrixXd::Zero(1, 1));
+  const PitchBandwidth bw = ComputePitchBandwidth(Series(dbl, testing::Lag(1, 1)));
+  EXPECT_EQ(bw.phase_bandwidth_rad_s, 0.0);
+  EXPECT_EQ(bw.bandwidth_rad_s, 0.0);
+}
+
+}  // namespace
+}  // namespace clearance

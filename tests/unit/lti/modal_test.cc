@@ -110,3 +110,25 @@ TEST(Modal, RejectsBadMatrices) {
 
 }  // namespace
 }  // namespace clearance
+
+namespace clearance {
+namespace {
+
+TEST(Modal, FixedSizePathMatchesDynamicPath) {
+  Eigen::Matrix4d a;
+  a << -0.02, 0.1, 0.0, -9.81,  //
+      -0.3, -1.2, 30.0, 0.0,    //
+      0.001, -0.05, -2.0, 0.0,  //
+      0.0, 0.0, 1.0, 0.0;
+  const auto fixed = ModesFixed<4>(a);
+  const auto dynamic = Modes(Eigen::MatrixXd(a));
+  ASSERT_EQ(dynamic.size(), 4u);
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(std::abs(fixed[i].eigenvalue - dynamic[i].eigenvalue), 0.0, 1e-12);
+    EXPECT_EQ(fixed[i].kind, dynamic[i].kind);
+    EXPECT_NEAR(fixed[i].zeta, dynamic[i].zeta, 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace clearance
