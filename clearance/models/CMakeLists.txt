@@ -24,6 +24,8 @@ add_library(clearance_models
   mh1000_model.cc
   fast_evaluator.cc
   discrete_scas.cc
+  expression_model.cc
+  tabulated_model.cc
   model_registry.cc
 )
 clearrig_core_library(clearance_models)

@@ -5,6 +5,21 @@
 #include <stdexcept>
 
 namespace clearance::models {
+namespace {
+
+// Eigenvalues of a fixed-size matrix (Eigen real Schur, no heap allocation) and their summary.
+template <int N>
+ModalEvaluation<N> Analyse(const Eigen::Matrix<double, N, N>& a) {
+  Eigen::EigenSolver<Eigen::Matrix<double, N, N>> es(a, /*computeEigenvectors=*/false);
+  if (es.info() != Eigen::Success) throw std::runtime_error("fast evaluator: QR iteration did not converge");
+  const Eigen::Matrix<std::complex<double>, N, 1> lambda = es.eigenvalues();
+  ModalEvaluation<N> r;
+  for (int i = 0; i < N; ++i) r.poles[static_cast<std::size_t>(i)] = lambda(i);
+  r.summary = ClassifyLongitudinal(lambda);
+  return r;
+}
+
+}  // namespace
 
 LongitudinalModes SummarizeModes(const Mode* modes, int n) noexcept {
   LongitudinalModes s;
@@ -46,10 +61,7 @@ Eigen::Matrix4d Mh1000FastEvaluator::ClosedLoopA(const double* p) const noexcept
 }
 
 ModalEvaluation<4> Mh1000FastEvaluator::Evaluate(const double* p) const {
-  ModalEvaluation<4> r;
-  r.modes = ModesFixed<4>(ClosedLoopA(p));
-  r.summary = SummarizeModes(r.modes.data(), 4);
-  return r;
+  return Analyse<4>(ClosedLoopA(p));
 }
 
 QtwFastEvaluator::QtwFastEvaluator(std::shared_ptr<const QtwModel> model, const PiRateScasConfig& scas)
@@ -97,10 +109,7 @@ Eigen::Matrix<double, 8, 8> QtwFastEvaluator::ClosedLoopA(const double* p) const
 }
 
 ModalEvaluation<8> QtwFastEvaluator::Evaluate(const double* p) const {
-  ModalEvaluation<8> r;
-  r.modes = ModesFixed<8>(ClosedLoopA(p));
-  r.summary = SummarizeModes(r.modes.data(), 8);
-  return r;
+  return Analyse<8>(ClosedLoopA(p));
 }
 
 }  // namespace clearance::models

@@ -19,11 +19,11 @@ namespace clearance::models {
 /// Modal result of one fast evaluation. Plain value type.
 template <int N>
 struct ModalEvaluation {
-  std::array<Mode, N> modes;  ///< eigenvalues with wn, zeta, kind (clearance::ClassifyModes order)
-  LongitudinalModes summary;  ///< stability, short period, phugoid
+  std::array<std::complex<double>, N> poles;  ///< closed-loop eigenvalues (Eigen real Schur order), rad/s
+  LongitudinalModes summary;                  ///< stability, short period, phugoid (ClassifyLongitudinal)
 };
 
-/// Summary of classified modes (short period / phugoid from the kinds ClassifyModes assigned).
+/// Summary of modes classified by clearance::ClassifyModes (short period / phugoid from their kinds).
 LongitudinalModes SummarizeModes(const Mode* modes, int n) noexcept;
 
 /// MH1000 with full-state feedback u = -K x. Immutable, thread-safe (Evaluate is const).
