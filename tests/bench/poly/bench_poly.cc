@@ -8,6 +8,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include "clearance/lti/charpoly.h"
+#include "clearance/models/model_registry.h"
+#include "clearance/models/scas.h"
 #include "clearance/poly/polynomial_method.h"
 #include "clearance/poly/polynomial_roots.h"
 #include "tests/unit/poly/analytic_families.h"
@@ -134,6 +137,42 @@ void BM_Grid65(benchmark::State& state) {
 BENCHMARK(BM_Polynomial)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Grid65)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
+// Closed-loop aircraft map on two named parameters (others nominal), left half-plane D region.
+// Truth: eigenvalues of the closed-loop A by Eigen's real Schur solver (not the characteristic
+// polynomial the method sees).
+AnalyticFamily AircraftMap(const std::string& model_name, const std::string& scas_name,
+                           const std::string& x, double x0, double x1, const std::string& y,
+                           double y0, double y1) {
+  auto model = clearance::models::MakeBuiltinModel(model_name);
+  auto scas = clearance::models::MakeBuiltinScas(model_name, scas_name);
+  Eigen::VectorXd nominal(static_cast<Eigen::Index>(model->parameters().size()));
+  for (size_t i = 0; i < model->parameters().size(); ++i) {
+    nominal[static_cast<Eigen::Index>(i)] = model->parameters()[i].nominal;
+  }
+  const int ix = model->ParameterIndex(x), iy = model->ParameterIndex(y);
+  auto a_of = [=](const Eigen::VectorXd& xy) {
+    Eigen::VectorXd p = nominal;
+    p[ix] = xy[0];
+    p[iy] = xy[1];
+    return clearance::models::Close(*model, *scas, p).system.a;
+  };
+  AnalyticFamily f;
+  f.name = model_name + ":" + x + "x" + y;
+  f.space = clearance::poly::testing::Box2(x.c_str(), x0, x1, y.c_str(), y0, y1);
+  f.region = clearance::poly::DRegion::HalfPlane(0.0);
+  f.coefficients = [=](const Eigen::VectorXd& xy) { return clearance::CharPoly(a_of(xy)); };
+  f.truth = [=](const Eigen::VectorXd& xy) {
+    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(a_of(xy), false).eigenvalues();
+    return (ev.real().array() < 0.0).all();
+  };
+  return f;
+}
+
+std::vector<AnalyticFamily> AircraftMaps() {
+  return {AircraftMap("qtw", "baseline", "tilt_deg", 0.0, 90.0, "M_w_scale", -2.0, 6.0),
+          AircraftMap("mh1000", "K1", "flight_speed_mps", 10.0, 40.0, "mass_kg", 1.0, 6.0)};
+}
+
 double Millis(const std::function<void()>& fn, int reps) {
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < reps; ++i) fn();
@@ -144,7 +183,13 @@ double Millis(const std::function<void()>& fn, int reps) {
 void Summary() {
   std::printf("| case | poly evals (fit+valid.) | grid evals | eval ratio | poly misclassified | grid misclassified | poly undetermined | poly ms | grid ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
-  for (const auto& f : clearance::poly::testing::AllFamilies2D()) {
+  std::vector<AnalyticFamily> cases = clearance::poly::testing::AllFamilies2D();
+  try {
+    for (auto& m : AircraftMaps()) cases.push_back(m);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "aircraft maps skipped: %s\n", e.what());
+  }
+  for (const auto& f : cases) {
     PolynomialResult r;
     const double poly_ms = Millis([&] { r = clearance::poly::RunPolynomialMethod(f.coefficients, f.space, f.region); }, 3);
     std::vector<char> g;
@@ -183,7 +228,9 @@ void Sweep() {
 }
 
 void Ascii(const std::string& name) {
-  for (const auto& f : clearance::poly::testing::AllFamilies2D()) {
+  std::vector<AnalyticFamily> cases = clearance::poly::testing::AllFamilies2D();
+  for (auto& m : AircraftMaps()) cases.push_back(m);
+  for (const auto& f : cases) {
     if (f.name != name) continue;
     const PolynomialResult r = clearance::poly::RunPolynomialMethod(f.coefficients, f.space, f.region);
     const auto truth = Truth(f);
