@@ -1,0 +1,254 @@
+#include "clearance/campaign/campaign.h"
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "clearance/criteria/library.h"
+#include "clearance/models/model_registry.h"
+
+namespace clearance {
+namespace {
+
+const std::vector<std::string> kTopKeys = {"campaign", "description", "seed", "confidence", "model",
+                                           "scas", "parameters", "criteria", "stages", "rig", "channels"};
+const std::vector<std::string> kMethods = {"nominal", "grid", "probabilistic", "polynomial", "mu", "hil"};
+
+bool ValidName(const std::string& s) {
+  return !s.empty() && s.size() <= 64 &&
+         std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; });
+}
+
+prob::Distribution FromModel(const models::ParameterInfo& p) {
+  switch (p.distribution) {
+    case models::Distribution::kGaussian: return prob::Distribution::Gaussian(p.mean, p.sigma);
+    case models::Distribution::kFixed: return prob::Distribution::Fixed(p.nominal);
+    case models::Distribution::kUniform: break;
+  }
+  return prob::Distribution::Uniform(p.lo, p.hi, p.nominal);
+}
+
+// Rethrows a core std::invalid_argument at a YAML node's location.
+template <typename F>
+auto At(const YamlView& node, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    throw node.Error(e.what());
+  }
+}
+
+void ParseModel(const YamlView& root, CampaignSpec* c) {
+  const YamlView m = root.Get("model");
+  if (m.IsScalar()) {
+    c->model_name = m.AsString();
+  } else {
+    c->model_name = m.String("builtin");
+  }
+  std::vector<std::string> names;
+  for (const auto& info : models::BuiltinModels()) names.push_back(info.name);
+  if (std::find(names.begin(), names.end(), c->model_name) == names.end()) {
+    const YamlView at = m.IsScalar() ? m : m.Get("builtin");
+    at.AsEnum(names);  // throws with the list and a suggestion
+  }
+  c->model = models::MakeBuiltinModel(c->model_name);
+  c->base = c->model->Nominal();
+  if (!m.IsScalar()) {
+    if (auto point = m.Find("point")) {
+      const std::string p = point->AsString();
+      const auto points = c->model->OperatingPointNames();
+      if (std::find(points.begin(), points.end(), p) == points.end()) point->AsEnum(points);
+      c->base = c->model->OperatingPoint(p);
+    }
+    if (auto fixed = m.Find("fixed")) {
+      for (const std::string& key : fixed->Keys()) {
+        const YamlView v = fixed->Get(key);
+        const int idx = At(v, [&] { return c->model->ParameterIndex(key); });
+        c->base(idx) = v.AsDouble();
+      }
+    }
+    m.Finish();
+  }
+  // Default SCAS: the model's default law.
+  std::string scas = "";
+  for (const auto& info : models::BuiltinModels())
+    if (info.name == c->model_name) scas = info.default_scas;
+  if (auto s = root.Find("scas")) {
+    if (s->IsScalar()) {
+      scas = s->AsString();
+    } else {
+      scas = s->String("builtin");
+      s->Finish();
+    }
+    std::vector<std::string> laws;
+    for (const auto& info : models::BuiltinModels())
+      if (info.name == c->model_name) laws = info.scas;
+    if (std::find(laws.begin(), laws.end(), scas) == laws.end())
+      (s->IsScalar() ? *s : s->Get("builtin")).AsEnum(laws);
+  }
+  c->scas_name = scas;
+  c->scas = models::MakeBuiltinScas(c->model_name, scas);
+}
+
+void ParseParameters(const YamlView& root, CampaignSpec* c) {
+  const auto& infos = c->model->parameters();
+  std::vector<prob::UncertainParameter> params;
+  auto add_default = [&](int idx) {
+    const auto& info = infos[static_cast<std::size_t>(idx)];
+    prob::Distribution d = FromModel(info);
+    if (d.kind == prob::Distribution::Kind::kFixed) return;
+    params.push_back({info.name, d});
+    c->model_index.push_back(idx);
+    c->units.push_back(info.unit);
+  };
+  auto p = root.Find("parameters");
+  if (!p || (p->IsScalar() && p->AsString() == "all")) {
+    for (int i = 0; i < static_cast<int>(infos.size()); ++i) add_default(i);
+  } else {
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < p->Size(); ++i) {
+      const YamlView e = p->At(i);
+      const std::string name = e.IsScalar() ? e.AsString() : e.String("name");
+      const int idx = At(e, [&] { return c->model->ParameterIndex(name); });
+      if (!seen.insert(name).second) throw e.Error("parameter '" + name + "' listed twice");
+      const auto& info = infos[static_cast<std::size_t>(idx)];
+      prob::Distribution d = FromModel(info);
+      if (!e.IsScalar()) {
+        const double nominal = e.Double("nominal", c->base(idx));
+        std::string kind = e.Has("distribution") ? e.Get("distribution").AsEnum({"uniform", "gaussian", "truncated_gaussian"})
+                                                 : (info.distribution == models::Distribution::kGaussian ? "gaussian" : "uniform");
+        if (kind == "uniform") {
+          double lo = info.lo, hi = info.hi;
+          if (e.Has("range")) std::tie(lo, hi) = e.Range("range");
+          if (lo == hi) throw e.Error("parameter '" + name + "' has an empty range; give 'range: [lo, hi]'");
+          if (nominal < lo || nominal > hi) throw e.Get(e.Has("nominal") ? "nominal" : "name").Error("nominal " + std::to_string(nominal) + " lies outside the range");
+          d = prob::Distribution::Uniform(lo, hi, nominal);
+        } else if (kind == "gaussian") {
+          const double mean = e.Double("mean", info.distribution == models::Distribution::kGaussian ? info.mean : nominal);
+          const double sigma = e.Double("sigma", info.sigma);
+          if (!(sigma > 0)) throw e.Error("a gaussian parameter needs sigma > 0");
+          d = prob::Distribution::Gaussian(mean, sigma);
+        } else {
+          const double mean = e.Double("mean", info.distribution == models::Distribution::kGaussian ? info.mean : nominal);
+          const double sigma = e.Double("sigma", info.sigma);
+          if (!(sigma > 0)) throw e.Error("a truncated_gaussian parameter needs sigma > 0");
+          const auto r = e.Range("range");
+          d = prob::Distribution::TruncatedGaussian(mean, sigma, r.first, r.second);
+        }
+        e.Finish();
+      } else if (d.kind == prob::Distribution::Kind::kFixed) {
+        throw e.Error("parameter '" + name + "' is fixed in the model; give it a 'range'");
+      }
+      At(e, [&] { d.Validate(name); return 0; });
+      // The box must stay inside the model's validity limits.
+      if (d.BoxLo() < info.valid_min || d.BoxHi() > info.valid_max)
+        throw e.Error("parameter '" + name + "' box [" + std::to_string(d.BoxLo()) + ", " + std::to_string(d.BoxHi()) +
+                      "] leaves the model's valid range [" + std::to_string(info.valid_min) + ", " + std::to_string(info.valid_max) + "]");
+      params.push_back({name, d});
+      c->model_index.push_back(idx);
+      c->units.push_back(info.unit);
+      c->base(idx) = d.nominal;
+    }
+  }
+  if (params.empty()) throw root.Error("the campaign has no uncertain parameters");
+  c->space = prob::ParameterSpace(params);
+}
+
+}  // namespace
+
+Eigen::VectorXd CampaignSpec::ToModel(const Eigen::VectorXd& u) const {
+  Eigen::VectorXd p = base;
+  for (std::size_t i = 0; i < model_index.size(); ++i) p(model_index[i]) = u(static_cast<Eigen::Index>(i));
+  return p;
+}
+
+std::vector<std::string> CampaignSpec::ParameterNames() const {
+  std::vector<std::string> out;
+  for (const auto& p : space.parameters()) out.push_back(p.name);
+  return out;
+}
+
+std::vector<std::string> CampaignSpec::CriterionNames() const {
+  std::vector<std::string> out;
+  for (const auto& c : criteria) out.push_back(c->name());
+  return out;
+}
+
+int CampaignSpec::CriterionIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < criteria.size(); ++i)
+    if (criteria[i]->name() == name) return static_cast<int>(i);
+  throw std::out_of_range("no criterion named '" + name + "'");
+}
+
+CampaignSpec ParseCampaign(const std::string& text, const std::string& file) {
+  const YamlView root = YamlView::Parse(text, file);
+  if (!root.IsMap()) throw root.Error("a campaign file is a YAML map with keys: campaign, model, parameters, criteria, stages");
+  CampaignSpec c;
+  c.file = file;
+  c.text = text;
+  c.hash = HashCampaignText(text);
+  c.name = root.String("campaign");
+  if (!ValidName(c.name)) throw root.Get("campaign").Error("a campaign name is 1-64 characters of [A-Za-z0-9_-]");
+  c.description = root.String("description", "");
+  c.seed = static_cast<std::uint64_t>(root.Int("seed", 1, 0, (1ll << 53)));
+  c.confidence = root.Double("confidence", 0.95);
+  if (!(c.confidence > 0.5 && c.confidence < 1.0)) throw root.Get("confidence").Error("expected 0.5 < confidence < 1");
+  ParseModel(root, &c);
+  ParseParameters(root, &c);
+
+  // Channels used by time-domain and sensitivity criteria; defaults from the closed loop.
+  const models::ClosedLoop probe = At(root.Get("model"), [&] { return models::Close(*c.model, *c.scas, c.base); });
+  const auto& in = probe.system.input_names;
+  const auto& out = probe.system.output_names;
+  c.command_input = in.empty() ? "" : in.front();
+  c.response_output = std::find(out.begin(), out.end(), "theta") != out.end() ? "theta" : (out.empty() ? "" : out.front());
+  c.error_output = std::find(out.begin(), out.end(), "e_theta") != out.end() ? "e_theta" : "";
+  if (auto ch = root.Find("channels")) {
+    c.command_input = ch->String("command", c.command_input);
+    c.response_output = ch->String("response", c.response_output);
+    c.error_output = ch->String("error", c.error_output);
+    ch->Finish();
+    if (std::find(in.begin(), in.end(), c.command_input) == in.end()) ch->Get("command").AsEnum(in);
+    if (std::find(out.begin(), out.end(), c.response_output) == out.end()) ch->Get("response").AsEnum(out);
+    if (!c.error_output.empty() && std::find(out.begin(), out.end(), c.error_output) == out.end()) ch->Get("error").AsEnum(out);
+  }
+
+  const YamlView crit = root.Get("criteria");
+  if (!crit.IsSequence() || crit.Size() == 0) throw crit.Error("expected a non-empty list of criteria");
+  std::set<std::string> crit_names;
+  for (std::size_t i = 0; i < crit.Size(); ++i) {
+    CriterionPtr cr = ParseCriterion(crit.At(i));
+    if (!crit_names.insert(cr->name()).second) throw crit.At(i).Get("name").Error("criterion '" + cr->name() + "' defined twice");
+    c.criteria.push_back(cr);
+  }
+
+  const YamlView stages = root.Get("stages");
+  if (!stages.IsSequence() || stages.Size() == 0) throw stages.Error("expected a non-empty list of stages");
+  std::set<std::string> stage_names;
+  for (std::size_t i = 0; i < stages.Size(); ++i) {
+    const YamlView s = stages.At(i);
+    if (!s.IsMap()) throw s.Error("expected a stage map with 'name' and 'method'");
+    StageSpec st{s.String("name"), MethodKind::kNominal, s};
+    if (!ValidName(st.name)) throw s.Get("name").Error("a stage name is 1-64 characters of [A-Za-z0-9_-]");
+    if (!stage_names.insert(st.name).second) throw s.Get("name").Error("stage '" + st.name + "' defined twice");
+    st.kind = *ParseMethodKind(s.Get("method").AsEnum(kMethods));
+    c.stages.push_back(st);
+  }
+  if (auto rig = root.Find("rig")) c.rig = *rig;
+  root.Finish();
+  return c;
+}
+
+CampaignSpec LoadCampaign(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, 0, "", "cannot read the campaign file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ParseCampaign(ss.str(), path);
+}
+
+}  // namespace clearance

@@ -1,0 +1,79 @@
+#pragma once
+// Clearance criteria: each maps a closed loop at one parameter point to pass/fail plus a signed
+// margin (> 0 inside the requirement, < 0 outside) so methods can rank worst cases.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "clearance/lti/state_space.h"
+#include "clearance/models/scas.h"
+#include "clearance/poly/d_region.h"
+#include "clearance/runner/records.h"
+
+namespace clearance {
+
+/// A response trace: a command and the attitude response sampled at the same times. Produced by
+/// simulating the linear closed loop or by flying the point on the rig.
+struct ResponseTrace {
+  std::vector<double> time_s;    ///< sample times (s), increasing, starting at 0
+  std::vector<double> command;   ///< command (rad) at each sample (theta_cmd)
+  std::vector<double> response;  ///< response (rad) at each sample (theta)
+};
+
+/// What criteria see of one evaluated point. `poles` are always filled; `loop` only when some
+/// criterion needs_loop(); `weight` looks up a named performance weight at this point.
+struct LoopPoint {
+  Eigen::VectorXcd poles;                         ///< closed-loop eigenvalues (rad/s)
+  const models::ClosedLoop* loop = nullptr;       ///< closed loop with named channels (may be null)
+  const Eigen::VectorXd* params = nullptr;        ///< full model parameter vector
+  std::function<StateSpace(const std::string&)> weight;  ///< named W_S at this point (may be empty)
+  std::string command_input;    ///< closed-loop input of the pilot command, e.g. "theta_cmd"
+  std::string response_output;  ///< closed-loop output of the attitude response, e.g. "theta"
+  std::string error_output;     ///< closed-loop output of the tracking error, e.g. "e_theta" ("" if none)
+};
+
+/// One clearance requirement. Immutable after construction and thread-safe (Evaluate is const).
+class Criterion {
+ public:
+  Criterion() = default;
+  Criterion(const Criterion&) = delete;
+  Criterion& operator=(const Criterion&) = delete;
+  virtual ~Criterion() = default;
+
+  /// Name from the campaign (unique within it).
+  virtual const std::string& name() const = 0;
+  /// Type keyword: d_region, modal, margins, bandwidth, weighted_sensitivity, step_response.
+  virtual std::string type() const = 0;
+  /// Unit of the margin ("1/s", "-" for fractions of the requirement, ...).
+  virtual std::string margin_unit() const = 0;
+  /// True when Evaluate needs LoopPoint::loop (not only the poles).
+  virtual bool needs_loop() const = 0;
+  /// Verdict on the linear closed loop. Throws std::invalid_argument when the loop lacks a
+  /// channel the criterion needs (a setup error, reported before a campaign runs).
+  virtual CriterionVerdict Evaluate(const LoopPoint& point) const = 0;
+  /// True when the criterion can judge a flown trace (time-domain criteria).
+  virtual bool time_domain() const { return false; }
+  /// Verdict on a flown/simulated trace; only for time_domain() criteria (throws otherwise).
+  virtual CriterionVerdict EvaluateTrace(const ResponseTrace& trace) const;
+  /// The D region of a d_region criterion (for the polynomial method), else nullptr.
+  virtual const poly::DRegion* d_region() const { return nullptr; }
+  /// The manoeuvre a time-domain criterion wants: step amplitude (rad) and duration (s).
+  virtual double step_amplitude_rad() const { return 0.0; }
+  /// Duration of the simulated/flown manoeuvre (s).
+  virtual double duration_s() const { return 0.0; }
+};
+
+using CriterionPtr = std::shared_ptr<const Criterion>;
+
+/// Simulates the closed-loop step response from `command_input` to `response_output` of the
+/// loop (exact ZOH at dt_s), step of `amplitude` at t = 0. Throws std::invalid_argument when a
+/// channel is missing.
+ResponseTrace SimulateStep(const models::ClosedLoop& loop, const std::string& command_input,
+                           const std::string& response_output, double amplitude, double duration_s,
+                           double dt_s);
+
+}  // namespace clearance

@@ -1,0 +1,82 @@
+#include "clearance/runner/method.h"
+
+#include <algorithm>
+#include <map>
+#include <mutex>
+
+#include "clearance/runner/methods.h"
+#include "clearance/util/parallel.h"
+
+namespace clearance {
+namespace {
+
+std::map<MethodKind, MethodFactory>& Registry() {
+  static std::map<MethodKind, MethodFactory> registry;
+  return registry;
+}
+std::mutex& RegistryMutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace
+
+
+void RegisterMethod(MethodKind kind, MethodFactory factory) {
+  std::lock_guard<std::mutex> lock(RegistryMutex());
+  Registry()[kind] = std::move(factory);
+}
+
+std::vector<MethodPtr> BuildMethods(const CampaignSpec& campaign) {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    RegisterBuiltinMethods();
+    RegisterPolynomialMethod();
+    RegisterProbabilisticMethod();
+    RegisterMuMethod();
+    RegisterHilMethod();
+  });
+  std::vector<MethodPtr> out;
+  for (const StageSpec& s : campaign.stages) {
+    MethodFactory f;
+    {
+      std::lock_guard<std::mutex> lock(RegistryMutex());
+      auto it = Registry().find(s.kind);
+      if (it != Registry().end()) f = it->second;
+    }
+    if (!f) throw s.node.Get("method").Error(std::string("method '") + ToString(s.kind) + "' is not available in this build");
+    out.push_back(f(s, campaign));
+  }
+  return out;
+}
+
+bool EvaluateIndexed(StageContext& ctx, const Evaluator& evaluator, std::int64_t total,
+                     const std::function<Eigen::VectorXd(std::int64_t)>& point,
+                     const std::function<void(const std::vector<SampleRecord>&)>& on_batch,
+                     std::int64_t batch) {
+  const int jobs = evaluator.thread_safe() ? std::max(1, ctx.jobs) : 1;
+  std::int64_t done = 0;
+  for (std::int64_t lo = 0; lo < total; lo += batch) {
+    if (ctx.stop.load()) return false;
+    const std::int64_t hi = std::min(total, lo + batch);
+    bool all_stored = true;
+    for (std::int64_t i = lo; i < hi && all_stored; ++i) all_stored = ctx.stored_samples.count(i) > 0;
+    if (all_stored) {
+      done += hi - lo;
+      if (ctx.progress) ctx.progress(ctx.stage.name, done, total);
+      continue;
+    }
+    std::vector<SampleRecord> records(static_cast<std::size_t>(hi - lo));
+    ParallelFor(lo, hi, jobs, [&](std::int64_t i) {
+      const Eigen::VectorXd u = point(i);
+      records[static_cast<std::size_t>(i - lo)] = ToSample(i, u, evaluator.Evaluate(u));
+    }, 16);
+    ctx.sink.WriteSamples(ctx.stage_id, records);
+    if (on_batch) on_batch(records);
+    done += hi - lo;
+    if (ctx.progress) ctx.progress(ctx.stage.name, done, total);
+  }
+  return true;
+}
+
+}  // namespace clearance

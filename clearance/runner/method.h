@@ -1,0 +1,97 @@
+#pragma once
+// A clearance method stage and what it sees while it runs.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "clearance/campaign/campaign.h"
+#include "clearance/runner/evaluator.h"
+#include "clearance/runner/hil.h"
+#include "clearance/runner/result_sink.h"
+
+namespace clearance {
+
+/// What a finished stage hands to later stages and to the campaign summary.
+struct StageOutcome {
+  std::string name;                      ///< stage name
+  MethodKind kind = MethodKind::kNominal;  ///< method family
+  std::int64_t stage_id = 0;             ///< stored stage id
+  std::vector<SampleRecord> worst_cases; ///< failing points, lowest margin first (may be empty)
+  std::string summary_json = "{}";       ///< the stage summary (JSON object text)
+  std::int64_t evaluations = 0;          ///< model/rig evaluations made (this run + resumed)
+  StageStatus status = StageStatus::kCompleted;  ///< final status
+  /// Per-criterion regression view: name -> pass flag of the stage (all points judged pass).
+  std::vector<std::pair<std::string, bool>> criteria_pass;
+};
+
+/// Receives progress: evaluations done and expected in the current stage.
+using ProgressFn = std::function<void(const std::string& stage, std::int64_t done, std::int64_t total)>;
+
+/// Everything a running stage may use.
+struct StageContext {
+  const CampaignSpec& campaign;           ///< the campaign
+  const StageSpec& stage;                 ///< this stage's spec
+  int stage_index = 0;                    ///< position in the campaign
+  ResultSink& sink;                       ///< where results go (batched)
+  std::int64_t campaign_id = 0;           ///< stored campaign id
+  std::int64_t stage_id = 0;              ///< stored stage id
+  const Evaluator& evaluator;             ///< the model evaluator
+  PointFlier* flier = nullptr;            ///< flies points on the rig (hil stages), may be null
+  int jobs = 1;                           ///< worker threads
+  const std::atomic<bool>& stop;          ///< set on Ctrl-C: finish the batch in flight and return
+  ProgressFn progress;                    ///< may be empty
+  std::set<std::int64_t> stored_samples;  ///< resume: sample indices already stored
+  const std::vector<StageOutcome>& previous;  ///< outcomes of the earlier stages, in order
+};
+
+/// One method stage, built from its settings before anything runs (so a campaign with a bad
+/// stage fails before the first evaluation).
+class Method {
+ public:
+  Method() = default;
+  Method(const Method&) = delete;
+  Method& operator=(const Method&) = delete;
+  virtual ~Method() = default;
+
+  /// Evaluations the stage will make (0 = unknown), for progress and ETA.
+  virtual std::int64_t PlannedEvaluations() const = 0;
+  /// The settings as a JSON object text (stored with the stage).
+  virtual std::string SettingsJson() const = 0;
+  /// The criteria the stage's samples carry verdicts for (default: all of the campaign's).
+  virtual std::vector<std::string> StageCriteria(const CampaignSpec& campaign) const {
+    return campaign.CriterionNames();
+  }
+  /// True when the stage flies points on the rig.
+  virtual bool needs_rig() const { return false; }
+  /// Runs the stage, writing results through ctx.sink as they are produced. Returns its
+  /// outcome; status kInterrupted when ctx.stop was set.
+  virtual StageOutcome Run(StageContext& ctx) = 0;
+};
+
+using MethodPtr = std::unique_ptr<Method>;
+
+/// Builds a stage's method from its spec. Throws InputError at the stage's node.
+using MethodFactory = std::function<MethodPtr(const StageSpec& stage, const CampaignSpec& campaign)>;
+
+/// Registers the factory of a method family (the runner registers nominal and grid; the
+/// probabilistic, polynomial, mu and hil adapters register themselves through this too).
+void RegisterMethod(MethodKind kind, MethodFactory factory);
+/// Builds every stage's method in order, validating all settings. Throws InputError.
+std::vector<MethodPtr> BuildMethods(const CampaignSpec& campaign);
+
+/// Evaluates sample indices [0, total) through `point(index)` -> uncertain vector, in batches
+/// of `batch` on ctx.jobs threads (1 when the evaluator is not thread-safe), skipping batches
+/// fully stored already, writing each batch to the sink and reporting progress. Returns the
+/// evaluated records of this run (also those of partially stored batches) through `on_batch`.
+/// Returns false when stopped early.
+bool EvaluateIndexed(StageContext& ctx, const Evaluator& evaluator, std::int64_t total,
+                     const std::function<Eigen::VectorXd(std::int64_t)>& point,
+                     const std::function<void(const std::vector<SampleRecord>&)>& on_batch,
+                     std::int64_t batch = 2048);
+
+}  // namespace clearance

@@ -1,0 +1,154 @@
+// The `hil` method stage: fly named points, the worst cases of an earlier stage, or N random
+// samples on the rig; judge the time-domain criteria on each trace; evaluate the same point on
+// the linear model and report model-rig agreement. A rig fault is retried once, then stored.
+#include <algorithm>
+#include <cmath>
+
+#include "clearance/prob/sample_size.h"
+#include "clearance/runner/hil.h"
+#include "clearance/runner/method.h"
+#include "clearance/runner/methods.h"
+#include "clearance/runner/model_evaluator.h"
+#include "clearance/util/json_writer.h"
+#include "clearance/util/log.h"
+
+namespace clearance {
+namespace {
+
+class HilStage final : public Method {
+ public:
+  HilStage(const StageSpec& s, const CampaignSpec& c) {
+    const YamlView& n = s.node;
+    for (const auto& cr : c.criteria)
+      if (cr->time_domain()) criteria_.push_back(cr);
+    if (criteria_.empty()) throw n.Error("a hil stage needs at least one time-domain criterion (type step_response)");
+    source_ = n.Get("points").AsEnum({"worst", "random", "named"});
+    count_ = n.Int("count", 3, 1, 100000);
+    if (source_ == "worst") {
+      from_ = n.String("from");
+      bool found = false;
+      for (const auto& st : c.stages) {
+        if (st.name == s.name) break;
+        found = found || st.name == from_;
+      }
+      if (!found) throw n.Get("from").Error("'" + from_ + "' is not an earlier stage");
+    } else if (source_ == "named") {
+      const YamlView list = n.Get("named");
+      for (std::size_t i = 0; i < list.Size(); ++i) {
+        Eigen::VectorXd u = c.space.Nominal();
+        const YamlView p = list.At(i);
+        for (const std::string& key : p.Keys()) {
+          int idx = -1;
+          try {
+            idx = c.space.Index(key);
+          } catch (const std::out_of_range&) {
+            throw p.Get(key).Error("unknown parameter '" + key + "'");
+          }
+          u(idx) = p.Get(key).AsDouble();
+        }
+        named_.push_back(u);
+      }
+      if (named_.empty()) throw list.Error("expected at least one point");
+    }
+    n.Finish();
+    JsonWriter w;
+    w.BeginObject().Key("points").String(source_).Key("from").String(from_).Key("count").Int(count_).EndObject();
+    settings_ = w.str();
+  }
+  std::int64_t PlannedEvaluations() const override { return source_ == "named" ? static_cast<std::int64_t>(named_.size()) : count_; }
+  std::string SettingsJson() const override { return settings_; }
+  bool needs_rig() const override { return true; }
+  std::vector<std::string> StageCriteria(const CampaignSpec&) const override {
+    std::vector<std::string> out;
+    for (const auto& c : criteria_) out.push_back(c->name());
+    return out;
+  }
+
+  StageOutcome Run(StageContext& ctx) override {
+    StageOutcome out{ctx.stage.name, MethodKind::kHil, ctx.stage_id};
+    if (ctx.flier == nullptr) throw std::runtime_error("stage '" + ctx.stage.name + "' needs a rig, and none is attached");
+    std::vector<std::pair<std::string, Eigen::VectorXd>> points;
+    if (source_ == "named") {
+      for (std::size_t i = 0; i < named_.size(); ++i) points.emplace_back("named#" + std::to_string(i), named_[i]);
+    } else if (source_ == "worst") {
+      for (const auto& prev : ctx.previous) {
+        if (prev.name != from_) continue;
+        for (const auto& w : prev.worst_cases) {
+          if (static_cast<std::int64_t>(points.size()) >= count_) break;
+          points.emplace_back("worst:" + from_ + "#" + std::to_string(w.index),
+                              Eigen::Map<const Eigen::VectorXd>(w.params.data(), static_cast<Eigen::Index>(w.params.size())));
+        }
+      }
+    } else {
+      Eigen::VectorXd u;
+      for (std::int64_t i = 0; i < count_; ++i) {
+        ctx.campaign.space.Draw(ctx.campaign.seed ^ 0x48494cull, static_cast<std::uint64_t>(i), &u);  // "HIL" stream
+        points.emplace_back("random#" + std::to_string(i), u);
+      }
+    }
+    const ModelEvaluator model(ctx.campaign, criteria_);
+    const auto stored = ctx.sink.StoredHilPointIndices(ctx.stage_id);
+    std::int64_t pass = 0, fail = 0, faults = 0, agree = 0, judged = 0;
+    JsonWriter runs;
+    runs.BeginArray();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (ctx.stop.load()) break;
+      if (std::find(stored.begin(), stored.end(), static_cast<std::int64_t>(i)) != stored.end()) continue;
+      const Eigen::VectorXd& u = points[i].second;
+      HilRunRecord run = ctx.flier->Fly(u);
+      if (run.verdict == HilVerdict::kRigFault) {
+        log::Warn("hil: rig fault at " + points[i].first + " (" + run.fault + "), retrying once");
+        run = ctx.flier->Fly(u);
+      }
+      run.point_index = static_cast<std::int64_t>(i);
+      run.point_label = points[i].first;
+      run.params.assign(u.data(), u.data() + u.size());
+      const Evaluation m = model.Evaluate(u);
+      run.model_pass = m.pass;
+      run.model_margin = m.min_margin;
+      ctx.sink.WriteHilRun(ctx.stage_id, run);
+      if (run.verdict == HilVerdict::kRigFault) {
+        ++faults;
+      } else {
+        ++judged;
+        (run.verdict == HilVerdict::kPass ? pass : fail) += 1;
+        agree += (run.verdict == HilVerdict::kPass) == m.pass ? 1 : 0;
+      }
+      runs.BeginObject().Key("point").String(run.point_label).Key("verdict").String(ToString(run.verdict));
+      runs.Key("margin").Number(run.margin).Key("model_pass").Bool(m.pass).Key("model_margin").Number(m.min_margin).EndObject();
+      if (ctx.progress) ctx.progress(ctx.stage.name, static_cast<std::int64_t>(i + 1), static_cast<std::int64_t>(points.size()));
+    }
+    runs.EndArray();
+    JsonWriter w;
+    w.BeginObject().Key("flown").Int(pass + fail + faults).Key("passed").Int(pass).Key("failed").Int(fail);
+    w.Key("rig_faults").Int(faults).Key("model_agreement").Int(agree).Key("judged").Int(judged);
+    if (source_ == "random" && judged > 0) {
+      const auto ci = prob::ClopperPearson(pass, judged, ctx.campaign.confidence);
+      w.Key("probability").Number(static_cast<double>(pass) / static_cast<double>(judged));
+      w.Key("ci_lo").Number(ci.lo).Key("ci_hi").Number(ci.hi);
+      w.Key("chernoff_accuracy").Number(prob::ChernoffAccuracy(judged, 1.0 - ctx.campaign.confidence));
+    }
+    w.Key("runs").Raw(runs.str());
+    w.EndObject();
+    out.summary_json = w.str();
+    out.evaluations = pass + fail + faults;
+    for (const auto& c : criteria_) out.criteria_pass.emplace_back(c->name(), fail == 0 && faults == 0);
+    out.status = ctx.stop.load() ? StageStatus::kInterrupted : StageStatus::kCompleted;
+    return out;
+  }
+
+ private:
+  std::vector<CriterionPtr> criteria_;
+  std::string source_, from_;
+  std::int64_t count_ = 3;
+  std::vector<Eigen::VectorXd> named_;
+  std::string settings_;
+};
+
+}  // namespace
+
+void RegisterHilMethod() {
+  RegisterMethod(MethodKind::kHil, [](const StageSpec& s, const CampaignSpec& c) { return std::make_unique<HilStage>(s, c); });
+}
+
+}  // namespace clearance

@@ -1,0 +1,155 @@
+// The `mu` method stage: seed 002 robustness study of the QTW SCAS (J_RS, J_NP, J_RP, S_WC per
+// design point) or seed 004 parametric study of the MH1000 (mu-sensitivities, skewed mu).
+#include <algorithm>
+#include <cmath>
+
+#include "clearance/models/model_registry.h"
+#include "clearance/mu/model_studies.h"
+#include "clearance/mu/parametric_lft.h"
+#include "clearance/runner/method.h"
+#include "clearance/runner/methods.h"
+#include "clearance/util/json_writer.h"
+
+namespace clearance {
+namespace {
+
+void AddCurve(std::vector<MuPointRecord>* out, const std::string& point, const std::string& name,
+              const std::vector<double>& w, const std::vector<double>& v) {
+  for (std::size_t i = 0; i < w.size() && i < v.size(); ++i) out->push_back({point, name, w[i], v[i], NAN});
+}
+
+class MuStage final : public Method {
+ public:
+  MuStage(const StageSpec& s, const CampaignSpec& c) {
+    const YamlView& n = s.node;
+    study_ = n.Get("study").AsEnum({"qtw_robustness", "parametric"});
+    if (study_ == "qtw_robustness") {
+      if (c.model_name != "qtw") throw n.Get("study").Error("study qtw_robustness needs model qtw");
+      schedules_ = n.Has("schedules") ? n.Get("schedules").AsStrings() : std::vector<std::string>{c.scas_name};
+      std::vector<std::string> laws, sets;
+      for (const auto& m : models::BuiltinModels())
+        if (m.name == "qtw") laws = m.scas, sets = m.weights;
+      for (std::size_t i = 0; i < schedules_.size(); ++i)
+        if (std::find(laws.begin(), laws.end(), schedules_[i]) == laws.end())
+          (n.Get("schedules").IsSequence() ? n.Get("schedules").At(i) : n.Get("schedules")).AsEnum(laws);
+      weights_ = n.Has("weights") ? n.Get("weights").AsStrings() : std::vector<std::string>{"WP0"};
+      for (std::size_t i = 0; i < weights_.size(); ++i)
+        if (std::find(sets.begin(), sets.end(), weights_[i]) == sets.end())
+          (n.Get("weights").IsSequence() ? n.Get("weights").At(i) : n.Get("weights")).AsEnum(sets);
+    } else {
+      if (c.model_name != "mh1000") throw n.Get("study").Error("study parametric is available for model mh1000");
+      gain_ = n.String("gain", c.scas_name);
+      names_ = n.Has("parameters") ? n.Get("parameters").AsStrings() : mu::Mh1000AeroParameters();
+      free_ = n.Has("free") ? n.Get("free").AsStrings() : std::vector<std::string>{};
+      for (const auto& f : free_)
+        if (std::find(names_.begin(), names_.end(), f) == names_.end())
+          throw n.Get("free").Error("free parameter '" + f + "' is not among the uncertain parameters");
+    }
+    sweep_.points = static_cast<int>(n.Int("frequencies", 300, 10, 100000));
+    sweep_.w_min_rad_s = n.Double("w_min_rad_s", sweep_.w_min_rad_s);
+    sweep_.w_max_rad_s = n.Double("w_max_rad_s", sweep_.w_max_rad_s);
+    if (!(sweep_.w_min_rad_s > 0 && sweep_.w_max_rad_s > sweep_.w_min_rad_s)) throw n.Error("expected 0 < w_min_rad_s < w_max_rad_s");
+    n.Finish();
+    JsonWriter w;
+    w.BeginObject().Key("study").String(study_).Key("schedules").Strings(schedules_).Key("weights").Strings(weights_);
+    w.Key("gain").String(gain_).Key("parameters").Strings(names_).Key("free").Strings(free_);
+    w.Key("frequencies").Int(sweep_.points).Key("w_min_rad_s").Number(sweep_.w_min_rad_s).Key("w_max_rad_s").Number(sweep_.w_max_rad_s);
+    w.EndObject();
+    settings_ = w.str();
+  }
+  std::int64_t PlannedEvaluations() const override { return 0; }
+  std::string SettingsJson() const override { return settings_; }
+  std::vector<std::string> StageCriteria(const CampaignSpec&) const override {
+    return study_ == "qtw_robustness" ? std::vector<std::string>{"j_rs", "j_np", "j_rp"} : std::vector<std::string>{"mu"};
+  }
+  StageOutcome Run(StageContext& ctx) override { return study_ == "qtw_robustness" ? RunQtw(ctx) : RunParametric(ctx); }
+
+ private:
+  StageOutcome RunQtw(StageContext& ctx) {
+    StageOutcome out{ctx.stage.name, MethodKind::kMu, ctx.stage_id};
+    JsonWriter w;
+    w.BeginObject().Key("points").BeginArray();
+    bool all_rs = true, all_np = true, all_rp = true;
+    std::int64_t done = 0;
+    const std::int64_t total = static_cast<std::int64_t>(schedules_.size() * weights_.size());
+    for (const auto& sched : schedules_) {
+      for (const auto& wset : weights_) {
+        if (ctx.stop.load()) break;
+        std::vector<MuPointRecord> recs;
+        for (const mu::QtwRobustnessResult& r : mu::QtwRobustnessStudy(sched, wset, sweep_)) {
+          const std::string id = r.point + "/" + sched + "/" + wset;
+          const auto& cv = r.curves;
+          AddCurve(&recs, id, "l", cv.w_rad_s, cv.l);
+          AddCurve(&recs, id, "w_u", cv.w_rad_s, cv.w_u_mag);
+          AddCurve(&recs, id, "j_rs", cv.w_rad_s, cv.n11_mag);
+          AddCurve(&recs, id, "j_np", cv.w_rad_s, cv.n22_mag);
+          AddCurve(&recs, id, "j_rp", cv.w_rad_s, cv.mu_rp);
+          AddCurve(&recs, id, "s_nominal", cv.w_rad_s, cv.s_nominal);
+          AddCurve(&recs, id, "s_wc", cv.w_rad_s, cv.s_wc);
+          AddCurve(&recs, id, "inv_ws", cv.w_rad_s, cv.w_s_inv);
+          recs.push_back({id, "j_rp_peak", r.j_rp_peak_rad_s, r.j_rp, r.j_rp_lower});
+          w.BeginObject().Key("point").String(r.point).Key("schedule").String(sched).Key("weights").String(wset);
+          w.Key("j_rs").Number(r.j_rs).Key("j_np").Number(r.j_np).Key("j_rp").Number(r.j_rp).Key("j_rp_lower").Number(r.j_rp_lower);
+          w.Key("j_rs_peak_rad_s").Number(r.j_rs_peak_rad_s).Key("j_np_peak_rad_s").Number(r.j_np_peak_rad_s);
+          w.Key("j_rp_peak_rad_s").Number(r.j_rp_peak_rad_s).Key("nominally_stable").Bool(r.nominally_stable).EndObject();
+          all_rs = all_rs && r.j_rs < 1;
+          all_np = all_np && r.j_np < 1;
+          all_rp = all_rp && r.j_rp < 1;
+          ++out.evaluations;
+        }
+        ctx.sink.WriteMu(ctx.stage_id, recs);
+        ++done;
+        if (ctx.progress) ctx.progress(ctx.stage.name, done, total);
+      }
+    }
+    w.EndArray().EndObject();
+    out.summary_json = w.str();
+    out.criteria_pass = {{"j_rs", all_rs}, {"j_np", all_np}, {"j_rp", all_rp}};
+    out.status = ctx.stop.load() ? StageStatus::kInterrupted : StageStatus::kCompleted;
+    return out;
+  }
+
+  StageOutcome RunParametric(StageContext& ctx) {
+    StageOutcome out{ctx.stage.name, MethodKind::kMu, ctx.stage_id};
+    const mu::ParametricLft lft = mu::Mh1000Lft(gain_, names_);
+    const mu::ParametricMuReport rep = mu::AnalyseParametricLft(lft, sweep_);
+    JsonWriter w;
+    w.BeginObject().Key("gain").String(gain_).Key("parameters").Strings(rep.names);
+    w.Key("sensitivity").Numbers(rep.sensitivity).Key("mu_upper").Number(rep.mu_upper).Key("mu_lower").Number(rep.mu_lower);
+    w.Key("peak_rad_s").Number(rep.peak_w_rad_s).Key("stability_margin").Number(rep.stability_margin);
+    w.Key("worst_delta").Numbers(rep.worst_delta);
+    w.Key("affinity_error").Numbers(lft.affinity_error);
+    std::vector<MuPointRecord> recs;
+    recs.push_back({"mh1000/" + gain_, "mu_peak", rep.peak_w_rad_s, rep.mu_upper, rep.mu_lower});
+    for (std::size_t i = 0; i < rep.names.size(); ++i) recs.push_back({"mh1000/" + gain_, "sensitivity/" + rep.names[i], 0.0, rep.sensitivity[i], NAN});
+    if (!free_.empty()) {
+      const mu::SkewedMuReport sk = mu::SkewedParametricLft(lft, free_, sweep_);
+      w.Key("skewed").BeginObject().Key("fixed").Strings(sk.fixed).Key("free").Strings(sk.free);
+      w.Key("nu_upper").Number(sk.nu_upper).Key("nu_lower").Number(sk.nu_lower).Key("w_rad_s").Number(sk.w_rad_s);
+      w.Key("allowable_scaling").Number(sk.allowable_scaling).Key("destabilising_scaling").Number(sk.destabilising_scaling);
+      w.Key("worst_delta").Numbers(sk.worst_delta).EndObject();
+      recs.push_back({"mh1000/" + gain_, "skewed_nu", sk.w_rad_s, sk.nu_upper, sk.nu_lower});
+    }
+    w.EndObject();
+    ctx.sink.WriteMu(ctx.stage_id, recs);
+    out.summary_json = w.str();
+    out.evaluations = 1;
+    out.criteria_pass = {{"mu", rep.mu_upper < 1.0}};
+    return out;
+  }
+
+  std::string study_;
+  std::vector<std::string> schedules_, weights_;
+  std::string gain_;
+  std::vector<std::string> names_, free_;
+  mu::SweepOptions sweep_;
+  std::string settings_;
+};
+
+}  // namespace
+
+void RegisterMuMethod() {
+  RegisterMethod(MethodKind::kMu, [](const StageSpec& s, const CampaignSpec& c) { return std::make_unique<MuStage>(s, c); });
+}
+
+}  // namespace clearance

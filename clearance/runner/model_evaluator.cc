@@ -1,0 +1,80 @@
+#include "clearance/runner/model_evaluator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "clearance/lti/modal.h"
+#include "clearance/models/qtw_model.h"
+
+namespace clearance {
+
+std::function<StateSpace(const std::string&, const Eigen::VectorXd&)> ModelWeights(const models::AircraftModel& model) {
+  if (model.name() != "qtw") return {};
+  return [](const std::string& set, const Eigen::VectorXd& p) {
+    using models::QtwModel;
+    models::PerformanceWeight w;
+    if (p(QtwModel::kClean) >= 0.5) {
+      w = models::QtwWeight(set, "CLEAN");
+    } else {
+      // Design points with weights, by tilt; piecewise-linear in (K_HF, z, p), held outside.
+      static const double kTilts[] = {0, 15, 30, 50, 70};
+      static const char* kNames[] = {"0", "15", "30", "50", "70"};
+      const double tilt = p(QtwModel::kTilt);
+      int hi = 1;
+      while (hi < 4 && kTilts[hi] < tilt) ++hi;
+      const double t = std::clamp((tilt - kTilts[hi - 1]) / (kTilts[hi] - kTilts[hi - 1]), 0.0, 1.0);
+      const auto a = models::QtwWeight(set, kNames[hi - 1]);
+      const auto b = models::QtwWeight(set, kNames[hi]);
+      w.k_hf = a.k_hf + t * (b.k_hf - a.k_hf);
+      w.z = a.z + t * (b.z - a.z);
+      w.p = a.p + t * (b.p - a.p);
+    }
+    return models::WeightStateSpace(w);
+  };
+}
+
+ModelEvaluator::ModelEvaluator(const CampaignSpec& campaign, std::vector<CriterionPtr> criteria,
+                               models::ScasPtr scas)
+    : campaign_(&campaign),
+      criteria_(criteria.empty() ? campaign.criteria : std::move(criteria)),
+      scas_(scas ? std::move(scas) : campaign.scas),
+      weights_(ModelWeights(*campaign.model)) {
+  for (const auto& c : criteria_) {
+    names_.push_back(c->name());
+    needs_loop_ = needs_loop_ || c->needs_loop();
+  }
+}
+
+models::ClosedLoop ModelEvaluator::CloseAt(const Eigen::VectorXd& u) const {
+  return models::Close(*campaign_->model, *scas_, campaign_->ToModel(u));
+}
+
+Evaluation ModelEvaluator::Evaluate(const Eigen::VectorXd& u) const {
+  if (u.size() != campaign_->space.size())
+    throw std::invalid_argument("ModelEvaluator: expected " + std::to_string(campaign_->space.size()) +
+                                " parameters, got " + std::to_string(u.size()));
+  return EvaluateModelPoint(campaign_->ToModel(u));
+}
+
+Evaluation ModelEvaluator::EvaluateModelPoint(const Eigen::VectorXd& p) const {
+  const models::ClosedLoop loop = models::Close(*campaign_->model, *scas_, p);
+  LoopPoint point;
+  point.poles = Eigenvalues(loop.system.a);
+  point.loop = &loop;
+  point.params = &p;
+  if (weights_) point.weight = [&](const std::string& set) { return weights_(set, p); };
+  point.command_input = campaign_->command_input;
+  point.response_output = campaign_->response_output;
+  point.error_output = campaign_->error_output;
+  Evaluation e;
+  e.verdicts.reserve(criteria_.size());
+  for (const auto& c : criteria_) {
+    CriterionVerdict v = c->Evaluate(point);
+    if (std::isnan(v.margin)) v = {false, -1e300};
+    e.verdicts.push_back(v);
+  }
+  Summarize(&e);
+  return e;
+}
+
+}  // namespace clearance

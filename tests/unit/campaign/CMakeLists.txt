@@ -1,0 +1,1 @@
+clearrig_add_gtest(test_campaign unit SOURCES campaign_parse_test.cc LIBS clearance_campaign)
