@@ -1,6 +1,7 @@
 # Probabilistic (randomized) clearance methods of seed 000: sample sizes, Clopper-Pearson,
-# reproducible sampling, RSRA/RPRA, probability degradation, best-gain selection, RGS and PP.
-add_library(clearance_prob
+# reproducible sampling, RSRA/RPRA, probability degradation, best-gain selection, RGS and PP,
+# and the MH1000 workflow (needs clearance_models).
+set(prob_sources
   random.cc
   sample_size.cc
   parameter_space.cc
@@ -10,6 +11,13 @@ add_library(clearance_prob
   pole_placement.cc
   rgs.cc
 )
+if(TARGET clearance_models)
+  list(APPEND prob_sources mh1000_workflow.cc)
+endif()
+add_library(clearance_prob ${prob_sources})
 clearrig_core_library(clearance_prob)
 find_package(Threads REQUIRED)
-target_link_libraries(clearance_prob PUBLIC Threads::Threads)
+target_link_libraries(clearance_prob PUBLIC clearance_lti Threads::Threads)
+if(TARGET clearance_models)
+  target_link_libraries(clearance_prob PUBLIC clearance_models)
+endif()

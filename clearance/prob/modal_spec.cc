@@ -25,6 +25,8 @@ Factor FromPQ(double p, double q) {
 
 }  // namespace
 
+double FrequencySpread(double w_lo, double w_hi) { return (w_hi - w_lo) / (w_hi + w_lo); }
+
 double Range::Margin(double x) const {
   if (std::isnan(x)) return -std::numeric_limits<double>::infinity();
   const double half = 0.5 * (hi - lo);
@@ -91,8 +93,8 @@ CriterionVerdict EvaluateModesOverVertices(const ModalSpec& spec, const std::vec
     ph_lo = std::min(ph_lo, m.wn_ph);
     ph_hi = std::max(ph_hi, m.wn_ph);
   }
-  const double spread_sp = (sp_hi - sp_lo) / sp_lo;
-  const double spread_ph = (ph_hi - ph_lo) / ph_lo;
+  const double spread_sp = FrequencySpread(sp_lo, sp_hi);
+  const double spread_ph = FrequencySpread(ph_lo, ph_hi);
   margin = std::min(margin, (spec.max_spread_sp - spread_sp) / spec.max_spread_sp);
   margin = std::min(margin, (spec.max_spread_ph - spread_ph) / spec.max_spread_ph);
   if (std::isnan(margin)) margin = -std::numeric_limits<double>::infinity();
@@ -131,8 +133,8 @@ CriterionVerdict ModalVertexCriterion::operator()(const Eigen::MatrixXd& k) cons
     ph_lo = std::min(ph_lo, m.wn_ph);
     ph_hi = std::max(ph_hi, m.wn_ph);
   }
-  margin = std::min(margin, (spec_.max_spread_sp - (sp_hi - sp_lo) / sp_lo) / spec_.max_spread_sp);
-  margin = std::min(margin, (spec_.max_spread_ph - (ph_hi - ph_lo) / ph_lo) / spec_.max_spread_ph);
+  margin = std::min(margin, (spec_.max_spread_sp - FrequencySpread(sp_lo, sp_hi)) / spec_.max_spread_sp);
+  margin = std::min(margin, (spec_.max_spread_ph - FrequencySpread(ph_lo, ph_hi)) / spec_.max_spread_ph);
   return {margin >= 0.0, margin};
 }
 

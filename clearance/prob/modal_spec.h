@@ -25,11 +25,15 @@ struct ModalSpec {
   Range zeta_sp{0.5, 0.9};     ///< short-period damping ratio
   Range wn_ph{1.0, 1.5};       ///< phugoid natural frequency (rad/s)
   Range zeta_ph{0.1, 0.3};     ///< phugoid damping ratio
-  /// Largest spread (w_max - w_min) / w_min of the short-period frequency over the critical
-  /// vertices (RGS only; 0.45 = "45 %"), and of the phugoid frequency (0.20).
+  /// Largest spread of the short-period frequency over the critical vertices (RGS only;
+  /// 0.45 = "+/-45 %"), see FrequencySpread, and of the phugoid frequency (0.20).
   double max_spread_sp = 0.45;
   double max_spread_ph = 0.20;
 };
+
+/// The "+/-" spread of Eq. 19 read as half the range relative to the mid-range frequency:
+/// (w_hi - w_lo) / (w_hi + w_lo), i.e. every vertex lies within +/-spread of (w_hi + w_lo) / 2.
+double FrequencySpread(double w_lo, double w_hi);
 
 /// The two second-order factors of a quartic characteristic polynomial.
 /// For a real pair {r1, r2} the factor s^2 - (r1 + r2) s + r1 r2 gives wn = sqrt(r1 r2) and

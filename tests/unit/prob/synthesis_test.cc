@@ -102,12 +102,19 @@ TEST(ModalSpec, PairsModesAndScoresMargins) {
 }
 
 TEST(ModalSpec, VertexSpreadLimitsApply) {
-  TwoModes a{4.1, 0.7, 1.05, 0.2};
-  TwoModes b{5.9, 0.7, 1.45, 0.2};  // w_ph spread 38 % > 20 %
-  EXPECT_FALSE(EvaluateModesOverVertices(ModalSpec{}, {a, b}).pass);
-  b.wn_ph = 1.2;  // 14 %
+  // Spread = half range over mid range: w_ph 1.0 .. 1.5 is 0.5 / 2.5 = 20 %.
+  EXPECT_NEAR(FrequencySpread(1.0, 1.5), 0.2, 1e-15);
+  TwoModes a{4.1, 0.7, 1.02, 0.2};
+  TwoModes b{5.9, 0.7, 1.49, 0.2};  // w_ph spread 0.47 / 2.51 = 18.7 % < 20 %
   EXPECT_TRUE(EvaluateModesOverVertices(ModalSpec{}, {a, b}).pass);
-  EXPECT_NEAR(EvaluateModesOverVertices(ModalSpec{}, {a, b}).margin, (0.45 - 1.8 / 4.1) / 0.45, 1e-12);
+  ModalSpec tight;
+  tight.max_spread_ph = 0.15;
+  EXPECT_FALSE(EvaluateModesOverVertices(tight, {a, b}).pass);
+  EXPECT_NEAR(EvaluateModesOverVertices(tight, {a, b}).margin, (0.15 - 0.47 / 2.51) / 0.15, 1e-12);
+  // The short-period spread 1.8 / 10 = 18 % stays inside 45 %; at 15 % it fails.
+  tight = ModalSpec{};
+  tight.max_spread_sp = 0.15;
+  EXPECT_FALSE(EvaluateModesOverVertices(tight, {a, b}).pass);
 }
 
 TEST(Rgs, CriticalVerticesFollowEquations12To15) {

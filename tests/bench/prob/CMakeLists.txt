@@ -1,0 +1,8 @@
+if(TARGET clearance_models)
+  add_executable(bench_prob bench_prob.cc)
+  clearrig_set_warnings(bench_prob)
+  target_link_libraries(bench_prob PRIVATE clearance_prob benchmark::benchmark Threads::Threads)
+  add_executable(mh1000_report mh1000_report.cc)
+  clearrig_set_warnings(mh1000_report)
+  target_link_libraries(mh1000_report PRIVATE clearance_prob)
+endif()
