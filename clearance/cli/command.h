@@ -25,5 +25,7 @@ CLI::App* AddCommand(CLI::App& app, const std::string& name, const std::string& 
 void RegisterModelCommands(CLI::App& app);
 void RegisterRunCommands(CLI::App& app);
 void RegisterSelfCheckCommand(CLI::App& app);
+void RegisterServeCommand(CLI::App& app);
+void RegisterDemoCommand(CLI::App& app);
 
 }  // namespace clearance::cli

@@ -1,4 +1,5 @@
 // The `clearance` executable: run campaigns, serve results, inspect models.
+#include <algorithm>
 #include <exception>
 #include <iostream>
 #include <map>
@@ -43,6 +44,27 @@ int main(int argc, char** argv) {
   cli::RegisterModelCommands(app);
   cli::RegisterRunCommands(app);
   cli::RegisterSelfCheckCommand(app);
+  cli::RegisterServeCommand(app);
+  cli::RegisterDemoCommand(app);
+  // An unknown subcommand is named in the error (CLI11 alone only says one is required).
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--log-level") {
+      ++i;
+      continue;
+    }
+    if (arg.empty() || arg[0] == '-') continue;
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), arg) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      std::cerr << "clearance: error: unknown subcommand '" << arg << "'; expected one of: " << list
+                << "\nRun with --help for more information.\n";
+      return cli::kExitBadInput;
+    }
+    break;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

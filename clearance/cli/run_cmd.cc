@@ -1,7 +1,96 @@
+// `clearance run`: parse and validate a campaign, run its stages into the SQLite store.
+#include <atomic>
+#include <csignal>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "clearance/campaign/campaign.h"
 #include "clearance/cli/command.h"
+#include "clearance/cli/progress.h"
+#include "clearance/cli/run_support.h"
+#include "clearance/runner/runner.h"
+#include "clearance/util/log.h"
+#include "clearance/util/parallel.h"
+#include "db/sqlite_store.h"
+#include "web/server.h"
 
 namespace clearance::cli {
+namespace {
 
-void RegisterRunCommands(CLI::App& /*app*/) {}
+std::atomic<bool> g_stop{false};
+extern "C" void OnSignal(int) { g_stop.store(true); }
+
+}  // namespace
+
+nlohmann::json RunSummaryJson(const CampaignSpec& spec, const RunResult& r, const std::string& db_path) {
+  nlohmann::json j;
+  j["campaign"] = spec.name;
+  j["campaign_id"] = r.campaign_id;
+  j["hash"] = spec.hash;
+  j["db"] = db_path;
+  j["status"] = ToString(r.status);
+  j["resumed"] = r.resumed;
+  j["stages"] = nlohmann::json::array();
+  for (const auto& s : r.stages) {
+    nlohmann::json st;
+    st["name"] = s.name;
+    st["method"] = ToString(s.kind);
+    st["stage_id"] = s.stage_id;
+    st["status"] = ToString(s.status);
+    st["evaluations"] = s.evaluations;
+    st["summary"] = nlohmann::json::parse(s.summary_json);
+    st["worst_cases"] = s.worst_cases.size();
+    j["stages"].push_back(st);
+  }
+  return j;
+}
+
+int RunCampaignCommand(const RunArgs& a) {
+  const CampaignSpec spec = LoadCampaign(a.campaign);
+  const std::vector<MethodPtr> methods = BuildMethods(spec);  // validates every stage first
+  clearrig::db::SqliteStore store(a.db);
+  g_stop = false;
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  ProgressPrinter printer(a.quiet || log::Threshold().load() > log::Level::kInfo);
+  RunOptions opt;
+  opt.jobs = a.jobs > 0 ? a.jobs : HardwareJobs();
+  opt.resume = a.resume;
+  opt.stop = &g_stop;
+  opt.progress = [&](const std::string& st, std::int64_t d, std::int64_t t) { printer.Update(st, d, t); };
+  std::unique_ptr<clearrig::web::Server> server;
+  if (a.serve) {  // the dashboard shows the campaign live (WAL readers) while it runs
+    clearrig::web::ServerOptions so;
+    so.listen = a.listen;
+    so.db_path = a.db;
+    server = std::make_unique<clearrig::web::Server>(so);
+    server->Start();
+    log::Info("serving " + server->url() + " while the campaign runs");
+  }
+  RigSession rig = StartRigIfNeeded(spec, methods, a);
+  opt.flier = rig.flier.get();
+  const RunResult r = RunCampaign(spec, methods, store, opt);
+  printer.Finish();
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (a.json) std::cout << RunSummaryJson(spec, r, a.db).dump(2) << std::endl;
+  log::Info("campaign '" + spec.name + "' " + ToString(r.status) + ": id " + std::to_string(r.campaign_id) + " in " + a.db);
+  if (r.status == CampaignStatus::kInterrupted) return kExitFailure;
+  return kExitOk;
+}
+
+void RegisterRunCommands(CLI::App& app) {
+  AddCommand(app, "run", "Run a campaign file and store every verdict in SQLite", [](CLI::App* cmd) {
+    auto a = std::make_shared<RunArgs>();
+    cmd->add_option("campaign", a->campaign, "Campaign file (YAML, see docs/campaign.md)")->required();
+    AddCommonRunOptions(cmd, a.get());
+    cmd->add_flag("--serve", a->serve, "Serve the dashboard while the campaign runs");
+    cmd->add_option("--listen", a->listen, "HOST:PORT for --serve")->capture_default_str();
+    return [a] { return RunCampaignCommand(*a); };
+  });
+}
 
 }  // namespace clearance::cli

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "clearance/lti/freq_response.h"
 #include "clearance/lti/hinf.h"
 #include "clearance/lti/interconnect.h"
 #include "clearance/lti/margins.h"
@@ -106,11 +107,20 @@ class MarginsCriterion final : public Base {
   double gm_db_, pm_deg_;
 };
 
+// The attitude response to the pilot command, signed so that its steady-state gain is
+// positive (a nose-up command gives a nose-up response whatever the effector sign convention,
+// e.g. MH1000 elevon-down-positive).
 StateSpace CommandResponse(const LoopPoint& point, const std::string& who) {
   const models::ClosedLoop& loop = RequireLoop(point, who);
   const int in = loop.system.InputIndex(point.command_input);
   const int out = loop.system.OutputIndex(point.response_output);
-  return SelectChannels(loop.system, {in}, {out});
+  StateSpace g = SelectChannels(loop.system, std::vector<int>{in}, std::vector<int>{out});
+  const Eigen::MatrixXcd g0 = FreqResponse(g, std::complex<double>(0.0, 1e-6));
+  if (g0(0, 0).real() < 0) {
+    g.c = -g.c;
+    g.d = -g.d;
+  }
+  return g;
 }
 
 class BandwidthCriterion final : public Base {

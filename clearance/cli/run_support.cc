@@ -1,0 +1,23 @@
+#include "clearance/cli/run_support.h"
+
+namespace clearance::cli {
+
+void AddCommonRunOptions(CLI::App* cmd, RunArgs* a) {
+  cmd->add_option("--db", a->db, "SQLite database path")->capture_default_str();
+  cmd->add_option("--jobs,-j", a->jobs, "Worker threads (0 = all cores); results do not depend on it")
+      ->check(CLI::Range(0, 1024))->capture_default_str();
+  cmd->add_flag("--resume", a->resume, "Continue the newest interrupted run of the same campaign text");
+  cmd->add_flag("--json", a->json, "Print a machine-readable summary on stdout at the end");
+  cmd->add_flag("--quiet,-q", a->quiet, "No progress output");
+  cmd->add_option("--junit", a->junit, "Write a JUnit XML report to this file");
+  cmd->add_option("--dds-profile", a->dds_profile, "Fast DDS XML profile for the rig (default: loopback profile)");
+  cmd->add_option("--domain", a->domain, "DDS domain of the rig")->check(CLI::Range(0, 232));
+}
+
+RigSession StartRigIfNeeded(const CampaignSpec& /*spec*/, const std::vector<MethodPtr>& methods, const RunArgs& /*a*/) {
+  for (const auto& m : methods)
+    if (m->needs_rig()) throw std::runtime_error("this build has no rig support");
+  return {};
+}
+
+}  // namespace clearance::cli
