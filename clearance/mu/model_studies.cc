@@ -38,8 +38,8 @@ const std::vector<QtwDesignPoint>& QtwDesignPoints() {
   return kPoints;
 }
 
-QtwRobustnessResult QtwRobustnessAt(const std::string& schedule, const std::string& weights,
-                                    const std::string& point, const SweepOptions& opt) {
+QtwPointInput QtwPointInputAt(const std::string& schedule, const std::string& weights, const std::string& point,
+                              const SweepOptions& opt) {
   const QtwDesignPoint* dp = nullptr;
   for (const auto& p : QtwDesignPoints())
     if (p.nominal == point) dp = &p;
@@ -57,7 +57,12 @@ QtwRobustnessResult QtwRobustnessAt(const std::string& schedule, const std::stri
   in.ws_z = ws.z;
   in.ws_p = ws.p;
   in.sweep = opt;
-  return EvaluateQtwDesignPoint(in);
+  return in;
+}
+
+QtwRobustnessResult QtwRobustnessAt(const std::string& schedule, const std::string& weights,
+                                    const std::string& point, const SweepOptions& opt) {
+  return EvaluateQtwDesignPoint(QtwPointInputAt(schedule, weights, point, opt));
 }
 
 std::vector<QtwRobustnessResult> QtwRobustnessStudy(const std::string& schedule, const std::string& weights,

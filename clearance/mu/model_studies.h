@@ -25,6 +25,11 @@ const std::vector<QtwDesignPoint>& QtwDesignPoints();
 QtwRobustnessResult QtwRobustnessAt(const std::string& schedule, const std::string& weights,
                                     const std::string& point, const SweepOptions& opt = {});
 
+/// The workflow input of one design point (plant channels, gains, W_S) without running it.
+/// Throws as QtwRobustnessAt.
+QtwPointInput QtwPointInputAt(const std::string& schedule, const std::string& weights, const std::string& point,
+                              const SweepOptions& opt = {});
+
 /// Every design point that has a weight (70 .. CLEAN) for one schedule and weight set.
 std::vector<QtwRobustnessResult> QtwRobustnessStudy(const std::string& schedule, const std::string& weights,
                                                     const SweepOptions& opt = {});

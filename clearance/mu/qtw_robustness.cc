@@ -27,6 +27,33 @@ StateSpace SumInputs(const StateSpace& g) {  // G_q^S = G_q [1 1]^T (eq. 6)
   return s;
 }
 
+// Removes the modes with A v = 0 and C v = 0 (unobservable at s = 0): with Q = [Q1 V] orthogonal,
+// V spanning null([A; C]), Q^T A Q has a zero last block column and C Q = [C1 0], so
+// (Q1^T A Q1, Q1^T B, C Q1, D) has the same transfer matrix and the remaining eigenvalues
+// (Kalman observability decomposition restricted to the eigenvalue 0).
+StateSpace RemoveHiddenZeroModes(const StateSpace& g) {
+  const int n = g.num_states();
+  if (n == 0) return g;
+  Eigen::MatrixXd ac(n + g.num_outputs(), n);
+  ac << g.a, g.c;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(ac, Eigen::ComputeFullV);
+  const Eigen::VectorXd& sv = svd.singularValues();
+  int rank = 0;
+  for (int i = 0; i < sv.size(); ++i)
+    if (sv(i) > 1e-12 * sv(0)) ++rank;
+  if (rank == n) return g;
+  const Eigen::MatrixXd q1 = svd.matrixV().leftCols(rank);  // orthonormal complement of the null space
+  StateSpace r;
+  r.a = q1.transpose() * g.a * q1;
+  r.b = q1.transpose() * g.b;
+  r.c = g.c * q1;
+  r.d = g.d;
+  r.input_names = g.input_names;
+  r.output_names = g.output_names;
+  r.Validate();
+  return r;
+}
+
 }  // namespace
 
 std::vector<double> QtwRelativeError(const StateSpace& g_nom, const std::vector<StateSpace>& perturbed,
@@ -116,6 +143,21 @@ StateSpace QtwController(const QtwScasGains& g) {
   return k;
 }
 
+StateSpace QtwClosedLoop(const QtwPointInput& in, const ZpkWeight& w_u) {
+  StateSpace ws;
+  ws.a = Eigen::MatrixXd::Constant(1, 1, -in.ws_p);
+  ws.b = Eigen::MatrixXd::Ones(1, 1);
+  ws.c = Eigen::MatrixXd::Constant(1, 1, in.ws_k_hf * (in.ws_z - in.ws_p));
+  ws.d = Eigen::MatrixXd::Constant(1, 1, in.ws_k_hf);
+  ws.Validate();
+  const StateSpace p = QtwAugmentedPlant(in.g_q_nominal, w_u.ToStateSpace(), ws);
+  // theta = q / s (eq. 46) duplicates the plant's own theta state (theta' = q): the difference
+  // theta_plant - theta is a mode at s = 0 that the outputs [y_delta, z] do not see. Left in, its
+  // eigenvalue (+-1e-15) decides "nominal stability" by rounding; removed, the poles of N are those
+  // of the models closed loop plus the weights' (test QtwLoop.PolesAgreeWithModelsClosedLoop).
+  return RemoveHiddenZeroModes(LowerLft(p, QtwController(in.gains)));
+}
+
 QtwRobustnessResult EvaluateQtwDesignPoint(const QtwPointInput& in) {
   QtwRobustnessResult r;
   r.point = in.point;
@@ -123,14 +165,7 @@ QtwRobustnessResult EvaluateQtwDesignPoint(const QtwPointInput& in) {
   c.w_rad_s = LogGrid(in.sweep);
   c.l = QtwRelativeError(in.g_q_nominal, in.g_q_perturbed, c.w_rad_s);
   r.w_u = FitCoveringWeight(c.w_rad_s, c.l, in.weight_order);
-  StateSpace ws;
-  ws.a = Eigen::MatrixXd::Constant(1, 1, -in.ws_p);
-  ws.b = Eigen::MatrixXd::Ones(1, 1);
-  ws.c = Eigen::MatrixXd::Constant(1, 1, in.ws_k_hf * (in.ws_z - in.ws_p));
-  ws.d = Eigen::MatrixXd::Constant(1, 1, in.ws_k_hf);
-  ws.Validate();
-  const StateSpace p = QtwAugmentedPlant(in.g_q_nominal, r.w_u.ToStateSpace(), ws);
-  const StateSpace n = LowerLft(p, QtwController(in.gains));
+  const StateSpace n = QtwClosedLoop(in, r.w_u);
   const Eigen::VectorXcd poles = Eigen::EigenSolver<Eigen::MatrixXd>(n.a, false).eigenvalues();
   r.nominally_stable = poles.real().maxCoeff() < 0.0;
   const FrequencyResponder fr(n);

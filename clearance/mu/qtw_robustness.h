@@ -76,6 +76,13 @@ StateSpace QtwAugmentedPlant(const StateSpace& g_q_nominal, const StateSpace& w_
 /// The PI + rate controller: inputs [e_theta, q], outputs [d_flelv_CP, d_pwelv_CP], state int(e_theta).
 StateSpace QtwController(const QtwScasGains& g);
 
+/// The nominal closed loop N = F_l(P, K) (inputs [u_delta, w], outputs [y_delta, z]) with weight
+/// W_U, without the hidden mode at s = 0 that theta = q / s adds next to the plant's own theta
+/// (unobservable from [y_delta, z]; transfer matrix unchanged). Its poles are those of
+/// models::Close(...).system plus the poles of W_U and W_S. Throws std::invalid_argument on bad
+/// sizes, std::domain_error when not well posed.
+StateSpace QtwClosedLoop(const QtwPointInput& in, const ZpkWeight& w_u);
+
 /// Runs the whole workflow at one design point. Throws std::invalid_argument on bad input and
 /// std::domain_error when the closed loop is not well posed.
 QtwRobustnessResult EvaluateQtwDesignPoint(const QtwPointInput& in);
