@@ -27,5 +27,6 @@ void RegisterRunCommands(CLI::App& app);
 void RegisterSelfCheckCommand(CLI::App& app);
 void RegisterServeCommand(CLI::App& app);
 void RegisterDemoCommand(CLI::App& app);
+void RegisterCompareCommand(CLI::App& app);
 
 }  // namespace clearance::cli

@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   cli::RegisterSelfCheckCommand(app);
   cli::RegisterServeCommand(app);
   cli::RegisterDemoCommand(app);
+  cli::RegisterCompareCommand(app);
   // An unknown subcommand is named in the error (CLI11 alone only says one is required).
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];

@@ -9,6 +9,7 @@
 
 #include "clearance/campaign/campaign.h"
 #include "clearance/cli/command.h"
+#include "clearance/cli/junit.h"
 #include "clearance/cli/progress.h"
 #include "clearance/cli/run_support.h"
 #include "clearance/runner/runner.h"
@@ -60,7 +61,8 @@ int RunCampaignCommand(const RunArgs& a) {
   opt.jobs = a.jobs > 0 ? a.jobs : HardwareJobs();
   opt.resume = a.resume;
   opt.stop = &g_stop;
-  opt.progress = [&](const std::string& st, std::int64_t d, std::int64_t t) { printer.Update(st, d, t); };
+  StageClock clock;
+  opt.progress = clock.Wrap([&](const std::string& st, std::int64_t d, std::int64_t t) { printer.Update(st, d, t); });
   std::unique_ptr<clearrig::web::Server> server;
   if (a.serve) {  // the dashboard shows the campaign live (WAL readers) while it runs
     clearrig::web::ServerOptions so;
@@ -76,6 +78,10 @@ int RunCampaignCommand(const RunArgs& a) {
   printer.Finish();
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  if (!a.junit.empty()) {
+    WriteJUnit(a.junit, spec, r, clock.Finish(r), a.db);
+    log::Info("JUnit report written to " + a.junit);
+  }
   if (a.json) std::cout << RunSummaryJson(spec, r, a.db).dump(2) << std::endl;
   log::Info("campaign '" + spec.name + "' " + ToString(r.status) + ": id " + std::to_string(r.campaign_id) + " in " + a.db);
   if (r.status == CampaignStatus::kInterrupted) return kExitFailure;
