@@ -1,21 +1,43 @@
 # rig: DDS layer (participant from the project profile, typed topics), the IDL <-> rig-type
-# conversion layer, the DDS self-check, the rig nodes and the rig evaluator.
+# conversion layer, the DDS self-check, the rig nodes (rig-plant, rig-scas), the driver
+# (RigClient, LocalRig) and recording/replay.
 
 # The profile is embedded in the binaries so an installed binary works without the source tree.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CLEARRIG_DDS_PROFILE})
 file(READ ${CLEARRIG_DDS_PROFILE} CLEARRIG_PROFILE_XML)
 configure_file(embedded_profile.cc.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_profile.cc @ONLY)
 
-add_library(clearrig_rig
+# Transport-free rig pieces: plant physics, SCAS stepper, recording/replay, child processes.
+add_library(clearrig_rig_sim
   rig_types.cc
+  plant_emulator.cc
+  scas_stepper.cc
+  test_point.cc
+  child_process.cc)
+clearrig_set_warnings(clearrig_rig_sim)
+target_include_directories(clearrig_rig_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(clearrig_rig_sim PUBLIC clearance_models clearance_lti Eigen3::Eigen Threads::Threads)
+
+add_library(clearrig_rig
   convert.cc
+  recording.cc
   dds_profile.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_profile.cc
   dds_node.cc
   dds_locators.cc
   dds_self_check.cc
-  child_process.cc)
+  rig_bus.cc
+  plant_node.cc
+  scas_node.cc
+  rig_client.cc)
 clearrig_set_warnings(clearrig_rig)
 target_include_directories(clearrig_rig PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(clearrig_rig PRIVATE CLEARRIG_DDS_PROFILE_PATH="${CLEARRIG_DDS_PROFILE}")
-target_link_libraries(clearrig_rig PUBLIC clearrig_idl clearance_lti Eigen3::Eigen Threads::Threads)
+target_compile_definitions(clearrig_rig PRIVATE CLEARRIG_DDS_PROFILE_PATH="${CLEARRIG_DDS_PROFILE}"
+                                                CLEARRIG_RIG_BIN_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+target_link_libraries(clearrig_rig PUBLIC clearrig_rig_sim clearrig_idl)
+
+foreach(node plant scas)
+  add_executable(rig-${node} rig_${node}_main.cc node_main.cc)
+  clearrig_set_warnings(rig-${node})
+  target_link_libraries(rig-${node} PRIVATE clearrig_rig CLI11::CLI11)
+endforeach()

@@ -111,16 +111,15 @@
       </rtps>
     </participant>
 
-    <!-- Topic QoS. Frames: reliable, volatile, keep-last 64 (lockstep has one frame in flight;
-         real time needs no more than a few). Deadline and liveliness leases are tightened per
-         run in code (rig/dds_qos.cc) from the step rate; the values here are the loosest. -->
+    <!-- Topic QoS. Frames: reliable, volatile, keep-last 4096: a recording driver may lag up to
+         4096 frames without loss, and a writer never blocks on a slow or dead reader. -->
     <data_writer profile_name="clearrig/sensors">
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>1</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
     </data_writer>
     <data_reader profile_name="clearrig/sensors">
       <qos>
@@ -128,7 +127,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>1</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
     </data_reader>
 
     <data_writer profile_name="clearrig/actuators">
@@ -142,7 +141,7 @@
         </liveliness>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>1</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
     </data_writer>
     <data_reader profile_name="clearrig/actuators">
       <qos>
@@ -154,7 +153,7 @@
         </liveliness>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>1</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
     </data_reader>
 
     <data_writer profile_name="clearrig/pilot">
@@ -162,14 +161,14 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>1</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
     </data_writer>
     <data_reader profile_name="clearrig/pilot">
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>1</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
     </data_reader>
 
     <!-- Configuration: the last one is kept for late joiners (a restarted node gets it). -->

@@ -33,11 +33,15 @@ class RoundTrip : public ::testing::Test {
     auto r = node_->MakeReader<T>(std::string("clearrig/echo/") + rig::TopicTraits<T>::kTypeName);
     ASSERT_TRUE(w->WaitForMatched(1, 10s)) << "peer reader not matched for " << rig::TopicTraits<T>::kTypeName;
     ASSERT_TRUE(r->WaitForMatched(1, 10s)) << "peer writer not matched for " << rig::TopicTraits<T>::kTypeName;
-    ASSERT_TRUE(w->Write(sent));
+    // Matching is not symmetric in time: the peer's echo writer may match our reader a little
+    // after our reader matched it (volatile: an echo written before is lost), so re-send.
     T got;
     bool ok = false;
     const auto end = std::chrono::steady_clock::now() + 10s;
-    while (!ok && std::chrono::steady_clock::now() < end) ok = r->Wait(100ms) && r->Take(got);
+    while (!ok && std::chrono::steady_clock::now() < end) {
+      ASSERT_TRUE(w->Write(sent));
+      ok = r->Wait(300ms) && r->Take(got);
+    }
     ASSERT_TRUE(ok) << "no echo for " << rig::TopicTraits<T>::kTypeName;
     EXPECT_TRUE(got == sent) << "a field of " << rig::TopicTraits<T>::kTypeName << " changed in transit";
     EXPECT_FALSE(got == T()) << "echo is a default sample";

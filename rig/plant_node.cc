@@ -1,0 +1,242 @@
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <thread>
+
+#include "rig/rig_nodes.h"
+
+namespace clearrig::rig {
+
+bool TryRealtimePriority() {
+  sched_param sp{};
+  sp.sched_priority = 50;
+  const bool fifo = sched_setscheduler(0, SCHED_FIFO, &sp) == 0;
+  const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+  std::fprintf(stderr, "realtime: SCHED_FIFO %s, mlockall %s\n", fifo ? "on" : "not permitted",
+               locked ? "on" : "not permitted");
+  return fifo && locked;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class PlantNode {
+ public:
+  PlantNode(const NodeOptions& o, const std::atomic<bool>& stop)
+      : opt_(o), stop_(stop), bus_(o.dds, BusRole::kPlant) {
+    status_.node_id = static_cast<uint32_t>(::getpid());
+    status_.kind = NodeKind::kPlant;
+    CopyName(o.name, status_.name);
+  }
+
+  int Run() {
+    auto last_activity = Clock::now();
+    PublishStatus("started");
+    while (!stop_ && !shutdown_) {
+      bus_.WaitCommands(std::chrono::milliseconds(20));
+      RunConfig c;
+      try {
+        while (bus_.Take(c)) {
+          last_activity = Clock::now();
+          plant_.Configure(c);
+          configured_ = true;
+          status_.run_id = c.run_id;
+          // READY only once the frame topics are matched both ways (bounded wait): frames
+          // written before a volatile reader matched would be lost.
+          bus_.WaitMatched(2, opt_.step_timeout);
+          SetState(NodeState::kReady, kFaultNone, "configured");
+        }
+      } catch (const std::exception& e) {
+        configured_ = false;
+        SetState(NodeState::kFault, kFaultBadConfig, e.what());
+      }
+      ControlMsg m;
+      while (bus_.Take(m)) {
+        last_activity = Clock::now();
+        Handle(m);
+      }
+      MaybeStatus();
+      if (opt_.idle_exit_s > 0 && Clock::now() - last_activity > std::chrono::duration<double>(opt_.idle_exit_s)) break;
+    }
+    SetState(NodeState::kUnconfigured, kFaultNone, "exiting");
+    return 0;
+  }
+
+ private:
+  void Handle(const ControlMsg& m) {
+    switch (m.command) {
+      case RunCommand::kShutdown: shutdown_ = true; break;
+      case RunCommand::kReset:
+        configured_ = false;
+        SetState(NodeState::kUnconfigured, kFaultNone, "reset");
+        break;
+      case RunCommand::kAbort:
+      case RunCommand::kStop:
+        // Only for the configured run (an ABORT of an older run must not touch a new one).
+        if (configured_ && (m.run_id == 0 || m.run_id == plant_.config().run_id)) {
+          SetState(NodeState::kReady, kFaultNone, "ready");
+        }
+        break;
+      case RunCommand::kStart:
+        if (configured_ && status_.state == NodeState::kReady && m.run_id == plant_.config().run_id) Fly();
+        break;
+      case RunCommand::kNone: break;
+    }
+  }
+
+  void Fly() {
+    plant_.Configure(RunConfig(plant_.config()));  // fresh state for every START (setup: may allocate)
+    status_.run_id = plant_.config().run_id;
+    stats_.Reset();
+    SetState(NodeState::kRunning, kFaultNone, "running");
+    // Frames written before discovery matched SCAS and driver would be lost (volatile).
+    bus_.WaitMatched(2, opt_.step_timeout);
+    const bool lockstep = plant_.config().mode == StepMode::kLockstep;
+    uint32_t code = kFaultNone;
+    std::string msg = "done";
+    const int64_t period_ns = static_cast<int64_t>(1e9 / plant_.config().plant_rate_hz);
+    timespec next{};
+    clock_gettime(CLOCK_MONOTONIC, &next);
+    std::array<double, kMaxInputs> cmd{};
+    const uint64_t run = plant_.config().run_id;
+    while (!plant_.done()) {
+      if (!lockstep) {  // absolute-deadline loop
+        next.tv_nsec += period_ns;
+        while (next.tv_nsec >= 1000000000L) { next.tv_nsec -= 1000000000L; ++next.tv_sec; }
+        clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+        timespec now{};
+        clock_gettime(CLOCK_MONOTONIC, &now);
+        stats_.Record((now.tv_sec - next.tv_sec) * 1000000000LL + (now.tv_nsec - next.tv_nsec), period_ns);
+      }
+      bool changed = false;
+      PilotSample pilot = plant_.Pilot(changed);
+      if (changed) {
+        pilot.timestamp_ns = MonotonicNs();
+        bus_.Publish(pilot);
+      }
+      SensorSample s;
+      plant_.Measure(s);
+      const bool frame = plant_.PublishesFrame();
+      if (frame) {
+        s.timestamp_ns = MonotonicNs();
+        bus_.Publish(s);
+      }
+      if (frame && lockstep) {
+        if (!AwaitAnswer(run, s.step, cmd)) {
+          code = kFaultScasSilent;
+          msg = "rig fault: no actuator frame for step " + std::to_string(s.step);
+          break;
+        }
+        plant_.Command(cmd);
+      } else if (!lockstep) {
+        ActuatorSample a;
+        while (bus_.Take(a)) {
+          if (a.run_id == run) plant_.Command(a.u_cmd);
+        }
+        if (bus_.AliveActuatorWriters() == 0 && plant_.step() > 0) {
+          code = kFaultScasSilent;
+          msg = "rig fault: SCAS liveliness lost";
+          break;
+        }
+      }
+      if (!plant_.Advance()) {
+        code = kFaultDiverged;
+        msg = "plant diverged at step " + std::to_string(plant_.step());
+        break;
+      }
+      status_.step = plant_.step();
+      if (Interrupted(run)) {
+        code = kFaultAborted;
+        msg = "aborted";
+        break;
+      }
+      MaybeStatus();
+    }
+    status_.step = plant_.step();
+    // A finished, diverged or aborted run returns to ready; a rig fault is reported as fault
+    // (the driver's ABORT returns the node to ready).
+    SetState(code == kFaultScasSilent ? NodeState::kFault : NodeState::kReady, code, msg);
+  }
+
+  // Lockstep: waits for the actuator frame answering `step`. False on timeout / SCAS lost.
+  bool AwaitAnswer(uint64_t run, uint64_t step, std::array<double, kMaxInputs>& cmd) {
+    const auto t0 = Clock::now();
+    const auto deadline = t0 + opt_.step_timeout;
+    for (;;) {
+      ActuatorSample a;
+      while (bus_.Take(a)) {
+        if (a.run_id == run && a.step == step) {
+          cmd = a.u_cmd;
+          return true;
+        }
+      }
+      if (Clock::now() > deadline || stop_) return false;
+      bus_.WaitActuators(std::chrono::milliseconds(50));
+      if (Clock::now() - t0 > std::chrono::milliseconds(600) && bus_.AliveActuatorWriters() == 0) {
+        return false;  // liveliness lost (lease 0.5 s): no need to wait the whole timeout
+      }
+    }
+  }
+
+  bool Interrupted(uint64_t run) {
+    if ((plant_.step() & 0xff) != 0) return false;  // cheap: check commands every 256 steps
+    ControlMsg m;
+    while (bus_.Take(m)) {
+      if (m.command == RunCommand::kShutdown) shutdown_ = true;
+      if (m.command == RunCommand::kShutdown || ((m.command == RunCommand::kAbort || m.command == RunCommand::kStop) &&
+                                                 (m.run_id == 0 || m.run_id == run))) {
+        return true;
+      }
+    }
+    return stop_;
+  }
+
+  void SetState(NodeState s, uint32_t code, const std::string& msg) {
+    status_.state = s;
+    status_.fault_code = code;
+    CopyName(msg, status_.message);
+    PublishStatus(nullptr);
+  }
+  void MaybeStatus() {
+    if (Clock::now() - last_status_ >= opt_.status_period) PublishStatus(nullptr);
+  }
+  void PublishStatus(const char* msg) {
+    if (msg != nullptr) CopyName(msg, status_.message);
+    status_.timestamp_ns = MonotonicNs();
+    status_.loops = stats_.loops();
+    status_.late_loops = stats_.late();
+    status_.overruns = stats_.overruns();
+    status_.lateness_hist = stats_.histogram();
+    if (status_.state != NodeState::kRunning) {  // percentiles sort: not inside the loop
+      status_.jitter_p50_ns = stats_.Quantile(0.5);
+      status_.jitter_p99_ns = stats_.Quantile(0.99);
+    }
+    bus_.Publish(status_);
+    last_status_ = Clock::now();
+  }
+
+  NodeOptions opt_;
+  const std::atomic<bool>& stop_;
+  RigBus bus_;
+  PlantEmulator plant_;
+  LoopStats stats_;
+  StatusSample status_;
+  bool configured_ = false;
+  bool shutdown_ = false;
+  Clock::time_point last_status_{};
+};
+
+}  // namespace
+
+int RunPlantNode(const NodeOptions& options, const std::atomic<bool>& stop) {
+  if (options.realtime_priority) TryRealtimePriority();
+  PlantNode node(options, stop);
+  return node.Run();
+}
+
+}  // namespace clearrig::rig

@@ -1,0 +1,196 @@
+#include "rig/recording.h"
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+
+#include "rig/plant_emulator.h"
+#include "rig/scas_stepper.h"
+
+namespace clearrig::rig {
+
+const char* RunOutcomeName(RunOutcome o) {
+  switch (o) {
+    case RunOutcome::kCompleted: return "completed";
+    case RunOutcome::kDiverged: return "diverged";
+    case RunOutcome::kRigFault: return "rig_fault";
+  }
+  return "?";
+}
+
+Recording SimulateOffline(const RunConfig& config) {
+  Recording rec;
+  rec.config = config;
+  ValidateRunConfig(rec.config);
+  PlantEmulator plant;
+  plant.Configure(rec.config);
+  ScasStepper scas;
+  scas.Configure(rec.config);
+  PilotSample pilot;
+  while (!plant.done()) {
+    bool changed = false;
+    pilot = plant.Pilot(changed);
+    if (changed) rec.pilots.push_back(pilot);
+    if (plant.PublishesFrame()) {
+      SensorSample s;
+      plant.Measure(s);
+      rec.sensors.push_back(s);
+      const ActuatorSample a = scas.Step(s, pilot);
+      rec.actuators.push_back(a);
+      plant.Command(a.u_cmd);
+    } else {
+      SensorSample unused;
+      plant.Measure(unused);  // keeps the sensor delay line and freeze state identical
+    }
+    if (!plant.Advance()) {
+      rec.outcome = RunOutcome::kDiverged;
+      rec.message = "plant state diverged at step " + std::to_string(plant.step());
+      break;
+    }
+  }
+  return rec;
+}
+
+std::vector<ActuatorSample> ReplayScas(const Recording& rec) {
+  ScasStepper scas;
+  scas.Configure(rec.config);
+  std::vector<ActuatorSample> out;
+  out.reserve(rec.sensors.size());
+  for (const auto& s : rec.sensors) {
+    const PilotSample* pilot = nullptr;
+    for (const auto& p : rec.pilots) {
+      if (p.step == s.pilot_step) pilot = &p;
+    }
+    if (pilot == nullptr) {
+      throw std::invalid_argument("recording: no pilot command for step " + std::to_string(s.pilot_step));
+    }
+    out.push_back(scas.Step(s, *pilot));
+  }
+  return out;
+}
+
+namespace {
+
+constexpr uint32_t kMagic = 0x43524543;  // "CREC"
+constexpr uint32_t kVersion = 1;
+
+template <class T>
+void Put(std::ofstream& f, const T& v) { f.write(reinterpret_cast<const char*>(&v), sizeof(T)); }
+template <class T>
+void Get(std::ifstream& f, T& v) {
+  f.read(reinterpret_cast<char*>(&v), sizeof(T));
+  if (!f) throw std::runtime_error("recording: truncated file");
+}
+template <class T>
+void PutVec(std::ofstream& f, const std::vector<T>& v) {
+  Put(f, static_cast<uint64_t>(v.size()));
+  if (!v.empty()) f.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+}
+template <class T>
+void GetVec(std::ifstream& f, std::vector<T>& v) {
+  uint64_t n = 0;
+  Get(f, n);
+  if (n > (1ULL << 28)) throw std::runtime_error("recording: bad count");
+  v.resize(n);
+  if (n > 0) {
+    f.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
+    if (!f) throw std::runtime_error("recording: truncated file");
+  }
+}
+
+}  // namespace
+}  // namespace clearrig::rig
+
+#include "rig/convert.h"
+
+namespace clearrig::rig {
+
+void SaveRecording(const Recording& rec, const std::string& path) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw std::runtime_error("recording: cannot write '" + path + "'");
+  Put(f, kMagic);
+  Put(f, kVersion);
+  const idl::PlantConfig cfg = ToIdl(rec.config);
+  Put(f, cfg);  // plain IDL type: fixed layout
+  PutVec(f, rec.sensors);
+  PutVec(f, rec.actuators);
+  PutVec(f, rec.pilots);
+  Put(f, static_cast<uint32_t>(rec.outcome));
+  PutVec(f, std::vector<char>(rec.message.begin(), rec.message.end()));
+  if (!f) throw std::runtime_error("recording: write to '" + path + "' failed");
+}
+
+Recording LoadRecording(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("recording: cannot read '" + path + "'");
+  uint32_t magic = 0, version = 0;
+  Get(f, magic);
+  Get(f, version);
+  if (magic != kMagic || version != kVersion) throw std::runtime_error("recording: '" + path + "' is not a v1 recording");
+  idl::PlantConfig cfg;
+  Get(f, cfg);
+  Recording rec;
+  rec.config = FromIdl(cfg);
+  GetVec(f, rec.sensors);
+  GetVec(f, rec.actuators);
+  GetVec(f, rec.pilots);
+  uint32_t outcome = 0;
+  Get(f, outcome);
+  if (outcome > 2) throw std::runtime_error("recording: bad outcome");
+  rec.outcome = static_cast<RunOutcome>(outcome);
+  std::vector<char> msg;
+  GetVec(f, msg);
+  rec.message.assign(msg.begin(), msg.end());
+  return rec;
+}
+
+double MaxTraceDifference(const Recording& a, const Recording& b) {
+  if (a.sensors.size() != b.sensors.size() || a.actuators.size() != b.actuators.size()) {
+    return std::numeric_limits<double>::infinity();
+  }
+  double d = 0.0;
+  for (size_t k = 0; k < a.sensors.size(); ++k) {
+    const auto &s = a.sensors[k], &t = b.sensors[k];
+    if (s.step != t.step) return std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kMaxStates; ++i) d = std::max(d, std::abs(s.x[static_cast<size_t>(i)] - t.x[static_cast<size_t>(i)]));
+    for (int i = 0; i < kMaxOutputs; ++i) d = std::max(d, std::abs(s.y[static_cast<size_t>(i)] - t.y[static_cast<size_t>(i)]));
+    for (int i = 0; i < kMaxInputs; ++i) d = std::max(d, std::abs(s.u_applied[static_cast<size_t>(i)] - t.u_applied[static_cast<size_t>(i)]));
+  }
+  for (size_t k = 0; k < a.actuators.size(); ++k) {
+    if (a.actuators[k].step != b.actuators[k].step) return std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kMaxInputs; ++i) {
+      d = std::max(d, std::abs(a.actuators[k].u_cmd[static_cast<size_t>(i)] - b.actuators[k].u_cmd[static_cast<size_t>(i)]));
+    }
+  }
+  return d;
+}
+
+namespace {
+template <class T>
+bool SameBits(const T& a, const T& b) { return std::memcmp(&a, &b, sizeof(T)) == 0; }  // no padding in T
+}  // namespace
+
+bool BitIdentical(const Recording& a, const Recording& b) {
+  if (a.sensors.size() != b.sensors.size() || a.actuators.size() != b.actuators.size()) return false;
+  for (size_t k = 0; k < a.sensors.size(); ++k) {
+    const SensorSample &s = a.sensors[k], &t = b.sensors[k];
+    if (s.step != t.step || s.timestamp_sample_ns != t.timestamp_sample_ns ||
+        s.pilot_step != t.pilot_step || s.num_outputs != t.num_outputs || s.valid_mask != t.valid_mask ||
+        !SameBits(s.y, t.y) || !SameBits(s.x, t.x) || !SameBits(s.u_applied, t.u_applied)) {
+      return false;
+    }
+  }
+  for (size_t k = 0; k < a.actuators.size(); ++k) {
+    const ActuatorSample &s = a.actuators[k], &t = b.actuators[k];
+    if (s.step != t.step || s.num_inputs != t.num_inputs ||
+        !SameBits(s.u_cmd, t.u_cmd) || !SameBits(s.e_theta, t.e_theta) ||
+        !SameBits(s.integrator, t.integrator)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace clearrig::rig

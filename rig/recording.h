@@ -1,0 +1,54 @@
+#pragma once
+// Step-indexed recording of a rig run, the offline sampled-data reference, and replay of a
+// recorded run through the SCAS law.
+
+#include <string>
+#include <vector>
+
+#include "rig/rig_types.h"
+
+namespace clearrig::rig {
+
+/// How a run ended.
+enum class RunOutcome {
+  kCompleted = 0,  ///< all steps flown
+  kDiverged = 1,   ///< the plant state left the divergence bound (a control-law failure)
+  kRigFault = 2,   ///< a node went silent, refused the run or the run timed out (not the law's fault)
+};
+/// Returns "completed", "diverged" or "rig_fault".
+const char* RunOutcomeName(RunOutcome o);
+
+/// Every frame of one run, in step order. Plain value type.
+struct Recording {
+  RunConfig config;                      ///< the test point flown
+  std::vector<SensorSample> sensors;     ///< sensor frames published, increasing step
+  std::vector<ActuatorSample> actuators; ///< actuator frames received, increasing step
+  std::vector<PilotSample> pilots;       ///< pilot commands, increasing step
+  RunOutcome outcome = RunOutcome::kCompleted;
+  std::string message;                   ///< fault or divergence text
+};
+
+/// The same sampled-data system flown in-process without transport: PlantEmulator and
+/// ScasStepper in lockstep (actuator frame k applied from step k on). Throws
+/// std::invalid_argument for a bad configuration.
+Recording SimulateOffline(const RunConfig& config);
+
+/// Replays a recording through the SCAS law: the actuator frames the law computes from the
+/// recorded sensor frames and pilot commands. Throws std::invalid_argument when the recording's
+/// configuration is invalid or a sensor frame's pilot command is missing.
+std::vector<ActuatorSample> ReplayScas(const Recording& recording);
+
+/// Writes the recording (binary, versioned; the configuration as IDL bytes). Throws
+/// std::runtime_error when the file cannot be written.
+void SaveRecording(const Recording& recording, const std::string& path);
+/// Reads a recording written by SaveRecording. Throws std::runtime_error on a bad file.
+Recording LoadRecording(const std::string& path);
+
+/// Largest |a - b| over the state, output and applied-input trajectories of two recordings of
+/// the same run (infinity when their step sets differ).
+double MaxTraceDifference(const Recording& a, const Recording& b);
+/// True when the sensor and actuator frames of two recordings are bit-identical (timestamps
+/// of writing excluded).
+bool BitIdentical(const Recording& a, const Recording& b);
+
+}  // namespace clearrig::rig

@@ -1,0 +1,150 @@
+#include "rig/rig_bus.h"
+
+#include <time.h>
+
+namespace clearrig::rig {
+
+uint64_t MonotonicNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<uint64_t>(ts.tv_sec) * 1000000000ULL + static_cast<uint64_t>(ts.tv_nsec);
+}
+
+RigBus::RigBus(const DdsNodeOptions& options, BusRole role)
+    : node_(std::make_unique<DdsNode>(options)), config_msg_(std::make_unique<idl::PlantConfig>()) {
+  auto& n = *node_;
+  switch (role) {
+    case BusRole::kPlant:
+      config_r_ = n.MakeReader<idl::PlantConfig>();
+      control_r_ = n.MakeReader<idl::RunControl>();
+      actuators_r_ = n.MakeReader<idl::ActuatorFrame>();
+      sensors_w_ = n.MakeWriter<idl::SensorFrame>();
+      pilot_w_ = n.MakeWriter<idl::PilotCommand>();
+      status_w_ = n.MakeWriter<idl::NodeStatus>();
+      break;
+    case BusRole::kScas:
+      config_r_ = n.MakeReader<idl::PlantConfig>();
+      control_r_ = n.MakeReader<idl::RunControl>();
+      sensors_r_ = n.MakeReader<idl::SensorFrame>();
+      pilot_r_ = n.MakeReader<idl::PilotCommand>();
+      actuators_w_ = n.MakeWriter<idl::ActuatorFrame>();
+      status_w_ = n.MakeWriter<idl::NodeStatus>();
+      break;
+    case BusRole::kDriver:
+      config_w_ = n.MakeWriter<idl::PlantConfig>();
+      control_w_ = n.MakeWriter<idl::RunControl>();
+      sensors_r_ = n.MakeReader<idl::SensorFrame>();
+      actuators_r_ = n.MakeReader<idl::ActuatorFrame>();
+      pilot_r_ = n.MakeReader<idl::PilotCommand>();
+      status_r_ = n.MakeReader<idl::NodeStatus>();
+      break;
+  }
+}
+
+RigBus::~RigBus() {
+  config_w_.reset();
+  control_w_.reset();
+  sensors_w_.reset();
+  actuators_w_.reset();
+  pilot_w_.reset();
+  status_w_.reset();
+  config_r_.reset();
+  control_r_.reset();
+  sensors_r_.reset();
+  actuators_r_.reset();
+  pilot_r_.reset();
+  status_r_.reset();
+  node_.reset();
+}
+
+bool RigBus::Publish(const RunConfig& c) {
+  if (!config_w_) return false;
+  *config_msg_ = ToIdl(c);
+  config_msg_->timestamp_ns(MonotonicNs());
+  return config_w_->Write(*config_msg_);
+}
+bool RigBus::Publish(const ControlMsg& c) {
+  if (!control_w_ || !ToIdl(c, control_msg_)) return false;
+  return control_w_->Write(control_msg_);
+}
+bool RigBus::Publish(const SensorSample& s) {
+  if (!sensors_w_ || !ToIdl(s, sensor_msg_)) return false;
+  return sensors_w_->Write(sensor_msg_);
+}
+bool RigBus::Publish(const ActuatorSample& a) {
+  if (!actuators_w_ || !ToIdl(a, actuator_msg_)) return false;
+  return actuators_w_->Write(actuator_msg_);
+}
+bool RigBus::Publish(const PilotSample& p) {
+  if (!pilot_w_ || !ToIdl(p, pilot_msg_)) return false;
+  return pilot_w_->Write(pilot_msg_);
+}
+bool RigBus::Publish(const StatusSample& s) {
+  if (!status_w_ || !ToIdl(s, status_msg_)) return false;
+  return status_w_->Write(status_msg_);
+}
+
+bool RigBus::Take(RunConfig& c) {
+  if (!config_r_ || !config_r_->Take(*config_msg_)) return false;
+  c = FromIdl(*config_msg_);
+  return true;
+}
+bool RigBus::Take(ControlMsg& c) {
+  while (control_r_ && control_r_->Take(control_msg_)) {
+    if (FromIdl(control_msg_, c)) return true;
+  }
+  return false;
+}
+bool RigBus::Take(SensorSample& s) {
+  while (sensors_r_ && sensors_r_->Take(sensor_msg_)) {
+    if (FromIdl(sensor_msg_, s)) return true;
+  }
+  return false;
+}
+bool RigBus::Take(ActuatorSample& a) {
+  while (actuators_r_ && actuators_r_->Take(actuator_msg_)) {
+    if (FromIdl(actuator_msg_, a)) return true;
+  }
+  return false;
+}
+bool RigBus::Take(PilotSample& p) {
+  while (pilot_r_ && pilot_r_->Take(pilot_msg_)) {
+    if (FromIdl(pilot_msg_, p)) return true;
+  }
+  return false;
+}
+bool RigBus::Take(StatusSample& s) {
+  while (status_r_ && status_r_->Take(status_msg_)) {
+    if (FromIdl(status_msg_, s)) return true;
+  }
+  return false;
+}
+
+bool RigBus::WaitSensors(std::chrono::nanoseconds t) { return sensors_r_ && sensors_r_->Wait(t); }
+bool RigBus::WaitActuators(std::chrono::nanoseconds t) { return actuators_r_ && actuators_r_->Wait(t); }
+bool RigBus::WaitPilot(std::chrono::nanoseconds t) { return pilot_r_ && pilot_r_->Wait(t); }
+bool RigBus::WaitStatus(std::chrono::nanoseconds t) { return status_r_ && status_r_->Wait(t); }
+bool RigBus::WaitCommands(std::chrono::nanoseconds t) {
+  // Config and control are rare: poll both with half the timeout each.
+  if (config_r_ && config_r_->Wait(t / 2)) return true;
+  return control_r_ && control_r_->Wait(t / 2);
+}
+
+bool RigBus::WaitMatched(int readers, std::chrono::milliseconds timeout) {
+  bool ok = true;
+  if (sensors_w_) ok = ok && sensors_w_->WaitForMatched(readers, timeout);
+  if (pilot_w_) ok = ok && pilot_w_->WaitForMatched(readers, timeout);
+  if (actuators_r_ && !actuators_w_) ok = ok && actuators_r_->WaitForMatched(1, timeout);
+  if (actuators_w_) ok = ok && actuators_w_->WaitForMatched(readers, timeout);
+  if (actuators_w_ && sensors_r_) ok = ok && sensors_r_->WaitForMatched(1, timeout);
+  if (actuators_w_ && pilot_r_) ok = ok && pilot_r_->WaitForMatched(1, timeout);
+  return ok;
+}
+
+void RigBus::AssertLiveliness() {
+  if (actuators_w_) actuators_w_->AssertLiveliness();
+}
+int RigBus::AliveActuatorWriters() const { return actuators_r_ ? actuators_r_->alive_writers() : 0; }
+int RigBus::ActuatorDeadlineMisses() const { return actuators_r_ ? actuators_r_->deadline_misses() : 0; }
+
+}  // namespace clearrig::rig

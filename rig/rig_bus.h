@@ -1,0 +1,87 @@
+#pragma once
+// The rig's DDS bus: the clearrig/ topics a node needs, carrying rig types (conversion at the
+// edge, rig/convert.h). One per node process.
+
+#include <chrono>
+#include <memory>
+
+#include "rig/convert.h"
+#include "rig/dds_node.h"
+
+namespace clearrig::rig {
+
+/// Which node a bus serves: decides the readers and writers it creates.
+enum class BusRole { kPlant, kScas, kDriver };
+
+/// Typed publish/take on the rig topics for one role. Not copyable. Publish/Take of frames are
+/// real-time safe apart from the middleware itself (no allocation in the conversion); Take of a
+/// configuration may allocate and throws std::invalid_argument for an invalid one.
+class RigBus {
+ public:
+  /// Creates the participant and the role's readers/writers. Throws std::runtime_error.
+  RigBus(const DdsNodeOptions& options, BusRole role);
+  ~RigBus();
+  RigBus(const RigBus&) = delete;
+  RigBus& operator=(const RigBus&) = delete;
+
+  bool Publish(const RunConfig& c);      ///< driver; throws std::invalid_argument on a bad config
+  bool Publish(const ControlMsg& c);     ///< driver
+  bool Publish(const SensorSample& s);   ///< plant; false when refused or non-finite
+  bool Publish(const ActuatorSample& a); ///< scas
+  bool Publish(const PilotSample& p);    ///< plant
+  bool Publish(const StatusSample& s);   ///< plant, scas
+
+  bool Take(RunConfig& c);       ///< plant, scas; throws std::invalid_argument on an invalid config
+  bool Take(ControlMsg& c);      ///< plant, scas
+  bool Take(SensorSample& s);    ///< scas, driver (invalid frames are skipped)
+  bool Take(ActuatorSample& a);  ///< plant, driver
+  bool Take(PilotSample& p);     ///< scas, driver
+  bool Take(StatusSample& s);    ///< driver
+
+  /// Waits up to `timeout` for an unread sensor / actuator / pilot / config-or-control sample.
+  bool WaitSensors(std::chrono::nanoseconds timeout);
+  bool WaitActuators(std::chrono::nanoseconds timeout);
+  bool WaitPilot(std::chrono::nanoseconds timeout);
+  bool WaitCommands(std::chrono::nanoseconds timeout);
+  bool WaitStatus(std::chrono::nanoseconds timeout);
+
+  /// SCAS: asserts liveliness of the actuator writer (MANUAL_BY_TOPIC).
+  void AssertLiveliness();
+  /// Plant: number of live actuator writers (SCAS nodes) seen by its actuator reader.
+  int AliveActuatorWriters() const;
+  /// Plant: requested-deadline misses on the actuator reader so far.
+  int ActuatorDeadlineMisses() const;
+  /// Waits until the sensor writer matched `readers` readers and the actuator reader matched a
+  /// writer (plant, before a run), or the actuator writer matched a reader (SCAS, before its
+  /// first answer). Returns false on timeout.
+  bool WaitMatched(int readers, std::chrono::milliseconds timeout);
+  /// The participant node.
+  DdsNode& node() { return *node_; }
+
+ private:
+  std::unique_ptr<DdsNode> node_;
+  std::unique_ptr<Writer<idl::PlantConfig>> config_w_;
+  std::unique_ptr<Writer<idl::RunControl>> control_w_;
+  std::unique_ptr<Writer<idl::SensorFrame>> sensors_w_;
+  std::unique_ptr<Writer<idl::ActuatorFrame>> actuators_w_;
+  std::unique_ptr<Writer<idl::PilotCommand>> pilot_w_;
+  std::unique_ptr<Writer<idl::NodeStatus>> status_w_;
+  std::unique_ptr<Reader<idl::PlantConfig>> config_r_;
+  std::unique_ptr<Reader<idl::RunControl>> control_r_;
+  std::unique_ptr<Reader<idl::SensorFrame>> sensors_r_;
+  std::unique_ptr<Reader<idl::ActuatorFrame>> actuators_r_;
+  std::unique_ptr<Reader<idl::PilotCommand>> pilot_r_;
+  std::unique_ptr<Reader<idl::NodeStatus>> status_r_;
+  // Reused message buffers (PlantConfig is ~12 kB; frames are small).
+  std::unique_ptr<idl::PlantConfig> config_msg_;
+  idl::SensorFrame sensor_msg_;
+  idl::ActuatorFrame actuator_msg_;
+  idl::PilotCommand pilot_msg_;
+  idl::NodeStatus status_msg_;
+  idl::RunControl control_msg_;
+};
+
+/// CLOCK_MONOTONIC now (ns).
+uint64_t MonotonicNs();
+
+}  // namespace clearrig::rig

@@ -1,0 +1,222 @@
+#include "rig/rig_client.h"
+
+#include <unistd.h>
+
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+namespace clearrig::rig {
+
+using Clock = std::chrono::steady_clock;
+
+RigClient::RigClient(const RigClientOptions& options) : opt_(options) {
+  DdsNodeOptions d = options.dds;
+  if (d.name == "clearrig") d.name = "clearrig-driver";
+  bus_ = std::make_unique<RigBus>(d, BusRole::kDriver);
+  // Run ids unique per driver session: pid in the high bits, a counter below.
+  next_run_ = (static_cast<uint64_t>(::getpid()) << 24) | (MonotonicNs() & 0xfff000ULL);
+}
+
+RigClient::~RigClient() = default;
+
+void RigClient::PollStatus() {
+  StatusSample s;
+  while (bus_->Take(s)) nodes_[s.node_id] = NodeView{s, Clock::now()};
+}
+
+void RigClient::SendControl(RunCommand cmd, uint64_t run_id) {
+  ControlMsg m;
+  m.run_id = run_id;
+  m.command = cmd;
+  m.command_seq = ++command_seq_;
+  m.timestamp_ns = MonotonicNs();
+  bus_->Publish(m);
+}
+
+bool RigClient::WaitForNodes(std::chrono::milliseconds timeout) {
+  const auto end = Clock::now() + timeout;
+  for (;;) {
+    PollStatus();
+    bool plant = false, scas = false;
+    const auto now = Clock::now();
+    for (const auto& [id, v] : nodes_) {
+      const bool fresh = now - v.seen < std::chrono::seconds(2);
+      const bool ok = fresh && std::string(v.status.message.data()) != "exiting";
+      if (ok && v.status.kind == NodeKind::kPlant) plant = true;
+      if (ok && v.status.kind == NodeKind::kScas) scas = true;
+    }
+    if (plant && scas) return true;
+    if (Clock::now() > end) return false;
+    bus_->WaitStatus(std::chrono::milliseconds(50));
+  }
+}
+
+void RigClient::ShutdownNodes() { SendControl(RunCommand::kShutdown, 0); }
+
+Recording RigClient::Fly(RunConfig config) {
+  config.run_id = ++next_run_;
+  ValidateRunConfig(config);
+  Recording rec;
+  rec.config = config;
+  const uint64_t run = config.run_id;
+  auto fault = [&](const std::string& why) {
+    rec.outcome = RunOutcome::kRigFault;
+    rec.message = "rig fault: " + why;
+    SendControl(RunCommand::kAbort, run);
+    return rec;
+  };
+  // Drain frames of earlier runs.
+  { SensorSample s; ActuatorSample a; PilotSample p; while (bus_->Take(s)) {} while (bus_->Take(a)) {} while (bus_->Take(p)) {} }
+  bus_->Publish(config);
+  // Wait for both nodes READY with this run. The configuration is re-sent every second: a node
+  // that (re)joined while discovery was incomplete may have missed it.
+  const auto ready_end = Clock::now() + opt_.node_timeout;
+  auto last_sent = Clock::now();
+  for (;;) {
+    if (Clock::now() - last_sent > std::chrono::seconds(1)) {
+      bus_->Publish(config);
+      last_sent = Clock::now();
+    }
+    PollStatus();
+    bool plant = false, scas = false;
+    std::string refused;
+    for (const auto& [id, v] : nodes_) {
+      const auto& st = v.status;
+      if (st.state == NodeState::kFault && st.fault_code == 3 && Clock::now() - v.seen < std::chrono::seconds(1)) {
+        refused = NameOf(st.message);
+      }
+      if (st.run_id != run || st.state != NodeState::kReady) continue;
+      if (st.kind == NodeKind::kPlant) plant = true;
+      if (st.kind == NodeKind::kScas) scas = true;
+    }
+    if (plant && scas) break;
+    if (Clock::now() > ready_end) {
+      return fault(std::string(plant ? "" : "plant ") + (scas ? "" : "scas ") + "not ready" +
+                   (refused.empty() ? "" : " (" + refused + ")"));
+    }
+    bus_->WaitStatus(std::chrono::milliseconds(20));
+  }
+  SendControl(RunCommand::kStart, run);
+  const size_t frames = static_cast<size_t>((config.num_steps + static_cast<uint64_t>(config.frame_divider) - 1) /
+                                            static_cast<uint64_t>(config.frame_divider));
+  rec.sensors.reserve(frames);
+  rec.actuators.reserve(frames);
+  auto last_progress = Clock::now();
+  bool plant_done = false;
+  uint32_t plant_code = 0;
+  std::string plant_msg;
+  Clock::time_point done_at{};
+  for (;;) {
+    bool progressed = false;
+    SensorSample s;
+    while (bus_->Take(s)) {
+      if (s.run_id == run) { rec.sensors.push_back(s); progressed = true; }
+    }
+    ActuatorSample a;
+    while (bus_->Take(a)) {
+      if (a.run_id == run) { rec.actuators.push_back(a); progressed = true; }
+    }
+    PilotSample p;
+    while (bus_->Take(p)) {
+      if (p.run_id == run) rec.pilots.push_back(p);
+    }
+    StatusSample st;
+    while (bus_->Take(st)) {
+      nodes_[st.node_id] = NodeView{st, Clock::now()};
+      if (st.kind == NodeKind::kPlant && st.run_id == run && st.state != NodeState::kRunning &&
+          NameOf(st.message) != "configured" && NameOf(st.message) != "ready" && !plant_done) {
+        plant_done = true;
+        plant_code = st.fault_code;
+        plant_msg = NameOf(st.message);
+        done_at = Clock::now();
+      }
+    }
+    if (progressed) last_progress = Clock::now();
+    if (plant_done) {
+      // Frames travel on other topics than status: collect the tail (bounded wait).
+      const uint64_t div = static_cast<uint64_t>(config.frame_divider);
+      const bool complete = !rec.sensors.empty() && rec.actuators.size() >= rec.sensors.size() &&
+                            rec.sensors.back().step + div >= config.num_steps;
+      if (plant_code != 0 || complete || Clock::now() - done_at > std::chrono::milliseconds(500)) break;
+    }
+    if (Clock::now() - last_progress > opt_.progress_timeout) {
+      return fault("no frames for " + std::to_string(opt_.progress_timeout.count()) + " ms");
+    }
+    bus_->WaitSensors(std::chrono::milliseconds(5));
+  }
+  if (plant_code == 1 || plant_code == 5) return fault(plant_msg);
+  if (plant_code == 4) return fault("aborted");
+  if (plant_code == 2) {
+    rec.outcome = RunOutcome::kDiverged;
+    rec.message = plant_msg;
+  }
+  return rec;
+}
+
+LocalRig::LocalRig(const LocalRigOptions& options) : opt_(options) {
+  plant_ = Start(opt_.plant_exe, "rig-plant");
+  scas_ = Start(opt_.scas_exe, "rig-scas");
+}
+
+LocalRig::~LocalRig() {
+  scas_.Stop();
+  plant_.Stop();
+}
+
+ChildProcess LocalRig::Start(const std::string& exe, const std::string& name) {
+  std::vector<std::string> argv = {exe, "--domain", std::to_string(opt_.dds.domain), "--name", name,
+                                   "--exit-with-parent"};
+  if (!opt_.dds.profile_path.empty()) {
+    argv.push_back("--dds-profile");
+    argv.push_back(opt_.dds.profile_path);
+  }
+  if (opt_.realtime_priority) argv.push_back("--rt");
+  return ChildProcess::Spawn(argv);
+}
+
+namespace {
+// Removes shared-memory ports/segments of dead Fast DDS processes (a crashed node's), using the
+// Fast DDS tool when installed. Segments of live processes are never touched.
+void CleanStaleShm() {
+  if (::access("/usr/bin/fastdds", X_OK) != 0) return;
+  try {
+    ChildProcess c = ChildProcess::Spawn({"/usr/bin/fastdds", "shm", "clean"});
+    if (!c.Wait(std::chrono::milliseconds(5000))) c.Stop();
+  } catch (const std::exception&) {
+  }
+}
+}  // namespace
+
+bool LocalRig::EnsureScasRunning() {
+  if (scas_.running()) return false;
+  CleanStaleShm();
+  scas_ = Start(opt_.scas_exe, "rig-scas");
+  return true;
+}
+
+bool LocalRig::EnsurePlantRunning() {
+  if (plant_.running()) return false;
+  CleanStaleShm();
+  plant_ = Start(opt_.plant_exe, "rig-plant");
+  return true;
+}
+
+std::string DefaultNodeExe(const std::string& name) {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n > 0) {
+    std::string self(buf, static_cast<size_t>(n));
+    const std::string dir = self.substr(0, self.rfind('/'));
+    for (const std::string& cand : {dir + "/" + name, dir + "/../rig/" + name, dir + "/../../rig/" + name}) {
+      if (::access(cand.c_str(), X_OK) == 0) return cand;
+    }
+  }
+#ifdef CLEARRIG_RIG_BIN_DIR
+  const std::string built = std::string(CLEARRIG_RIG_BIN_DIR) + "/" + name;
+  if (::access(built.c_str(), X_OK) == 0) return built;
+#endif
+  return name;
+}
+
+}  // namespace clearrig::rig

@@ -1,0 +1,97 @@
+#pragma once
+// The driver side of the rig: configure the plant for a test point, wait for both nodes, fly,
+// record the trace. Also LocalRig, which starts rig-plant and rig-scas as child processes.
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "rig/child_process.h"
+#include "rig/recording.h"
+#include "rig/rig_bus.h"
+
+namespace clearrig::rig {
+
+/// Options of a RigClient. Plain struct.
+struct RigClientOptions {
+  DdsNodeOptions dds;                                   ///< domain, profile
+  std::chrono::milliseconds node_timeout{10000};        ///< wait for both nodes READY
+  std::chrono::milliseconds progress_timeout{5000};     ///< longest time without a new frame
+};
+
+/// Last status seen from one node.
+struct NodeView {
+  StatusSample status;
+  std::chrono::steady_clock::time_point seen;  ///< when it was received
+};
+
+/// Flies runs on a rig already on the DDS domain. Not copyable; one run at a time.
+class RigClient {
+ public:
+  /// Creates the driver participant. Throws std::runtime_error.
+  explicit RigClient(const RigClientOptions& options);
+  ~RigClient();
+  RigClient(const RigClient&) = delete;
+  RigClient& operator=(const RigClient&) = delete;
+
+  /// Waits until a plant and a SCAS node are on the domain (status seen, not faulted), up to
+  /// `timeout`. Returns false on timeout.
+  bool WaitForNodes(std::chrono::milliseconds timeout);
+  /// Flies one run: publishes `config` (run_id replaced by a fresh one), waits for both nodes
+  /// READY, starts, records every frame until the plant reports the end. A silent node, a
+  /// refused configuration or a stalled run gives outcome kRigFault (never throws for those);
+  /// throws std::invalid_argument for an invalid configuration.
+  Recording Fly(RunConfig config);
+  /// Asks every node to exit (CMD_SHUTDOWN).
+  void ShutdownNodes();
+  /// Last status per node id.
+  std::map<uint32_t, NodeView> nodes() const { return nodes_; }
+
+ private:
+  void PollStatus();
+  void SendControl(RunCommand cmd, uint64_t run_id);
+
+  RigClientOptions opt_;
+  std::unique_ptr<RigBus> bus_;
+  std::map<uint32_t, NodeView> nodes_;
+  uint64_t next_run_ = 0;
+  uint64_t command_seq_ = 0;
+};
+
+/// Paths and options of a local rig (rig-plant + rig-scas started by this process).
+struct LocalRigOptions {
+  std::string plant_exe;   ///< path of rig-plant
+  std::string scas_exe;    ///< path of rig-scas
+  DdsNodeOptions dds;      ///< domain and profile passed to both
+  bool realtime_priority = false;  ///< pass --rt
+};
+
+/// rig-plant and rig-scas as child processes; stopped (SHUTDOWN, then SIGTERM/SIGKILL) on
+/// destruction. Not copyable.
+class LocalRig {
+ public:
+  /// Starts both nodes. Throws std::runtime_error when an executable cannot be started.
+  explicit LocalRig(const LocalRigOptions& options);
+  ~LocalRig();
+  LocalRig(const LocalRig&) = delete;
+  LocalRig& operator=(const LocalRig&) = delete;
+
+  /// Restarts rig-scas when it is not running (e.g. after a crash). Returns true if restarted.
+  bool EnsureScasRunning();
+  /// Restarts rig-plant when it is not running. Returns true if restarted.
+  bool EnsurePlantRunning();
+  ChildProcess& plant() { return plant_; }  ///< the plant process
+  ChildProcess& scas() { return scas_; }    ///< the SCAS process
+
+ private:
+  ChildProcess Start(const std::string& exe, const std::string& name);
+  LocalRigOptions opt_;
+  ChildProcess plant_, scas_;
+};
+
+/// Default paths of rig-plant / rig-scas: next to the running executable, else the build tree
+/// (compiled in), else the bare name.
+std::string DefaultNodeExe(const std::string& name);
+
+}  // namespace clearrig::rig

@@ -1,0 +1,173 @@
+#include <unistd.h>
+
+#include <array>
+#include <thread>
+
+#include "rig/rig_nodes.h"
+
+namespace clearrig::rig {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class ScasNode {
+ public:
+  ScasNode(const NodeOptions& o, const std::atomic<bool>& stop)
+      : opt_(o), stop_(stop), bus_(o.dds, BusRole::kScas) {
+    status_.node_id = static_cast<uint32_t>(::getpid());
+    status_.kind = NodeKind::kScas;
+    CopyName(o.name, status_.name);
+  }
+
+  int Run() {
+    auto last_activity = Clock::now();
+    SetState(NodeState::kUnconfigured, kFaultNone, "started");
+    while (!stop_ && !shutdown_) {
+      bus_.WaitSensors(std::chrono::milliseconds(20));
+      const auto now = Clock::now();
+      if (now - last_liveliness_ > std::chrono::milliseconds(100)) {
+        bus_.AssertLiveliness();
+        last_liveliness_ = now;
+      }
+      RunConfig c;
+      try {
+        while (bus_.Take(c)) {
+          last_activity = now;
+          scas_.Configure(c);
+          config_ = c;
+          configured_ = true;
+          pilots_.fill(PilotSample{});
+          pilot_valid_.fill(false);
+          status_.run_id = c.run_id;
+          // READY only once the frame topics are matched both ways (bounded wait): frames
+          // written before a volatile reader matched would be lost.
+          bus_.WaitMatched(2, opt_.step_timeout);
+          SetState(NodeState::kReady, kFaultNone, "configured");
+        }
+      } catch (const std::exception& e) {
+        configured_ = false;
+        SetState(NodeState::kFault, kFaultBadConfig, e.what());
+      }
+      ControlMsg m;
+      while (bus_.Take(m)) {
+        last_activity = now;
+        if (m.command == RunCommand::kShutdown) shutdown_ = true;
+        if (m.command == RunCommand::kReset) {
+          configured_ = false;
+          SetState(NodeState::kUnconfigured, kFaultNone, "reset");
+        }
+        if ((m.command == RunCommand::kAbort || m.command == RunCommand::kStop) && configured_ &&
+            (m.run_id == 0 || m.run_id == config_.run_id)) {
+          scas_.Configure(config_);
+          SetState(NodeState::kReady, kFaultNone, "ready");
+        }
+        if (m.command == RunCommand::kStart && configured_ && m.run_id == config_.run_id &&
+            status_.state == NodeState::kReady) {
+          // The first frame of the run may already have started it; otherwise start now.
+          status_.run_id = config_.run_id;
+          SetState(NodeState::kRunning, kFaultNone, "running");
+        }
+      }
+      Pump();
+      if (Clock::now() - last_status_ >= opt_.status_period) PublishStatus();
+      if (opt_.idle_exit_s > 0 && Clock::now() - last_activity > std::chrono::duration<double>(opt_.idle_exit_s)) break;
+    }
+    SetState(NodeState::kUnconfigured, kFaultNone, "exiting");
+    return 0;
+  }
+
+ private:
+  // Answers every sensor frame of the configured run. Real-time path: no allocation.
+  void Pump() {
+    TakePilots();
+    SensorSample s;
+    while (configured_ && bus_.Take(s)) {
+      if (s.run_id != config_.run_id) continue;
+      if (status_.state == NodeState::kReady) {
+        status_.run_id = config_.run_id;
+        SetState(NodeState::kRunning, kFaultNone, "running");
+      }
+      const PilotSample* pilot = FindPilot(s.pilot_step);
+      const auto deadline = Clock::now() + opt_.step_timeout;
+      while (pilot == nullptr && Clock::now() < deadline && !stop_) {
+        bus_.WaitPilot(std::chrono::milliseconds(10));
+        TakePilots();
+        pilot = FindPilot(s.pilot_step);
+      }
+      if (pilot == nullptr) {
+        SetState(NodeState::kFault, kFaultPilotMissing, "pilot command missing");
+        continue;
+      }
+      if (!answer_matched_) {  // once per process: plant and driver readers (bounded wait)
+        bus_.WaitMatched(2, opt_.step_timeout);
+        answer_matched_ = true;
+      }
+      ActuatorSample a = scas_.Step(s, *pilot);
+      a.timestamp_ns = MonotonicNs();
+      bus_.Publish(a);
+      ++steps_;
+      status_.step = s.step;
+      if (s.step + static_cast<uint64_t>(config_.frame_divider) >= config_.num_steps) {
+        scas_.Configure(config_);  // fresh law state for the next run (end of run: may allocate)
+        SetState(NodeState::kReady, kFaultNone, "done");
+      }
+      const auto now = Clock::now();
+      if (now - last_liveliness_ > std::chrono::milliseconds(100)) {
+        bus_.AssertLiveliness();
+        last_liveliness_ = now;
+      }
+    }
+  }
+
+  void TakePilots() {
+    PilotSample p;
+    while (bus_.Take(p)) {
+      if (p.run_id != config_.run_id) continue;
+      const size_t slot = static_cast<size_t>(p.step % kPilotSlots);
+      pilots_[slot] = p;
+      pilot_valid_[slot] = true;
+    }
+  }
+  const PilotSample* FindPilot(uint64_t step) const {
+    const size_t slot = static_cast<size_t>(step % kPilotSlots);
+    return pilot_valid_[slot] && pilots_[slot].step == step ? &pilots_[slot] : nullptr;
+  }
+
+  void SetState(NodeState s, uint32_t code, const std::string& msg) {
+    status_.state = s;
+    status_.fault_code = code;
+    CopyName(msg, status_.message);
+    PublishStatus();
+  }
+  void PublishStatus() {
+    status_.timestamp_ns = MonotonicNs();
+    status_.loops = steps_;
+    bus_.Publish(status_);
+    last_status_ = Clock::now();
+  }
+
+  static constexpr uint64_t kPilotSlots = 4096;
+  NodeOptions opt_;
+  const std::atomic<bool>& stop_;
+  RigBus bus_;
+  ScasStepper scas_;
+  RunConfig config_;
+  bool configured_ = false;
+  bool shutdown_ = false;
+  bool answer_matched_ = false;
+  uint64_t steps_ = 0;
+  std::array<PilotSample, kPilotSlots> pilots_{};
+  std::array<bool, kPilotSlots> pilot_valid_{};
+  StatusSample status_;
+  Clock::time_point last_status_{}, last_liveliness_{};
+};
+
+}  // namespace
+
+int RunScasNode(const NodeOptions& options, const std::atomic<bool>& stop) {
+  if (options.realtime_priority) TryRealtimePriority();
+  auto node = std::make_unique<ScasNode>(options, stop);
+  return node->Run();
+}
+
+}  // namespace clearrig::rig

@@ -1,0 +1,66 @@
+#pragma once
+// A local rig (rig-plant + rig-scas child processes on a per-test-process DDS domain) and a
+// QTW test point, shared by the rig tests.
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "clearance/models/model_registry.h"
+#include "clearance/models/pi_rate_scas.h"
+#include "rig/rig_client.h"
+#include "rig/test_point.h"
+#include "tests/dds/test_domain.h"
+
+namespace clearrig::test {
+
+/// QTW at tilt `tilt` with the baseline gains, pitch step 0.05 rad at 0.1 s, 1 kHz, lockstep.
+inline rig::RunConfig QtwPoint(const std::string& point = "15", uint64_t steps = 2000) {
+  auto model = clearance::models::MakeBuiltinModel("qtw");
+  auto scas = clearance::models::MakeBuiltinScas("qtw", "baseline");
+  const auto* pi = dynamic_cast<const clearance::models::PiRateScas*>(scas.get());
+  if (pi == nullptr) throw std::runtime_error("qtw baseline is not a PI+rate law");
+  rig::RunConfig c = rig::PointConfig(*model, *pi, model->OperatingPoint(point), point);
+  c.mode = rig::StepMode::kLockstep;
+  c.plant_rate_hz = 1000.0;
+  c.frame_divider = 1;
+  c.num_steps = steps;
+  c.manoeuvre.kind = rig::ManoeuvreKind::kPitchStep;
+  c.manoeuvre.amplitude_rad = 0.05;
+  c.manoeuvre.start_s = 0.1;
+  return c;
+}
+
+/// One local rig per test binary, started on first use.
+class RigEnv {
+ public:
+  static RigEnv& Get() {
+    static RigEnv env;
+    return env;
+  }
+  rig::RigClient& client() { return *client_; }
+  rig::LocalRig& local() { return *local_; }
+  /// Restarts a crashed node and waits for both on the domain.
+  void Heal() {
+    local_->EnsureScasRunning();
+    local_->EnsurePlantRunning();
+    ASSERT_TRUE(client_->WaitForNodes(std::chrono::seconds(15)));
+  }
+
+ private:
+  RigEnv() {
+    rig::LocalRigOptions o;
+    o.plant_exe = CLEARRIG_RIG_PLANT;
+    o.scas_exe = CLEARRIG_RIG_SCAS;
+    o.dds.domain = TestDomain();
+    local_ = std::make_unique<rig::LocalRig>(o);
+    rig::RigClientOptions co;
+    co.dds.domain = o.dds.domain;
+    client_ = std::make_unique<rig::RigClient>(co);
+    client_->WaitForNodes(std::chrono::seconds(15));
+  }
+  std::unique_ptr<rig::LocalRig> local_;
+  std::unique_ptr<rig::RigClient> client_;
+};
+
+}  // namespace clearrig::test

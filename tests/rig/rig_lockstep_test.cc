@@ -1,0 +1,153 @@
+// Lockstep runs through real rig-plant / rig-scas processes on the loopback profile.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "clearance/lti/discretize.h"
+#include "clearance/models/discrete_scas.h"
+#include "rig/recording.h"
+#include "rig/scas_stepper.h"
+#include "tests/rig/rig_fixture.h"
+
+using namespace clearrig;
+using namespace std::chrono_literals;
+
+namespace {
+
+// Independent reference of the sampled-data loop: exact ZOH plant (clearance::DiscretizeZoh)
+// and the core discrete law, actuator frame k applied over [k, k+1). Returns theta(k).
+std::vector<double> ReferenceTheta(const rig::RunConfig& c) {
+  const auto g = clearance::DiscretizeZoh(c.model, 1.0 / c.plant_rate_hz);
+  auto law = clearance::models::DiscreteScas::PiRate(
+      rig::CoreLawConfig(c.law, c.model.input_names, "theta", "q"), c.model.input_names, c.plant_rate_hz);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(g.num_states());
+  std::vector<double> theta;
+  const int th = c.model.StateIndex("theta"), q = c.model.StateIndex("q");
+  for (uint64_t k = 0; k < c.num_steps; ++k) {
+    theta.push_back(x(th));
+    clearance::models::SensorInputs s;
+    s.value[0] = x(th);
+    s.value[1] = x(q);
+    clearance::models::PilotInputs p;
+    p.value[0] = static_cast<double>(k) / c.plant_rate_hz >= c.manoeuvre.start_s ? c.manoeuvre.amplitude_rad : 0.0;
+    const auto u = law.Step(s, p);
+    Eigen::VectorXd uv(g.num_inputs());
+    for (int i = 0; i < g.num_inputs(); ++i) uv(i) = u.command[static_cast<size_t>(i)];
+    x = g.a * x + g.b * uv;
+  }
+  return theta;
+}
+
+TEST(RigLockstep, qtw_tilt15_pitch_step_equals_offline_simulation_to_1e9) {
+  auto& env = test::RigEnv::Get();
+  env.Heal();
+  const rig::RunConfig c = test::QtwPoint("15", 2000);
+  const rig::Recording rec = env.client().Fly(c);
+  ASSERT_EQ(rec.outcome, rig::RunOutcome::kCompleted) << rec.message;
+  ASSERT_EQ(rec.sensors.size(), 2000u);
+  ASSERT_EQ(rec.actuators.size(), 2000u);
+  const rig::Recording off = rig::SimulateOffline(rec.config);
+  EXPECT_LE(rig::MaxTraceDifference(rec, off), 1e-9);
+  // And against the independent reference loop.
+  const auto theta = ReferenceTheta(rec.config);
+  const int th = c.theta_output;
+  double worst = 0.0;
+  for (size_t k = 0; k < theta.size(); ++k) worst = std::max(worst, std::abs(rec.sensors[k].y[static_cast<size_t>(th)] - theta[k]));
+  EXPECT_LE(worst, 1e-9);
+  // The step was actually flown: theta moves towards the 0.05 rad command.
+  EXPECT_GT(std::abs(rec.sensors.back().y[static_cast<size_t>(th)]), 0.005);
+}
+
+TEST(RigLockstep, two_noisy_runs_from_the_same_seed_are_bit_identical_under_load) {
+  auto& env = test::RigEnv::Get();
+  env.Heal();
+  rig::RunConfig c = test::QtwPoint("15", 1500);
+  for (auto& s : c.sensors) s.noise_std = 0.0;
+  c.sensors.assign(static_cast<size_t>(c.model.num_outputs()), rig::SensorModel{1e-3, 0.0, 1e-5, 2});
+  c.noise_seed = 1234;
+  const rig::Recording a = env.client().Fly(c);
+  ASSERT_EQ(a.outcome, rig::RunOutcome::kCompleted) << a.message;
+  // Second run while two threads burn CPU (bounded: they stop with the run).
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> burners;
+  for (int i = 0; i < 2; ++i) {
+    burners.emplace_back([&stop] {
+      volatile double z = 1.0;
+      while (!stop) z = z * 1.0000001 + 1e-9;
+    });
+  }
+  const rig::Recording b = env.client().Fly(c);
+  stop = true;
+  for (auto& t : burners) t.join();
+  ASSERT_EQ(b.outcome, rig::RunOutcome::kCompleted) << b.message;
+  EXPECT_TRUE(rig::BitIdentical(a, b));
+  // The noise is really there: the run differs from a noiseless one.
+  rig::RunConfig quiet = c;
+  quiet.sensors.assign(quiet.sensors.size(), rig::SensorModel{});
+  EXPECT_GT(rig::MaxTraceDifference(a, rig::SimulateOffline(quiet)), 1e-5);
+}
+
+TEST(RigLockstep, recorded_run_replays_through_the_law_exactly) {
+  auto& env = test::RigEnv::Get();
+  env.Heal();
+  rig::RunConfig c = test::QtwPoint("30", 800);
+  c.manoeuvre.kind = rig::ManoeuvreKind::kDoublet;
+  c.manoeuvre.duration_s = 0.2;
+  const rig::Recording rec = env.client().Fly(c);
+  ASSERT_EQ(rec.outcome, rig::RunOutcome::kCompleted) << rec.message;
+  const std::string path = ::testing::TempDir() + "/clearrig_replay_test.rec";
+  rig::SaveRecording(rec, path);
+  const rig::Recording loaded = rig::LoadRecording(path);
+  std::remove(path.c_str());
+  const auto replayed = rig::ReplayScas(loaded);
+  ASSERT_EQ(replayed.size(), rec.actuators.size());
+  for (size_t k = 0; k < replayed.size(); ++k) {
+    ASSERT_EQ(replayed[k].step, rec.actuators[k].step);
+    for (int i = 0; i < rig::kMaxInputs; ++i) {
+      ASSERT_EQ(replayed[k].u_cmd[static_cast<size_t>(i)], rec.actuators[k].u_cmd[static_cast<size_t>(i)]) << "step " << k;
+    }
+  }
+}
+
+TEST(RigFault, killing_rig_scas_mid_run_gives_a_rig_fault_and_a_restarted_scas_is_picked_up) {
+  auto& env = test::RigEnv::Get();
+  env.Heal();
+  rig::RunConfig c = test::QtwPoint("15", 2000000);  // long enough to be killed mid-run
+  std::thread killer([&env] {
+    std::this_thread::sleep_for(400ms);
+    env.local().scas().Signal(SIGKILL);
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  const rig::Recording rec = env.client().Fly(c);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  killer.join();
+  EXPECT_EQ(rec.outcome, rig::RunOutcome::kRigFault) << rec.message;
+  EXPECT_FALSE(rec.sensors.empty());
+  // Deadline: liveliness lease 0.5 s (+0.6 s grace), at worst the 3 s step timeout, + margin.
+  EXPECT_LT(s, 0.4 + 3.0 + 1.5) << "rig fault not detected within the deadline";
+  // GIVEN a restarted rig-scas (stale SHM segments of the killed one on disk)
+  // WHEN the next point is flown THEN it completes normally.
+  env.Heal();
+  // The evaluator's policy: a rig fault is retried once (the first run after a crash may still
+  // see the dead node's endpoints until its 2 s participant lease expires).
+  rig::Recording next = env.client().Fly(test::QtwPoint("15", 500));
+  if (next.outcome == rig::RunOutcome::kRigFault) {
+    std::printf("retrying once after: %s\n", next.message.c_str());
+    env.Heal();
+    next = env.client().Fly(test::QtwPoint("15", 500));
+  }
+  EXPECT_EQ(next.outcome, rig::RunOutcome::kCompleted) << next.message << " first: " << rec.message;
+  EXPECT_EQ(next.actuators.size(), 500u);
+  for (const auto& [id, v] : env.client().nodes()) {
+    std::printf("node %u kind %u state %s run %llu msg '%s'\n", id, static_cast<unsigned>(v.status.kind),
+                rig::NodeStateName(v.status.state), static_cast<unsigned long long>(v.status.run_id),
+                rig::NameOf(v.status.message).c_str());
+  }
+}
+
+}  // namespace
