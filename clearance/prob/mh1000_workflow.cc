@@ -89,6 +89,8 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
+std::vector<std::string> Mh1000CriterionNames() { return {"S_RSRA", "S_RPRA"}; }
+
 Mh1000ClosedLoop EvaluateMh1000(const models::Mh1000Model& model, const Eigen::RowVector4d& k,
                                 const Eigen::VectorXd& pi, const PitchPerformanceSpec& perf) {
   CheckSize(model, pi.size());

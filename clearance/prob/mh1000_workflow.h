@@ -37,11 +37,8 @@ struct Mh1000ClosedLoop {
   double phase_delay_s = 0.0;     ///< tau_p (s); 0 when the phase never reaches -180 deg
 };
 
-/// Criterion names of the evaluator, in verdict order.
-inline const std::vector<std::string>& Mh1000CriterionNames() {
-  static const std::vector<std::string> kNames = {"S_RSRA", "S_RPRA"};
-  return kNames;
-}
+/// Criterion names of the evaluator, in verdict order: {"S_RSRA", "S_RPRA"}.
+std::vector<std::string> Mh1000CriterionNames();
 
 /// Closed-loop figures at parameter vector pi (model order, SI). Throws std::invalid_argument
 /// when pi has the wrong size; lti exceptions propagate.
