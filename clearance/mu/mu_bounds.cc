@@ -206,7 +206,7 @@ class UpperObjective {
 };
 
 // BFGS with Armijo backtracking on the smoothed objective; tracks the best exact lambda_max.
-void Bfgs(UpperObjective& obj, double t, int iters, double tol, VectorXd* th, double* best_exact,
+void Bfgs(UpperObjective& obj, double t, int iters, double tol, double stop_sq, VectorXd* th, double* best_exact,
           VectorXd* best_th) {
   const int p = static_cast<int>(th->size());
   VectorXd g(p), gn(p);
@@ -219,7 +219,7 @@ void Bfgs(UpperObjective& obj, double t, int iters, double tol, VectorXd* th, do
   Eigen::MatrixXd hinv = Eigen::MatrixXd::Identity(p, p);
   const double scale0 = std::max(std::abs(f), 1e-300);
   for (int k = 0; k < iters; ++k) {
-    if (g.norm() <= tol * scale0) break;
+    if (g.norm() <= tol * scale0 || *best_exact < stop_sq) break;
     VectorXd dir = -hinv * g;
     if (dir.dot(g) >= 0) {
       hinv.setIdentity();
@@ -466,23 +466,32 @@ UpperBound MuUpperBound(const MatrixXcd& m, const BlockStructure& s, const MuOpt
     return out;
   }
   VectorXd th = out.scalings;
-  if (warm && warm->size() == l.total && warm->allFinite()) th = *warm;
+  const bool warm_ok = warm && warm->size() == l.total && warm->allFinite();
+  if (warm_ok) th = *warm;
   else OsborneStart(m, s, l, &th);
   UpperObjective obj(m, s, l);
   double best = std::numeric_limits<double>::infinity();
   VectorXd best_th = th;
-  // Stage 1: D only (complex bound); stage 2: D and G when real blocks exist.
-  for (int stage = 0; stage < (s.HasReal() ? 2 : 1); ++stage) {
+  const double stop_sq = opt.stop_below > 0 ? opt.stop_below * opt.stop_below : -1.0;
+  // Stage 1: D only (complex bound); stage 2: D and G when real blocks exist. A warm start
+  // (scalings of a neighbouring frequency, G included) skips the D-only pass and the coarsest
+  // smoothing; every iterate is a certified bound, so this changes only the effort.
+  const int first_stage = warm_ok && s.HasReal() ? 1 : 0;
+  static constexpr double kCold[] = {20.0, 200.0, 2000.0, 20000.0};
+  static constexpr double kWarm[] = {2000.0, 20000.0};
+  for (int stage = first_stage; stage < (s.HasReal() ? 2 : 1); ++stage) {
     obj.set_has_g(stage == 1);
     if (stage == 1) {
       best = std::numeric_limits<double>::infinity();
       th = best_th;
     }
-    for (double kappa : {20.0, 200.0, 2000.0, 20000.0}) {
+    const double* kb = warm_ok ? kWarm : kCold;
+    const int kn = warm_ok ? 2 : 4;
+    for (int ki = 0; ki < kn && !(best < stop_sq); ++ki) {
       double ex = 0.0;
       obj.Eval(th, 1.0, &ex, nullptr);
-      const double t = kappa / std::max(std::abs(ex), 1e-300);
-      Bfgs(obj, t, opt.bfgs_iterations, opt.tolerance, &th, &best, &best_th);
+      const double t = kb[ki] / std::max(std::abs(ex), 1e-300);
+      Bfgs(obj, t, opt.bfgs_iterations, opt.tolerance, stop_sq, &th, &best, &best_th);
       th = best_th;
     }
     if (stage == 0 && !s.HasReal()) break;

@@ -22,6 +22,9 @@ struct MuOptions {
   bool compute_lower = true;       ///< false: ComputeMu returns lower = 0
   bool allow_closed_form = true;   ///< use the exact 2x2 formula for two 1x1 complex blocks
   std::uint32_t seed = 7;          ///< seed of the deterministic random starts
+  /// Early exit: stop optimising as soon as a certified bound below this value is found (the
+  /// result is still a valid upper bound, just not the tightest). 0: always optimise fully.
+  double stop_below = 0.0;
 };
 
 /// Upper bound and its certificate. Plain value type.

@@ -86,7 +86,9 @@ ParametricMuReport AnalyseParametricLft(const ParametricLft& lft, const SweepOpt
   auto m = [&](double w) { return fr.EvalJw(w); };
   ParametricMuReport r;
   r.names = lft.names;
-  const MuSweepResult sw = MuSweep(m, lft.structure, opt);
+  SweepOptions po = opt;
+  po.peak_only = true;  // the report keeps only the peak
+  const MuSweepResult sw = MuSweep(m, lft.structure, po);
   r.mu_upper = sw.peak.value;
   r.peak_w_rad_s = sw.peak.w_rad_s;
   r.mu_lower = sw.at_peak.lower;

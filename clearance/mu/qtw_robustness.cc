@@ -181,8 +181,15 @@ QtwRobustnessResult EvaluateQtwDesignPoint(const QtwPointInput& in) {
     c.w_s_inv.push_back(1.0 / wsm(w));
     c.s_nominal.push_back(std::abs(nw(1, 1)) / wsm(w));
     // Skewed mu with Delta fixed (|Delta| <= 1) and Delta_P free: mu^s = max |F_u(N, Delta)| (eq. 32).
-    const SkewedMuResult sk = SkewedMu(nw, rp, {false, true}, mo, false, 40);
-    c.s_wc.push_back(sk.upper / wsm(w));
+    // For 1x1 blocks with |N11| < 1 this is the exact worst case of the Moebius map
+    // Delta -> N22 + N12 N21 Delta / (1 - N11 Delta): the image of the unit disc is the disc with
+    // centre N22 + b conj(a) / (1 - |a|^2), radius |b| / (1 - |a|^2) (a = N11, b = N12 N21);
+    // otherwise the bisection of SkewedMu (tested equal: SkewedMu.EqualsWorstCaseGainOfMobiusMap).
+    const cd a = nw(0, 0), b = nw(0, 1) * nw(1, 0);
+    const double den = 1.0 - std::norm(a);
+    const double nu = den > 1e-9 ? std::abs(nw(1, 1) + b * std::conj(a) / den) + std::abs(b) / den
+                                 : SkewedMu(nw, rp, {false, true}, mo, false, 40).upper;
+    c.s_wc.push_back(nu / wsm(w));
   }
   const int pk = in.sweep.max_peaks, it = in.sweep.refine_iterations;
   const Peak rs = RefinePeak([&](double w) { return std::abs(fr.EvalJw(w)(0, 0)); }, c.w_rad_s, c.n11_mag, pk, it);

@@ -93,6 +93,7 @@ std::vector<double> MuSensitivities(const MatrixOfFrequency& m, const BlockStruc
                                     const SweepOptions& opt) {
   SweepOptions o = opt;
   o.lower_at_peak = false;
+  o.peak_only = true;  // only the peaks are used
   const double base = MuSweep(m, s, o).peak.value;
   std::vector<double> sens;
   for (size_t j = 0; j < s.blocks.size(); ++j) {

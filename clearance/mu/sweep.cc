@@ -58,11 +58,15 @@ MuSweepResult MuSweep(const MatrixOfFrequency& m, const BlockStructure& s, const
   r.upper.reserve(r.w_rad_s.size());
   Eigen::VectorXd warm;
   std::vector<Eigen::VectorXd> scal;
+  MuOptions go = opt.mu;
+  double running = 0.0;
   for (double w : r.w_rad_s) {
-    const UpperBound ub = MuUpperBound(m(w), s, opt.mu, warm.size() ? &warm : nullptr);
+    if (opt.peak_only) go.stop_below = running;
+    const UpperBound ub = MuUpperBound(m(w), s, go, warm.size() ? &warm : nullptr);
     warm = ub.scalings;
-    scal.push_back(ub.scalings);
+    scal.push_back(warm);
     r.upper.push_back(ub.value);
+    running = std::max(running, ub.value);
   }
   Eigen::VectorXd pw;
   auto f = [&](double w) {

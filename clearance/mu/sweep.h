@@ -19,6 +19,10 @@ struct SweepOptions {
   int max_peaks = 3;             ///< local maxima refined (largest first)
   int refine_iterations = 30;    ///< golden-section steps per peak (on log w)
   bool lower_at_peak = true;     ///< compute the lower bound (and worst Delta) at the peak
+  /// Peak search only: at a grid frequency the upper-bound optimisation stops once it certifies a
+  /// value below the largest grid value so far (MuSweepResult::upper then holds valid but not
+  /// tightest bounds away from the peak; the peak itself is unaffected). false: exact curves.
+  bool peak_only = false;
   MuOptions mu;                  ///< options of each bound computation
 };
 

@@ -48,11 +48,12 @@ void BM_RealMu14Sweep(benchmark::State& st) {
   const FrequencyResponder fr(lft.m);
   SweepOptions opt;
   opt.lower_at_peak = false;
+  opt.peak_only = st.range(0) != 0;  // 1: peak search (early exit below the running peak)
   for (auto _ : st) benchmark::DoNotOptimize(MuSweep([&](double w) { return fr.EvalJw(w); }, lft.structure, opt).peak.value);
   st.counters["blocks"] = static_cast<double>(lft.structure.blocks.size());
   st.counters["dim"] = static_cast<double>(lft.structure.Dimension());
 }
-BENCHMARK(BM_RealMu14Sweep)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RealMu14Sweep)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_RealMu14SigmaMaxBaseline(benchmark::State& st) {
   const ParametricLft lft = Mh1000Lft("K1", Mh1000NonCriticalParameters());
