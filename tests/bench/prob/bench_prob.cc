@@ -3,7 +3,7 @@
 // naive baseline (dynamic path: Linearize + generic Close into StateSpace + clearance::Modes)
 // measured in the same run; RGS wall time with the paper's settings (eps 4e-5, delta 3e-4,
 // N_K = 202790, 2 critical parameters, 4 vertices) on one thread. Run:
-//   build-prob/tests/bench/prob/bench_prob --benchmark_min_time=1
+//   <build>/tests/bench/prob/bench_prob --benchmark_min_time=1   # <build>: any build dir of this tree
 #include <memory>
 #include <vector>
 
