@@ -77,6 +77,14 @@ class ModalCriterion final : public Base {
   std::vector<ModeWindow> windows_;
 };
 
+// Frequency grid of the margin and bandwidth criteria: 50 points per decade, every crossing then
+// refined by root finding (lti/margins.h); model show uses the default 200 per decade.
+MarginOptions CriterionGrid() {
+  MarginOptions o;
+  o.points_per_decade = 50;
+  return o;
+}
+
 const models::ClosedLoop& RequireLoop(const LoopPoint& point, const std::string& who) {
   if (point.loop == nullptr) throw std::logic_error("criterion '" + who + "' needs the closed loop");
   return *point.loop;
@@ -94,7 +102,7 @@ class MarginsCriterion final : public Base {
     if (loop.loop.num_states() == 0 && loop.loop.num_inputs() == 0)
       throw std::invalid_argument("criterion '" + name() + "': the control law has no scalar loop-break point");
     if (!IsStable(loop.system.a)) return {false, -1.0};
-    const Margins m = ComputeMargins(loop.loop);
+    const Margins m = ComputeMargins(loop.loop, CriterionGrid());
     const double gm = m.gain_margin_infinite() ? kInf : m.gain_margin_db;
     const double pm = m.phase_margin_infinite() ? kInf : m.phase_margin_deg;
     double margin = std::min(gm_db_ > 0 ? (gm - gm_db_) / gm_db_ : gm - gm_db_,
@@ -133,9 +141,11 @@ class BandwidthCriterion final : public Base {
   CriterionVerdict Evaluate(const LoopPoint& point) const override {
     const StateSpace g = CommandResponse(point, name());
     if (!IsStable(g.a)) return {false, -1.0};
-    const PitchBandwidth bw = ComputePitchBandwidth(g);
+    const PitchBandwidth bw = ComputePitchBandwidth(g, CriterionGrid());
     double margin = WindowMargin(bw.bandwidth_rad_s, bw_lo_, bw_hi_);
-    margin = std::min(margin, std::isfinite(bw.phase_delay_s) ? WindowMargin(bw.phase_delay_s, tau_lo_, tau_hi_) : -1.0);
+    // No -180 deg crossing: the phase delay is not measurable and counts as 0 s (as in seed 000's RPRA).
+    const double tau = std::isfinite(bw.phase_delay_s) ? bw.phase_delay_s : 0.0;
+    margin = std::min(margin, WindowMargin(tau, tau_lo_, tau_hi_));
     return {margin >= 0.0, margin};
   }
 

@@ -21,7 +21,7 @@ criteria:
     phase_delay_s: [0, 0.05]
 stages:
   - {name: nominal, method: nominal}
-  - {name: grid, method: grid, axes: [flight_speed_mps, mass_kg], points: 33}
+  - {name: grid, method: grid, axes: [flight_speed_mps, mass_kg], points: 21}
   - name: map-speed-mass
     method: polynomial
     axes: [flight_speed_mps, mass_kg]
@@ -32,13 +32,14 @@ stages:
     region: [{half_plane: {sigma: 0.1}}, {sector: {zeta_min: 0.1}}]
   - name: monte-carlo
     method: probabilistic
-    epsilon: 0.03
-    delta: 0.03
+    samples: 1000
     degradation:
       parameters: [flight_speed_mps, altitude_m, mass_kg, wingspan_m, mean_aero_chord_m, wing_surface_m2, pitch_inertia_kgm2]
       frozen: [C_X, C_Z, C_m, C_Xq, C_Zq, C_mq, C_Xdelta, C_Zdelta, C_mdelta]
-      rho: [0, 0.5, 1.0, 1.5]
+      rho: [0, 0.75, 1.5]
   - name: parametric-mu
     method: mu
     study: parametric
+    parameters: [C_Zq, C_mq, C_Zdelta, C_mdelta]
     free: [C_mq, C_mdelta]
+    frequencies: 60
