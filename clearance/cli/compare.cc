@@ -249,12 +249,17 @@ bool SameYaml(const YAML::Node& a, const YAML::Node& b) {
 
 std::string Compact(const YAML::Node& n) {
   if (!n.IsDefined()) return "(absent)";
-  if (n.IsScalar()) return n.Scalar();
-  YAML::Emitter e;
-  e.SetMapFormat(YAML::Flow);
-  e.SetSeqFormat(YAML::Flow);
-  e << n;
-  std::string s = e.c_str();
+  std::string s;
+  if (n.IsScalar()) {
+    s = n.Scalar();
+  } else {
+    YAML::Emitter e;
+    e.SetMapFormat(YAML::Flow);
+    e.SetSeqFormat(YAML::Flow);
+    e << n;
+    s = e.c_str();
+  }
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
   for (char& ch : s)
     if (ch == '\n') ch = ' ';
   if (s.size() > 120) s = s.substr(0, 117) + "...";
@@ -311,9 +316,14 @@ std::string G(double v, int digits = 4) {
 }
 std::string G(const json& v, int digits = 4) { return G(Dbl(v), digits); }
 
-std::string ParamsText(const json& params) {
+/// "name=value ..." in `order` (then any other keys of `params`).
+std::string ParamsText(const json& params, const std::vector<std::string>& order = {}) {
   std::string s;
-  for (const auto& kv : params.items()) s += (s.empty() ? "" : " ") + kv.key() + "=" + G(kv.value(), 6);
+  for (const auto& n : order)
+    if (params.contains(n)) s += (s.empty() ? "" : " ") + n + "=" + G(params[n], 6);
+  for (const auto& kv : params.items())
+    if (std::find(order.begin(), order.end(), kv.key()) == order.end())
+      s += (s.empty() ? "" : " ") + kv.key() + "=" + G(kv.value(), 6);
   return s;
 }
 
@@ -394,10 +404,13 @@ json ComparePoints(const StoredStage& b, const StoredStage& c, const CompareOpti
     const double fc = nc ? static_cast<double>(cleared_c) / static_cast<double>(nc) : kNaN;
     const double lost_fraction =
         nb ? static_cast<double>(lost.size()) / static_cast<double>(nb) : 0.0;
-    const bool regression = gated && !lost.empty() && lost_fraction > o.tolerance_area;
+    // A node lost on "all" is lost on some criterion: the conjunction is reported, gated only
+    // when it is the stage's only entry.
+    const bool gate_this = gated && (kb >= 0 || crits.size() == 1);
+    const bool regression = gate_this && !lost.empty() && lost_fraction > o.tolerance_area;
     json e = {{"criterion", cr.first},
               {"kind", "points"},
-              {"gated", gated},
+              {"gated", gate_this},
               {"baseline", {{"n", nb}, {"cleared", cleared_b}, {"fraction", Num(fb)}}},
               {"candidate", {{"n", nc}, {"cleared", cleared_c}, {"fraction", Num(fc)}}},
               {"delta_fraction", Num(fc - fb)},
@@ -415,7 +428,7 @@ json ComparePoints(const StoredStage& b, const StoredStage& c, const CompareOpti
                         " > tolerance " + Pct(o.tolerance_area) + "):";
       for (const auto& p : e["lost_points"])
         msg += " #" + std::to_string(p["index"].get<std::int64_t>()) + " [" +
-               ParamsText(p["params"]) + "]";
+               ParamsText(p["params"], b.parameters) + "]";
       if (lost.size() > e["lost_points"].size()) msg += " ...";
       regressions->push_back(msg);
     }
@@ -545,8 +558,10 @@ json CompareBoxes(const StoredStage& b, const StoredStage& c, const CompareOptio
     for (const auto& x : e["lost_boxes"]) {
       msg += " #" + std::to_string(x["index"].get<std::int64_t>()) + " [";
       std::string bs;
-      for (const auto& kv : x["bounds"].items())
-        bs += (bs.empty() ? "" : " ") + kv.key() + "=" + G(kv.value()[0], 5) + ".." + G(kv.value()[1], 5);
+      for (std::size_t d : dims) {
+        const json& v = x["bounds"][b.parameters[d]];
+        bs += (bs.empty() ? "" : " ") + b.parameters[d] + "=" + G(v[0], 5) + ".." + G(v[1], 5);
+      }
       msg += bs + "]";
     }
     if (lost.size() > e["lost_boxes"].size()) msg += " ...";
@@ -667,7 +682,7 @@ json CompareHil(const StoredStage& b, const StoredStage& c, std::vector<std::str
               {"changed", rb.verdict != rc->verdict},
               {"regression", regression}};
     const std::string what = "stage '" + b.name + "' (hil), point " + std::to_string(rb.point_index) +
-                             " '" + rb.label + "' [" + ParamsText(params) + "]";
+                             " '" + rb.label + "' [" + ParamsText(params, b.parameters) + "]";
     if (regression)
       regressions->push_back(what + ": " + rb.verdict + " -> " + rc->verdict +
                              (rc->verdict == "rig_fault" ? " (" + rc->fault + ")" : " (rig margin " + G(rb.margin) + " -> " + G(rc->margin) + ")"));
@@ -680,6 +695,35 @@ json CompareHil(const StoredStage& b, const StoredStage& c, std::vector<std::str
           {{"point_index", c.hil_runs[j].point_index}, {"label", c.hil_runs[j].label},
            {"verdict", c.hil_runs[j].verdict}, {"params", ParamsObject(c.parameters, c.hil_runs[j].params)}});
   return out;
+}
+
+/// Replaces every JSON string equal to `from` by `to` (recursively).
+void RenameStrings(json* j, const std::string& from, const std::string& to) {
+  if (j->is_string() && j->get<std::string>() == from) *j = to;
+  if (j->is_array() || j->is_object())
+    for (auto& e : *j) RenameStrings(&e, from, to);
+}
+
+/// Replaces every '/'-separated segment equal to `from` by `to`.
+std::string RenameSegments(const std::string& path, const std::string& from, const std::string& to) {
+  std::string out, seg;
+  std::istringstream in(path);
+  bool first = true;
+  while (std::getline(in, seg, '/')) {
+    out += (first ? "" : "/") + (seg == from ? to : seg);
+    first = false;
+  }
+  return out;
+}
+
+/// When only the control law differs, stage settings and mu design point names that echo the
+/// law's name (e.g. the mu study's schedule) are renamed to the baseline's so the stages match.
+StoredRun WithBaselineLawName(StoredRun c, const std::string& from, const std::string& to) {
+  for (auto& st : c.stages) {
+    RenameStrings(&st.settings, from, to);
+    for (auto& p : st.mu_peaks) p.design_point = RenameSegments(p.design_point, from, to);
+  }
+  return c;
 }
 
 json RunInfo(const StoredRun& r) {
@@ -772,8 +816,13 @@ CampaignRelation RelateCampaigns(const StoredRun& baseline, const StoredRun& can
   return rel;
 }
 
-json CompareRuns(const StoredRun& baseline, const StoredRun& candidate, const CompareOptions& o) {
-  const CampaignRelation rel = RelateCampaigns(baseline, candidate);
+json CompareRuns(const StoredRun& baseline, const StoredRun& candidate_as_stored, const CompareOptions& o) {
+  const CampaignRelation rel = RelateCampaigns(baseline, candidate_as_stored);
+  StoredRun candidate = candidate_as_stored;
+  for (const auto& d : rel.differences)
+    if (d["key"] == "scas" && rel.comparable)
+      candidate = WithBaselineLawName(candidate_as_stored, d["candidate"].get<std::string>(),
+                                      d["baseline"].get<std::string>());
   json report = {{"baseline", RunInfo(baseline)},
                  {"candidate", RunInfo(candidate)},
                  {"tolerances", {{"area", o.tolerance_area}, {"probability", o.tolerance_probability}}}};
@@ -808,7 +857,8 @@ json CompareRuns(const StoredRun& baseline, const StoredRun& candidate, const Co
       const StoredStage* c = nullptr;
       for (const auto& x : candidate.stages)
         if (x.name == b.name && x.method == b.method) c = &x;
-      json st = {{"name", b.name}, {"method", b.method}, {"baseline_status", b.status}};
+      json st = {{"name", b.name}, {"method", b.method}, {"baseline_status", b.status},
+                 {"parameters", b.parameters}};
       if (!c) {
         st["comparable"] = false;
         st["candidate_status"] = nullptr;
@@ -894,6 +944,7 @@ std::string FormatCompareReport(const json& r) {
       os << "  not compared: " << st["reason"].get<std::string>() << "\n";
       continue;
     }
+    const std::vector<std::string> order = st.value("parameters", std::vector<std::string>{});
     for (const auto& e : st.value("criteria", json::array())) {
       const std::string flag = e["regression"].get<bool>() ? "  REGRESSION" : "";
       if (e["kind"] == "points") {
@@ -902,14 +953,14 @@ std::string FormatCompareReport(const json& r) {
         os << "  " << e["criterion"].get<std::string>() << ": cleared " << b["cleared"] << "/" << b["n"]
            << " (" << Pct(Dbl(b["fraction"])) << ") -> " << c["cleared"] << "/" << c["n"] << " ("
            << Pct(Dbl(c["fraction"])) << "); lost " << e["lost"] << ", gained " << e["gained"]
-           << (e["gated"].get<bool>() ? "" : " (listed, not gated: probabilistic stage)") << flag << "\n";
+           << (e["gated"].get<bool>() ? "" : e["criterion"] == "all" ? " (conjunction)" : " (listed, not gated: probabilistic stage)") << flag << "\n";
         for (const auto& p : e["lost_points"])
-          os << "      lost   #" << p["index"] << " " << ParamsText(p["params"]) << "  margin "
+          os << "      lost   #" << p["index"] << " " << ParamsText(p["params"], order) << "  margin "
              << G(p["baseline_margin"]) << " -> " << (p["missing"].get<bool>() ? std::string("missing") : G(p["candidate_margin"])) << "\n";
         if (e["lost"].get<std::size_t>() > e["lost_points"].size())
           os << "      ... " << e["lost"].get<std::size_t>() - e["lost_points"].size() << " more lost\n";
         for (const auto& p : e["gained_points"])
-          os << "      gained #" << p["index"] << " " << ParamsText(p["params"]) << "  margin "
+          os << "      gained #" << p["index"] << " " << ParamsText(p["params"], order) << "  margin "
              << G(p["baseline_margin"]) << " -> " << G(p["candidate_margin"]) << "\n";
       } else {
         os << "  " << e["criterion"].get<std::string>() << ": cleared volume "
@@ -922,15 +973,17 @@ std::string FormatCompareReport(const json& r) {
            << Pct(e["gained_volume_fraction"].get<double>()) << flag << "\n";
         for (const auto& x : e["lost_boxes"]) {
           os << "      lost   box #" << x["index"];
-          for (const auto& kv : x["bounds"].items())
-            os << " " << kv.key() << "=[" << G(kv.value()[0], 5) << ", " << G(kv.value()[1], 5) << "]";
+          for (const auto& n : e["axes"])
+            os << " " << n.get<std::string>() << "=[" << G(x["bounds"][n.get<std::string>()][0], 5) << ", "
+               << G(x["bounds"][n.get<std::string>()][1], 5) << "]";
           os << " now " << x["candidate_labels"].dump() << " (" << Pct(x["changed_fraction_of_box"].get<double>())
              << " of the box)\n";
         }
         for (const auto& x : e["gained_boxes"]) {
           os << "      gained box #" << x["index"];
-          for (const auto& kv : x["bounds"].items())
-            os << " " << kv.key() << "=[" << G(kv.value()[0], 5) << ", " << G(kv.value()[1], 5) << "]";
+          for (const auto& n : e["axes"])
+            os << " " << n.get<std::string>() << "=[" << G(x["bounds"][n.get<std::string>()][0], 5) << ", "
+               << G(x["bounds"][n.get<std::string>()][1], 5) << "]";
           os << " was " << x["baseline_labels"].dump() << "\n";
         }
       }
@@ -938,7 +991,8 @@ std::string FormatCompareReport(const json& r) {
     for (const auto& p : st.value("probabilities", json::array())) {
       os << "  P(" << p["criterion"].get<std::string>() << ")";
       if (!Str(p, "gain_candidate").empty()) os << " of '" << Str(p, "gain_candidate") << "'";
-      os << " rho " << G(p["rho"]) << ": " << G(p["baseline"]["p_hat"]) << " [" << G(p["baseline"]["ci_lo"])
+      if (std::abs(Dbl(p["rho"]) - 1.0) > 1e-12) os << " at rho " << G(p["rho"]);
+      os << ": " << G(p["baseline"]["p_hat"]) << " [" << G(p["baseline"]["ci_lo"])
          << ", " << G(p["baseline"]["ci_hi"]) << "]";
       if (p["candidate"].is_null()) {
         os << " -> missing";
@@ -950,12 +1004,31 @@ std::string FormatCompareReport(const json& r) {
       os << (p["regression"].get<bool>() ? "  REGRESSION" : "") << "\n";
     }
     if (st.contains("mu_peaks")) {
-      for (const auto& m : st["mu_peaks"])
+      // Robustness peaks one per line; the other curves (magnitudes) only counted (see --json).
+      std::set<std::string> other;
+      std::size_t n_other = 0;
+      for (const auto& m : st["mu_peaks"]) {
+        if (!m["robustness"].get<bool>()) {
+          ++n_other;
+          other.insert(m["curve"].get<std::string>());
+          continue;
+        }
+        const double b = Dbl(m["baseline"]["upper"]);
+        const double c = m["candidate"].is_null() ? kNaN : Dbl(m["candidate"]["upper"]);
         os << "  " << m["design_point"].get<std::string>() << " " << m["curve"].get<std::string>()
-           << " peak " << G(m["baseline"]["upper"]) << " -> "
-           << (m["candidate"].is_null() ? std::string("missing") : G(m["candidate"]["upper"]))
-           << (m["regression"].get<bool>() ? "  REGRESSION (was < 1)" : "") << "\n";
-      os << "  " << st["mu_peaks_unchanged"] << " mu peaks unchanged\n";
+           << " peak " << G(b) << " -> " << (m["candidate"].is_null() ? std::string("missing") : G(c))
+           << (m["regression"].get<bool>() ? "  REGRESSION (was < 1)"
+               : b >= 1 && c < 1             ? "  (now < 1)"
+                                             : "")
+           << "\n";
+      }
+      os << "  " << st["mu_peaks_unchanged"] << " mu peaks unchanged";
+      if (n_other) {
+        std::string names;
+        for (const auto& n : other) names += (names.empty() ? "" : ", ") + n;
+        os << "; " << n_other << " other curve peaks changed (" << names << ")";
+      }
+      os << "\n";
     }
     if (st.contains("hil")) {
       std::int64_t same = 0;
@@ -965,7 +1038,7 @@ std::string FormatCompareReport(const json& r) {
           continue;
         }
         os << "  point " << h["point_index"] << " '" << h["label"].get<std::string>() << "' "
-           << ParamsText(h["params"]) << ": " << h["baseline"]["verdict"].get<std::string>() << " -> "
+           << ParamsText(h["params"], order) << ": " << h["baseline"]["verdict"].get<std::string>() << " -> "
            << h["candidate"]["verdict"].get<std::string>() << " (rig margin " << G(h["baseline"]["margin"])
            << " -> " << G(h["candidate"]["margin"]) << ")"
            << (h["regression"].get<bool>() ? "  REGRESSION" : "") << "\n";

@@ -214,7 +214,9 @@ TEST(CompareGrid, LostNodesAreARegressionNamedWorstFirst) {
   EXPECT_FALSE((*d)["regression"].get<bool>());
   const json* all = Criterion(r, "grid", "all");
   ASSERT_NE(all, nullptr);
-  EXPECT_TRUE((*all)["regression"].get<bool>());
+  EXPECT_EQ((*all)["lost"], 2);
+  EXPECT_FALSE((*all)["gated"].get<bool>());  // reported; the per-criterion entry gates
+  EXPECT_EQ(r["regressions"].size(), 1u) << r["regressions"].dump(2);
   const std::string text = FormatCompareReport(r);
   EXPECT_NE(text.find("REGRESSION"), std::string::npos) << text;
   EXPECT_NE(text.find("lost   #42 x=0.222222 y=0.444444"), std::string::npos) << text;
@@ -507,6 +509,35 @@ TEST(CompareCampaigns, OnlyTheControlLawMayDiffer) {
   EXPECT_EQ(CompareExitCode(r, true), 0);
 }
 
+TEST(CompareCampaigns, LawNameEchoedInSettingsAndDesignPointsIsMatched) {
+  // The mu study runs the campaign's schedule: its settings and design point names carry the
+  // law's name. With only `scas` differing they are matched under the baseline's name.
+  TempDir t;
+  std::string law = kText;
+  law.replace(law.find("scas: baseline"), 14, "scas: A");
+  auto mu = [](const std::string& sched, double j_rp) {
+    StageFill f = Mu(j_rp, 2.0, 0.5);
+    f.record.settings_json = R"({"study":"qtw_robustness","schedules":[")" + sched + R"("]})";
+    for (auto& p : f.mu) p.design_point = "tilt_15/" + sched + "/WP0";
+    return f;
+  };
+  Store(t.File("a.db"), kText, {mu("baseline", 0.9)});
+  Store(t.File("b.db"), law, {mu("A", 1.2)});
+  const json r = Compare(t.File("a.db"), t.File("b.db"));
+  ASSERT_EQ(r["stages"].size(), 1u);
+  ASSERT_TRUE(r["stages"][0]["comparable"].get<bool>()) << r.dump(2);
+  bool found = false;
+  for (const auto& p : r["stages"][0]["mu_peaks"])
+    if (p["curve"] == "j_rp") {
+      found = true;
+      EXPECT_EQ(p["design_point"], "tilt_15/baseline/WP0");
+      EXPECT_NEAR(p["candidate"]["upper"].get<double>(), 1.2, 1e-12);
+      EXPECT_TRUE(p["regression"].get<bool>());
+    }
+  EXPECT_TRUE(found) << r.dump(2);
+  EXPECT_EQ(r["regressions"].size(), 1u) << r["regressions"].dump(2);
+}
+
 TEST(CompareCampaigns, StageMissingInTheCandidateIsARegression) {
   TempDir t;
   StageFill g = Grid([](int, int) { return false; });
@@ -529,7 +560,7 @@ struct Cmd {
   std::string out, err;
 };
 
-Cmd Run(const std::string& args, const TempDir& t) {
+Cmd Exec(const std::string& args, const TempDir& t) {
   const std::string o = t.File("out.txt"), e = t.File("err.txt");
   const int status = std::system((std::string(CLEARANCE_EXE) + " " + args + " >" + o + " 2>" + e).c_str());
   auto slurp = [](const std::string& p) {
@@ -544,11 +575,11 @@ std::string Source(const std::string& rel) { return std::string(CLEARRIG_SOURCE)
 class GateCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (Run("compare --help", t_).code != 0)
+    if (Exec("compare --help", t_).code != 0)
       GTEST_SKIP() << "this clearance build has no compare subcommand (RegisterCompareCommand not called)";
   }
-  void RunCampaign(const std::string& yaml, const std::string& db) {
-    const Cmd c = Run("run " + Source("deploy/campaigns/" + yaml) + " --db " + db + " --quiet", t_);
+  void RunYaml(const std::string& yaml, const std::string& db) {
+    const Cmd c = Exec("run " + Source("deploy/campaigns/" + yaml) + " --db " + db + " --quiet", t_);
     ASSERT_EQ(c.code, 0) << yaml << "\n" << c.err;
   }
   TempDir t_;
@@ -556,35 +587,35 @@ class GateCli : public ::testing::Test {
 
 TEST_F(GateCli, IdenticalRunsPassDetunedFailsDifferentIsNotComparable) {
   const std::string a = t_.File("a.db"), b = t_.File("b.db"), d = t_.File("d.db"), m = t_.File("m.db");
-  RunCampaign("regression-qtw.yaml", a);
-  RunCampaign("regression-qtw.yaml", b);
-  RunCampaign("regression-qtw-detuned.yaml", d);
-  RunCampaign("regression-mh1000.yaml", m);
+  RunYaml("regression-qtw.yaml", a);
+  RunYaml("regression-qtw.yaml", b);
+  RunYaml("regression-qtw-detuned.yaml", d);
+  RunYaml("regression-mh1000.yaml", m);
 
-  Cmd c = Run("compare " + a + " " + b + " --fail-on-regression", t_);
+  Cmd c = Exec("compare " + a + " " + b + " --fail-on-regression", t_);
   EXPECT_EQ(c.code, 0) << c.out << c.err;
   EXPECT_NE(c.out.find("same campaign text"), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("no regression"), std::string::npos) << c.out;
 
   // GIVEN the detuned gain schedule WHEN gated THEN exit 3 naming the changed nodes and boxes.
-  c = Run("compare " + a + " " + d + " --fail-on-regression", t_);
+  c = Exec("compare " + a + " " + d + " --fail-on-regression", t_);
   EXPECT_EQ(c.code, 3) << c.out << c.err;
   EXPECT_NE(c.out.find("control law differs"), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("lost   #"), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("lost   box #"), std::string::npos) << c.out;
-  c = Run("compare " + a + " " + d, t_);  // without the flag: report only
+  c = Exec("compare " + a + " " + d, t_);  // without the flag: report only
   EXPECT_EQ(c.code, 0);
-  c = Run("compare " + a + " " + d + " --json", t_);
+  c = Exec("compare " + a + " " + d + " --json", t_);
   const json r = json::parse(c.out);
   EXPECT_TRUE(r["regression"].get<bool>());
   EXPECT_FALSE(r["regressions"].empty());
 
-  c = Run("compare " + a + " " + m + " --fail-on-regression", t_);
+  c = Exec("compare " + a + " " + m + " --fail-on-regression", t_);
   EXPECT_EQ(c.code, 2) << c.out << c.err;
   EXPECT_NE(c.out.find("NOT COMPARABLE"), std::string::npos) << c.out;
   EXPECT_NE(c.err.find("not comparable"), std::string::npos) << c.err;
 
-  c = Run("compare " + a + ":no-such-campaign " + b, t_);
+  c = Exec("compare " + a + ":no-such-campaign " + b, t_);
   EXPECT_EQ(c.code, 2);
   EXPECT_NE(c.err.find("no campaign 'no-such-campaign'"), std::string::npos) << c.err;
 }

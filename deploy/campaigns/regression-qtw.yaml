@@ -1,0 +1,28 @@
+campaign: regression-qtw
+description: >
+  Fast clearance regression campaign for CI (tests/regression/, docs/ci.md): the QTW-UAV baseline
+  SCAS over wing tilt x pitching-moment derivative, gridded and mapped with the polynomial method,
+  plus the mu robustness study of the law under clearance. Runs in seconds; its baseline results are
+  committed as tests/regression/qtw.sqlite.
+seed: 7
+model: {builtin: qtw}
+scas: baseline
+parameters:
+  - {name: tilt_deg, range: [0, 90], nominal: 15}
+  - {name: M_w_scale, range: [0.1, 3.0], nominal: 1.0}
+criteria:
+  - name: stable
+    type: d_region
+    region: [{half_plane: {sigma: 0.0}}]
+  - name: damped
+    type: d_region
+    region: [{half_plane: {sigma: 0.02}}, {sector: {zeta_min: 0.2}}]
+stages:
+  - {name: nominal, method: nominal}
+  - {name: grid, method: grid, axes: [tilt_deg, M_w_scale], points: 17}
+  - {name: map, method: polynomial, axes: [tilt_deg, M_w_scale], criterion: damped}
+  - name: robustness
+    method: mu
+    study: qtw_robustness
+    weights: [WP0]   # schedules: the campaign's scas
+    frequencies: 60
