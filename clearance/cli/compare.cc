@@ -928,9 +928,11 @@ std::string FormatCompareReport(const json& r) {
   run("baseline:  ", r["baseline"]);
   run("candidate: ", r["candidate"]);
   os << "campaign:  " << r["campaign"]["message"].get<std::string>() << "\n";
-  for (const auto& d : r["campaign"]["differences"])
-    os << "           " << d["key"].get<std::string>() << ": " << d["baseline"].get<std::string>()
-       << " -> " << d["candidate"].get<std::string>() << "\n";
+  for (const auto& d : r["campaign"]["differences"]) {
+    os << "           " << d["key"].get<std::string>() << ": ";
+    if (d["key"] == "description") os << "differs (free text)\n";
+    else os << d["baseline"].get<std::string>() << " -> " << d["candidate"].get<std::string>() << "\n";
+  }
   if (!r["comparable"].get<bool>()) {
     os << "result:    NOT COMPARABLE (use --allow-different to compare the matching stages)\n";
     return os.str();
@@ -954,12 +956,13 @@ std::string FormatCompareReport(const json& r) {
            << " (" << Pct(Dbl(b["fraction"])) << ") -> " << c["cleared"] << "/" << c["n"] << " ("
            << Pct(Dbl(c["fraction"])) << "); lost " << e["lost"] << ", gained " << e["gained"]
            << (e["gated"].get<bool>() ? "" : e["criterion"] == "all" ? " (conjunction)" : " (listed, not gated: probabilistic stage)") << flag << "\n";
-        for (const auto& p : e["lost_points"])
+        const bool conjunction = e["criterion"] == "all" && !e["gated"].get<bool>();  // points listed above
+        for (const auto& p : conjunction ? json::array() : e["lost_points"])
           os << "      lost   #" << p["index"] << " " << ParamsText(p["params"], order) << "  margin "
              << G(p["baseline_margin"]) << " -> " << (p["missing"].get<bool>() ? std::string("missing") : G(p["candidate_margin"])) << "\n";
-        if (e["lost"].get<std::size_t>() > e["lost_points"].size())
+        if (!conjunction && e["lost"].get<std::size_t>() > e["lost_points"].size())
           os << "      ... " << e["lost"].get<std::size_t>() - e["lost_points"].size() << " more lost\n";
-        for (const auto& p : e["gained_points"])
+        for (const auto& p : conjunction ? json::array() : e["gained_points"])
           os << "      gained #" << p["index"] << " " << ParamsText(p["params"], order) << "  margin "
              << G(p["baseline_margin"]) << " -> " << G(p["candidate_margin"]) << "\n";
       } else {

@@ -107,7 +107,7 @@ StageFill Grid(const std::function<bool(int, int)>& fails, int nodes = 100) {
   for (int i = 0; i < nodes; ++i) {
     SampleRecord s;
     s.index = i;
-    s.params = {(i % 10) / 9.0, (i / 10) / 9.0};
+    s.params = std::vector<double>{(i % 10) / 9.0, (i / 10) / 9.0};
     s.pass = true;
     s.min_margin = INFINITY;
     for (int k = 0; k < 2; ++k) {
@@ -269,8 +269,8 @@ TEST(CompareGrid, DifferentNodesAtTheSameIndexAreNotCompared) {
 BoxRecord Box(std::int64_t index, double x0, double x1, double y0, double y1, BoxLabel label) {
   BoxRecord b;
   b.index = index;
-  b.lo = {x0, y0, 0.5};  // the third parameter is not an axis: lo = hi = nominal
-  b.hi = {x1, y1, 0.5};
+  b.lo = std::vector<double>{x0, y0, 0.5};  // the third parameter is not an axis: lo = hi = nominal
+  b.hi = std::vector<double>{x1, y1, 0.5};
   b.label = label;
   b.margin = label == BoxLabel::kCleared ? 0.1 : -0.1;
   return b;
@@ -428,7 +428,7 @@ HilRunRecord Hil(std::int64_t point, double x, HilVerdict v, double margin) {
   HilRunRecord h;
   h.point_index = point;
   h.point_label = "worst:grid#" + std::to_string(point);
-  h.params = {x, 0.5};
+  h.params = std::vector<double>{x, 0.5};
   h.verdict = v;
   h.margin = margin;
   h.verdicts = {{v == HilVerdict::kPass, margin}};
