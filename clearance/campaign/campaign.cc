@@ -178,10 +178,10 @@ std::vector<std::string> CampaignSpec::CriterionNames() const {
   return out;
 }
 
-int CampaignSpec::CriterionIndex(const std::string& name) const {
+int CampaignSpec::CriterionIndex(const std::string& criterion) const {
   for (std::size_t i = 0; i < criteria.size(); ++i)
-    if (criteria[i]->name() == name) return static_cast<int>(i);
-  throw std::out_of_range("no criterion named '" + name + "'");
+    if (criteria[i]->name() == criterion) return static_cast<int>(i);
+  throw std::out_of_range("no criterion named '" + criterion + "'");
 }
 
 CampaignSpec ParseCampaign(const std::string& text, const std::string& file) {

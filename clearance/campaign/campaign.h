@@ -55,7 +55,7 @@ struct CampaignSpec {
   /// Names of the criteria.
   std::vector<std::string> CriterionNames() const;
   /// Index of a criterion by name; throws std::out_of_range.
-  int CriterionIndex(const std::string& name) const;
+  int CriterionIndex(const std::string& criterion) const;
 };
 
 /// Parses and validates campaign text (does not run anything and does not build the methods).

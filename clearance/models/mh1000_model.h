@@ -68,7 +68,7 @@ class Mh1000Model final : public AircraftModel {
 
   std::string name_ = "mh1000";
   Mh1000Data data_;
-  double f_nominal_[12] = {};
+  double f_nominal_[13] = {};  // one per physical formula (kNumFormulas in the .cc)
 };
 
 }  // namespace clearance::models

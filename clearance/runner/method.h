@@ -49,6 +49,15 @@ struct StageContext {
   const std::vector<StageOutcome>& previous;  ///< outcomes of the earlier stages, in order
 };
 
+/// An empty outcome of the running stage (name, kind and stored id filled in).
+inline StageOutcome NewOutcome(const StageContext& ctx, MethodKind kind) {
+  StageOutcome out;
+  out.name = ctx.stage.name;
+  out.kind = kind;
+  out.stage_id = ctx.stage_id;
+  return out;
+}
+
 /// One method stage, built from its settings before anything runs (so a campaign with a bad
 /// stage fails before the first evaluation).
 class Method {

@@ -53,7 +53,7 @@ class NominalMethod final : public Method {
   std::int64_t PlannedEvaluations() const override { return 1; }
   std::string SettingsJson() const override { return "{}"; }
   StageOutcome Run(StageContext& ctx) override {
-    StageOutcome out{ctx.stage.name, MethodKind::kNominal, ctx.stage_id};
+    StageOutcome out = NewOutcome(ctx, MethodKind::kNominal);
     const Eigen::VectorXd nominal = ctx.campaign.space.Nominal();
     const bool done = EvaluateIndexed(ctx, ctx.evaluator, 1, [&](std::int64_t) { return nominal; }, nullptr);
     const Tally tally = Tally::FromSink(ctx, ctx.evaluator.criterion_names().size());
@@ -107,7 +107,7 @@ class GridMethod final : public Method {
   std::string SettingsJson() const override { return settings_; }
 
   StageOutcome Run(StageContext& ctx) override {
-    StageOutcome out{ctx.stage.name, MethodKind::kGrid, ctx.stage_id};
+    StageOutcome out = NewOutcome(ctx, MethodKind::kGrid);
     const auto& space = ctx.campaign.space;
     const Eigen::VectorXd nominal = space.Nominal();
     auto point = [&](std::int64_t index) {

@@ -65,7 +65,7 @@ class HilStage final : public Method {
   }
 
   StageOutcome Run(StageContext& ctx) override {
-    StageOutcome out{ctx.stage.name, MethodKind::kHil, ctx.stage_id};
+    StageOutcome out = NewOutcome(ctx, MethodKind::kHil);
     if (ctx.flier == nullptr) throw std::runtime_error("stage '" + ctx.stage.name + "' needs a rig, and none is attached");
     std::vector<std::pair<std::string, Eigen::VectorXd>> points;
     if (source_ == "named") {

@@ -66,7 +66,7 @@ class MuStage final : public Method {
 
  private:
   StageOutcome RunQtw(StageContext& ctx) {
-    StageOutcome out{ctx.stage.name, MethodKind::kMu, ctx.stage_id};
+    StageOutcome out = NewOutcome(ctx, MethodKind::kMu);
     JsonWriter w;
     w.BeginObject().Key("points").BeginArray();
     bool all_rs = true, all_np = true, all_rp = true;
@@ -110,7 +110,7 @@ class MuStage final : public Method {
   }
 
   StageOutcome RunParametric(StageContext& ctx) {
-    StageOutcome out{ctx.stage.name, MethodKind::kMu, ctx.stage_id};
+    StageOutcome out = NewOutcome(ctx, MethodKind::kMu);
     const mu::ParametricLft lft = mu::Mh1000Lft(gain_, names_);
     const mu::ParametricMuReport rep = mu::AnalyseParametricLft(lft, sweep_);
     JsonWriter w;

@@ -61,7 +61,7 @@ class PolynomialStage final : public Method {
   std::vector<std::string> StageCriteria(const CampaignSpec&) const override { return {criterion_}; }
 
   StageOutcome Run(StageContext& ctx) override {
-    StageOutcome out{ctx.stage.name, MethodKind::kPolynomial, ctx.stage_id};
+    StageOutcome out = NewOutcome(ctx, MethodKind::kPolynomial);
     const CampaignSpec& c = ctx.campaign;
     const Eigen::VectorXd nominal = c.space.Nominal();
     poly::ParameterSpace space;

@@ -99,7 +99,7 @@ class ProbabilisticStage final : public Method {
   }
 
   StageOutcome RunRsraStage(StageContext& ctx) {
-    StageOutcome out{ctx.stage.name, MethodKind::kProbabilistic, ctx.stage_id};
+    StageOutcome out = NewOutcome(ctx, MethodKind::kProbabilistic);
     const Evaluator& ev = ctx.evaluator;
     const prob::EvaluatorFactory factory = [&ev]() -> prob::SampleEvaluator {
       return [&ev](const Eigen::VectorXd& pi, std::vector<CriterionVerdict>& v) { v = ev.Evaluate(pi).verdicts; };
@@ -157,7 +157,7 @@ class ProbabilisticStage final : public Method {
   }
 
   StageOutcome RunWorkflow(StageContext& ctx) {
-    StageOutcome out{ctx.stage.name, MethodKind::kProbabilistic, ctx.stage_id};
+    StageOutcome out = NewOutcome(ctx, MethodKind::kProbabilistic);
     const auto* model = dynamic_cast<const models::Mh1000Model*>(ctx.campaign.model.get());
     if (model == nullptr) throw std::invalid_argument("workflow mh1000 needs the built-in MH1000 model");
     prob::Mh1000WorkflowOptions o = wf_;
