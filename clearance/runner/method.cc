@@ -50,6 +50,21 @@ std::vector<MethodPtr> BuildMethods(const CampaignSpec& campaign) {
   return out;
 }
 
+std::vector<std::string> ParseAxes(const YamlView& stage, const CampaignSpec& campaign) {
+  const auto a = stage.Find("axes");
+  if (!a) return campaign.ParameterNames();
+  const std::vector<std::string> axes = a->AsStrings();
+  if (axes.empty()) throw a->Error("expected at least one axis");
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    try {
+      (void)campaign.space.Index(axes[i]);
+    } catch (const std::out_of_range&) {
+      (a->IsSequence() ? a->At(i) : *a).AsEnum(campaign.ParameterNames());  // throws, with a suggestion
+    }
+  }
+  return axes;
+}
+
 bool EvaluateIndexed(StageContext& ctx, const Evaluator& evaluator, std::int64_t total,
                      const std::function<Eigen::VectorXd(std::int64_t)>& point,
                      const std::function<void(const std::vector<SampleRecord>&)>& on_batch,

@@ -49,6 +49,10 @@ struct StageContext {
   const std::vector<StageOutcome>& previous;  ///< outcomes of the earlier stages, in order
 };
 
+/// The stage's `axes` setting: uncertain parameter names (default: all of them). Throws
+/// InputError at the offending entry for an unknown name or an empty list.
+std::vector<std::string> ParseAxes(const YamlView& stage, const CampaignSpec& campaign);
+
 /// An empty outcome of the running stage (name, kind and stored id filled in).
 inline StageOutcome NewOutcome(const StageContext& ctx, MethodKind kind) {
   StageOutcome out;

@@ -76,18 +76,7 @@ class GridMethod final : public Method {
  public:
   GridMethod(const StageSpec& s, const CampaignSpec& c) {
     const YamlView& n = s.node;
-    std::vector<std::string> axes = c.ParameterNames();
-    if (auto a = n.Find("axes")) {
-      axes = a->AsStrings();
-      for (std::size_t i = 0; i < axes.size(); ++i) {
-        try {
-          (void)c.space.Index(axes[i]);
-        } catch (const std::out_of_range&) {
-          (a->IsSequence() ? a->At(i) : *a).AsEnum(c.ParameterNames());
-        }
-      }
-      if (axes.empty()) throw a->Error("expected at least one axis");
-    }
+    const std::vector<std::string> axes = ParseAxes(n, c);
     const long long points = n.Int("points", 17, 2, 100000);
     keep_worst_ = static_cast<std::size_t>(n.Int("keep_worst", 20, 0, 10000));
     batch_ = n.Int("batch", 2048, 1, 1000000);

@@ -16,17 +16,7 @@ class PolynomialStage final : public Method {
  public:
   PolynomialStage(const StageSpec& s, const CampaignSpec& c) {
     const YamlView& n = s.node;
-    std::vector<std::string> axes = c.ParameterNames();
-    if (auto a = n.Find("axes")) {
-      axes = a->AsStrings();
-      for (std::size_t i = 0; i < axes.size(); ++i) {
-        try {
-          (void)c.space.Index(axes[i]);
-        } catch (const std::out_of_range&) {
-          (a->IsSequence() ? a->At(i) : *a).AsEnum(c.ParameterNames());
-        }
-      }
-    }
+    const std::vector<std::string> axes = ParseAxes(n, c);
     if (axes.size() < 1 || axes.size() > 6) throw n.Error("the polynomial method maps 1 to 6 axes, got " + std::to_string(axes.size()));
     for (const auto& name : axes) axes_.push_back(c.space.Index(name));
     if (auto r = n.Find("region")) {
