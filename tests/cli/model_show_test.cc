@@ -24,7 +24,9 @@ TEST(ModelShow, QtwJsonContract) {
     for (const char* k : {"re", "im", "wn", "zeta"}) ASSERT_TRUE(p.contains(k)) << k;
     const double re = p["re"], im = p["im"];
     EXPECT_NEAR(p["wn"].get<double>(), std::hypot(re, im), 1e-9);
-    if (std::hypot(re, im) > 1e-9) EXPECT_NEAR(p["zeta"].get<double>(), -re / std::hypot(re, im), 1e-9);
+    if (std::hypot(re, im) > 1e-9) {
+      EXPECT_NEAR(p["zeta"].get<double>(), -re / std::hypot(re, im), 1e-9);
+    }
     all_left = all_left && re < 0;
   }
   EXPECT_EQ(j["closed_loop"]["stable"].get<bool>(), all_left);
