@@ -11,7 +11,7 @@
       Participant lease 2 s, announced every 0.5 s: a silent peer is dropped within 2 s.
 
   clearrig_lab       (documented for a real lab network; never used by tests)
-      SHM + UDPv4 on all interfaces with the standard SPDP multicast discovery (239.255.0.1),
+      SHM + UDPv4 on all interfaces with the standard SPDP multicast discovery (the default SPDP multicast group),
       lease 3 s. Select it with the option dds-profile-name=clearrig_lab or by setting
       is_default_profile below. Use it only on an isolated rig network.
 
@@ -100,13 +100,8 @@
               <sec>1</sec>
             </leaseAnnouncement>
           </discovery_config>
-          <metatrafficMulticastLocatorList>
-            <locator>
-              <udpv4>
-                <address>239.255.0.1</address>
-              </udpv4>
-            </locator>
-          </metatrafficMulticastLocatorList>
+          <!-- No metatraffic locator lists: Fast DDS then announces on its default SPDP
+               multicast group and the default unicast ports of every interface. -->
         </builtin>
       </rtps>
     </participant>
