@@ -45,10 +45,6 @@ ModelEvaluator::ModelEvaluator(const CampaignSpec& campaign, std::vector<Criteri
   }
 }
 
-models::ClosedLoop ModelEvaluator::CloseAt(const Eigen::VectorXd& u) const {
-  return models::Close(*campaign_->model, *scas_, campaign_->ToModel(u));
-}
-
 Evaluation ModelEvaluator::Evaluate(const Eigen::VectorXd& u) const {
   if (u.size() != campaign_->space.size())
     throw std::invalid_argument("ModelEvaluator: expected " + std::to_string(campaign_->space.size()) +

@@ -30,8 +30,6 @@ class ModelEvaluator final : public Evaluator {
   Evaluation Evaluate(const Eigen::VectorXd& u) const override;
   /// Judges a full model parameter vector (not only the uncertain part).
   Evaluation EvaluateModelPoint(const Eigen::VectorXd& p) const;
-  /// The closed loop at uncertain values u (for reports and agreement checks).
-  models::ClosedLoop CloseAt(const Eigen::VectorXd& u) const;
 
  private:
   const CampaignSpec* campaign_;
