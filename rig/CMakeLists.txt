@@ -13,7 +13,8 @@ add_library(clearrig_rig_sim
   plant_emulator.cc
   scas_stepper.cc
   test_point.cc
-  child_process.cc)
+  child_process.cc
+  domain_lease.cc)
 clearrig_set_warnings(clearrig_rig_sim)
 target_include_directories(clearrig_rig_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(clearrig_rig_sim PUBLIC clearance_models clearance_lti Eigen3::Eigen Threads::Threads)
@@ -35,6 +36,11 @@ target_include_directories(clearrig_rig PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(clearrig_rig PRIVATE CLEARRIG_DDS_PROFILE_PATH="${CLEARRIG_DDS_PROFILE}"
                                                 CLEARRIG_RIG_BIN_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(clearrig_rig PUBLIC clearrig_rig_sim clearrig_idl)
+
+# The rig behind the runner's hil stages: the campaign's rig section, RigFlier, CampaignRig.
+add_library(clearrig_rig_campaign rig_flier.cc)
+clearrig_set_warnings(clearrig_rig_campaign)
+target_link_libraries(clearrig_rig_campaign PUBLIC clearrig_rig clearance_campaign clearance_runner clearance_util)
 
 foreach(node plant scas)
   add_executable(rig-${node} rig_${node}_main.cc node_main.cc)

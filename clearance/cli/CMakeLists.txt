@@ -6,5 +6,5 @@ clearrig_set_warnings(clearance)
 target_compile_definitions(clearance PRIVATE CLEARRIG_VERSION="${CLEARRIG_VERSION}" CLEARRIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(clearance PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(clearance PRIVATE clearance_util clearance_models clearance_lti clearance_campaign
-  clearance_runner clearance_prob clearance_poly clearance_mu clearrig_db clearrig_web clearrig_rig
+  clearance_runner clearance_prob clearance_poly clearance_mu clearrig_db clearrig_web clearrig_rig clearrig_rig_campaign
   CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)

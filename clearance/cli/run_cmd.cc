@@ -52,6 +52,7 @@ nlohmann::json RunSummaryJson(const CampaignSpec& spec, const RunResult& r, cons
 int RunCampaignCommand(const RunArgs& a) {
   const CampaignSpec spec = LoadCampaign(a.campaign);
   const std::vector<MethodPtr> methods = BuildMethods(spec);  // validates every stage first
+  RigSession rig = StartRigIfNeeded(spec, methods, a);        // validates the rig section, starts the nodes
   clearrig::db::SqliteStore store(a.db);
   g_stop = false;
   std::signal(SIGINT, OnSignal);
@@ -72,7 +73,6 @@ int RunCampaignCommand(const RunArgs& a) {
     server->Start();
     log::Info("serving " + server->url() + " while the campaign runs");
   }
-  RigSession rig = StartRigIfNeeded(spec, methods, a);
   opt.flier = rig.flier.get();
   const RunResult r = RunCampaign(spec, methods, store, opt);
   printer.Finish();

@@ -1,5 +1,7 @@
 #include "clearance/cli/run_support.h"
 
+#include "rig/rig_flier.h"
+
 namespace clearance::cli {
 
 void AddCommonRunOptions(CLI::App* cmd, RunArgs* a) {
@@ -14,10 +16,20 @@ void AddCommonRunOptions(CLI::App* cmd, RunArgs* a) {
   cmd->add_option("--domain", a->domain, "DDS domain of the rig")->check(CLI::Range(0, 232));
 }
 
-RigSession StartRigIfNeeded(const CampaignSpec& /*spec*/, const std::vector<MethodPtr>& methods, const RunArgs& /*a*/) {
-  for (const auto& m : methods)
-    if (m->needs_rig()) throw std::runtime_error("this build has no rig support");
-  return {};
+RigSession StartRigIfNeeded(const CampaignSpec& spec, const std::vector<MethodPtr>& methods, const RunArgs& a) {
+  // The rig section is validated whether or not a stage flies (a typo must not wait for the rig).
+  clearrig::rig::RigSettings settings = clearrig::rig::ParseRigSettings(spec.rig);
+  bool needed = false;
+  for (const auto& m : methods) needed = needed || m->needs_rig();
+  if (!needed) return {};
+  clearrig::rig::RigStartOptions o;
+  o.profile_path = a.dds_profile;
+  o.domain = a.domain;
+  auto rig = std::make_shared<clearrig::rig::CampaignRig>(spec, std::move(settings), o);
+  RigSession s;
+  s.flier = std::shared_ptr<PointFlier>(rig, &rig->flier());
+  s.handle = rig;
+  return s;
 }
 
 }  // namespace clearance::cli

@@ -37,6 +37,7 @@ class HilStage final : public Method {
       for (std::size_t i = 0; i < list.Size(); ++i) {
         Eigen::VectorXd u = c.space.Nominal();
         const YamlView p = list.At(i);
+        std::string label;
         for (const std::string& key : p.Keys()) {
           int idx = -1;
           try {
@@ -45,8 +46,10 @@ class HilStage final : public Method {
             throw p.Get(key).Error("unknown parameter '" + key + "'");
           }
           u(idx) = p.Get(key).AsDouble();
+          label += (label.empty() ? "" : ", ") + key + "=" + p.Get(key).AsString();
         }
         named_.push_back(u);
+        named_labels_.push_back("named#" + std::to_string(i) + (label.empty() ? "" : " (" + label + ")"));
       }
       if (named_.empty()) throw list.Error("expected at least one point");
     }
@@ -69,7 +72,7 @@ class HilStage final : public Method {
     if (ctx.flier == nullptr) throw std::runtime_error("stage '" + ctx.stage.name + "' needs a rig, and none is attached");
     std::vector<std::pair<std::string, Eigen::VectorXd>> points;
     if (source_ == "named") {
-      for (std::size_t i = 0; i < named_.size(); ++i) points.emplace_back("named#" + std::to_string(i), named_[i]);
+      for (std::size_t i = 0; i < named_.size(); ++i) points.emplace_back(named_labels_[i], named_[i]);
     } else if (source_ == "worst") {
       for (const auto& prev : ctx.previous) {
         if (prev.name != from_) continue;
@@ -142,6 +145,7 @@ class HilStage final : public Method {
   std::string source_, from_;
   std::int64_t count_ = 3;
   std::vector<Eigen::VectorXd> named_;
+  std::vector<std::string> named_labels_;  // "named#i (tilt_deg=45)"
   std::string settings_;
 };
 

@@ -2,7 +2,9 @@ campaign: qtw-demo
 description: >
   QTW-UAV baseline SCAS (seed 002) across the transition: gridding and the polynomial
   D-stability map over wing tilt x pitching-moment derivative, and the mu robustness study
-  (J_RS, J_NP, J_RP, S_WC) for the gain schedules baseline, A, B, C with weights WP0 and WP1.
+  (J_RS, J_NP, J_RP, S_WC) for the gain schedules baseline, A, B, C with weights WP0 and WP1;
+  then the grid's worst cases and three transition points flown on the DDS rig (rig-plant +
+  rig-scas, lockstep at 200 Hz, sensor noise, an elevator rate limit) and judged on the pitch step.
 seed: 2026
 model: {builtin: qtw}
 scas: baseline
@@ -32,3 +34,26 @@ stages:
     study: qtw_robustness
     schedules: [baseline, A, B, C]
     weights: [WP0, WP1]
+  - name: hil_worst
+    method: hil
+    points: worst
+    from: grid
+    count: 3
+  - name: hil_transition
+    method: hil
+    points: named
+    named:
+      - {tilt_deg: 0}
+      - {tilt_deg: 45}
+      - {tilt_deg: 90}
+rig:
+  mode: local
+  step: lockstep
+  plant_rate_hz: 200
+  start_s: 0.5
+  noise_seed: 2026
+  sensors:
+    theta: {noise_std: 0.0005, quantum: 0.0001}
+    q: {noise_std: 0.001, delay_steps: 1}
+  actuators:
+    d_flelv_CP: {min_pct: -100, max_pct: 100, rate_limit: 400}

@@ -7,3 +7,15 @@ target_compile_definitions(test_rig PRIVATE CLEARRIG_RIG_PLANT="$<TARGET_FILE:ri
                                             CLEARRIG_RIG_SCAS="$<TARGET_FILE:rig-scas>")
 target_include_directories(test_rig PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(test_rig rig-plant rig-scas)
+
+# The rig behind hil stages (campaign rig section, RigFlier, CampaignRig): its own process, so
+# its own DDS domain next to test_rig's.
+clearrig_add_gtest(test_rig_campaign rig
+  SOURCES rig_flier_test.cc rig_campaign_cli_test.cc
+  LIBS clearrig_rig_campaign clearance_campaign SQLite::SQLite3
+  TIMEOUT 300)
+target_compile_definitions(test_rig_campaign PRIVATE CLEARRIG_RIG_PLANT="$<TARGET_FILE:rig-plant>"
+                                                     CLEARRIG_RIG_SCAS="$<TARGET_FILE:rig-scas>"
+                                                     CLEARANCE_EXE="$<TARGET_FILE:clearance>")
+target_include_directories(test_rig_campaign PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(test_rig_campaign rig-plant rig-scas clearance)

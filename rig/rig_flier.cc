@@ -1,0 +1,364 @@
+#include "rig/rig_flier.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "clearance/models/pi_rate_scas.h"
+#include "clearance/util/error.h"
+#include "clearance/util/json_writer.h"
+#include "clearance/util/log.h"
+#include "rig/test_point.h"
+
+namespace clearrig::rig {
+
+using clearance::InputError;
+using clearance::YamlView;
+
+namespace {
+
+const std::vector<std::string>& FaultNames() {
+  static const std::vector<std::string> kNames = {"sensor_freeze", "sensor_dropout", "sensor_bias_step",
+                                                  "actuator_stuck", "actuator_loss", "frame_drop", "frame_delay"};
+  return kNames;
+}
+
+bool IsSensorFault(FaultKind k) {
+  return k == FaultKind::kSensorFreeze || k == FaultKind::kSensorDropout || k == FaultKind::kSensorBiasStep;
+}
+bool IsActuatorFault(FaultKind k) { return k == FaultKind::kActuatorStuck || k == FaultKind::kActuatorLoss; }
+
+uint64_t ToStep(double t_s, double rate_hz) { return static_cast<uint64_t>(std::llround(t_s * rate_hz)); }
+
+}  // namespace
+
+const char* FaultKindName(FaultKind k) {
+  const auto i = static_cast<std::size_t>(k);
+  return i >= 1 && i <= FaultNames().size() ? FaultNames()[i - 1].c_str() : "none";
+}
+
+RigSettings ParseRigSettings(const YamlView& rig) {
+  RigSettings s;
+  if (!rig.node().IsDefined() || rig.node().IsNull()) return s;
+  if (!rig.IsMap()) throw rig.Error("expected a map of rig settings (see docs/campaign.md)");
+  s.node = rig;
+  s.attach = rig.Has("mode") && rig.Get("mode").AsEnum({"local", "attach"}) == "attach";
+  s.domain = static_cast<int>(rig.Int("domain", -1, 0, 232));
+  s.step = rig.Has("step") && rig.Get("step").AsEnum({"lockstep", "realtime"}) == "realtime" ? StepMode::kRealtime
+                                                                                             : StepMode::kLockstep;
+  s.plant_rate_hz = rig.Double("plant_rate_hz", 1000.0);
+  if (!(s.plant_rate_hz >= 10.0 && s.plant_rate_hz <= 20000.0)) throw rig.Get("plant_rate_hz").Error("expected 10 <= plant_rate_hz <= 20000");
+  s.frame_divider = static_cast<int>(rig.Int("frame_divider", 1, 1, 1000));
+  s.start_s = rig.Double("start_s", 0.5);
+  if (!(s.start_s >= 0.0 && s.start_s <= 60.0)) throw rig.Get("start_s").Error("expected 0 <= start_s <= 60");
+  s.duration_s = rig.Double("duration_s", 0.0);
+  if (!(s.duration_s >= 0.0 && s.duration_s <= 3600.0)) throw rig.Get("duration_s").Error("expected 0 <= duration_s <= 3600 (0: longest criterion)");
+  s.noise_seed = static_cast<std::uint64_t>(rig.Int("noise_seed", 1, 0, std::numeric_limits<long long>::max()));
+  s.trace_samples = static_cast<int>(rig.Int("trace_samples", 400, 10, 20000));
+  s.node_timeout_s = rig.Double("node_timeout_s", 15.0);
+  if (!(s.node_timeout_s > 0.0 && s.node_timeout_s <= 600.0)) throw rig.Get("node_timeout_s").Error("expected 0 < node_timeout_s <= 600");
+  s.progress_timeout_s = rig.Double("progress_timeout_s", 5.0);
+  if (!(s.progress_timeout_s > 0.0 && s.progress_timeout_s <= 600.0)) throw rig.Get("progress_timeout_s").Error("expected 0 < progress_timeout_s <= 600");
+  s.realtime_priority = rig.Bool("realtime_priority", false);
+  if (auto sensors = rig.Find("sensors")) {
+    if (!sensors->IsMap()) throw sensors->Error("expected a map: plant output name -> {noise_std, bias, quantum, delay_steps}");
+    for (const std::string& ch : sensors->Keys()) {
+      const YamlView v = sensors->Get(ch);
+      SensorModel m;
+      m.noise_std = v.Double("noise_std", 0.0);
+      if (!(m.noise_std >= 0.0)) throw v.Get("noise_std").Error("expected noise_std >= 0");
+      m.bias = v.Double("bias", 0.0);
+      m.quantum = v.Double("quantum", 0.0);
+      if (!(m.quantum >= 0.0)) throw v.Get("quantum").Error("expected quantum >= 0");
+      m.delay_steps = static_cast<int>(v.Int("delay_steps", 0, 0, kMaxSensorDelay));
+      v.Finish();
+      s.sensors[ch] = m;
+    }
+  }
+  if (auto acts = rig.Find("actuators")) {
+    if (!acts->IsMap()) throw acts->Error("expected a map: plant input name -> {min_pct, max_pct, rate_limit}");
+    for (const std::string& ch : acts->Keys()) {
+      const YamlView v = acts->Get(ch);
+      ActuatorModel m;
+      m.min_pct = v.Double("min_pct", -100.0);
+      m.max_pct = v.Double("max_pct", 100.0);
+      if (!(m.min_pct < m.max_pct)) throw v.Error("expected min_pct < max_pct");
+      m.rate_limit = v.Double("rate_limit", 0.0);
+      if (!(m.rate_limit >= 0.0)) throw v.Get("rate_limit").Error("expected rate_limit >= 0 (%/s; 0 = none)");
+      v.Finish();
+      s.actuators[ch] = m;
+    }
+  }
+  if (auto faults = rig.Find("faults")) {
+    if (!faults->IsSequence()) throw faults->Error("expected a list of faults");
+    if (faults->Size() > static_cast<std::size_t>(kMaxFaults)) throw faults->Error("at most " + std::to_string(kMaxFaults) + " faults per run");
+    for (std::size_t i = 0; i < faults->Size(); ++i) {
+      const YamlView f = faults->At(i);
+      FaultSetting fs;
+      const std::string kind = f.Get("kind").AsEnum(FaultNames());
+      fs.kind = static_cast<FaultKind>(std::find(FaultNames().begin(), FaultNames().end(), kind) - FaultNames().begin() + 1);
+      if (IsSensorFault(fs.kind) || IsActuatorFault(fs.kind)) {
+        fs.channel = f.String("channel");
+        fs.channel_node = f.Get("channel");
+      }
+      fs.start_s = f.Double("start_s", 0.0);
+      if (!(fs.start_s >= 0.0)) throw f.Get("start_s").Error("expected start_s >= 0");
+      fs.end_s = f.Double("end_s", 0.0);
+      if (fs.end_s != 0.0 && !(fs.end_s > fs.start_s)) throw f.Get("end_s").Error("expected end_s > start_s (or 0: never ends)");
+      const bool needs_value = fs.kind == FaultKind::kSensorBiasStep || fs.kind == FaultKind::kActuatorLoss ||
+                               fs.kind == FaultKind::kFrameDelay;
+      fs.value = needs_value ? f.Double("value") : f.Double("value", 0.0);
+      if (fs.kind == FaultKind::kActuatorLoss && !(fs.value >= 0.0 && fs.value <= 1.0))
+        throw f.Get("value").Error("actuator_loss: expected an effectiveness factor in [0, 1]");
+      if (fs.kind == FaultKind::kFrameDelay && !(fs.value >= 1.0 && fs.value <= kMaxSensorDelay && fs.value == std::floor(fs.value)))
+        throw f.Get("value").Error("frame_delay: expected a whole number of plant steps in [1, " + std::to_string(kMaxSensorDelay) + "]");
+      f.Finish();
+      s.faults.push_back(fs);
+    }
+  }
+  rig.Finish();
+  return s;
+}
+
+RigFlier::RigFlier(const clearance::CampaignSpec& spec, RigSettings settings, RigClient& client, LocalRig* local)
+    : spec_(spec), settings_(std::move(settings)), client_(client), local_(local) {
+  law_ = dynamic_cast<const clearance::models::PiRateScas*>(spec_.scas.get());
+  if (law_ == nullptr)
+    throw InputError(spec_.file, 0, 0, "scas", "the rig flies PI+rate laws (rig-scas); '" + spec_.scas_name + "' is not one");
+  for (const auto& c : spec_.criteria) {
+    if (!c->time_domain()) continue;
+    const std::size_t idx = criteria_.size();
+    criteria_.push_back(c);
+    auto g = std::find_if(groups_.begin(), groups_.end(), [&](const Group& x) { return x.amplitude == c->step_amplitude_rad(); });
+    if (g == groups_.end()) {
+      groups_.push_back(Group{c->step_amplitude_rad(), 0.0, {}});
+      g = groups_.end() - 1;
+    }
+    g->duration = std::max(g->duration, settings_.duration_s > 0 ? settings_.duration_s : c->duration_s());
+    g->criteria.push_back(idx);
+  }
+  // Every channel the settings name must exist on the plant (checked at the nominal point).
+  const clearance::StateSpace plant = spec_.model->Linearize(spec_.base);
+  auto has = [](const std::vector<std::string>& names, const std::string& n) {
+    return std::find(names.begin(), names.end(), n) != names.end();
+  };
+  auto known = [](const std::vector<std::string>& names) {
+    std::string out;
+    for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out;
+  };
+  for (const auto& [name, m] : settings_.sensors)
+    if (!has(plant.output_names, name))
+      throw settings_.node->Get("sensors").Error("'" + name + "' is not a plant output (outputs: " + known(plant.output_names) + ")");
+  for (const auto& [name, m] : settings_.actuators)
+    if (!has(plant.input_names, name))
+      throw settings_.node->Get("actuators").Error("'" + name + "' is not a plant input (inputs: " + known(plant.input_names) + ")");
+  for (const auto& f : settings_.faults) {
+    if (IsSensorFault(f.kind) && !has(plant.output_names, f.channel))
+      throw f.channel_node->Error("'" + f.channel + "' is not a plant output (outputs: " + known(plant.output_names) + ")");
+    if (IsActuatorFault(f.kind) && !has(plant.input_names, f.channel))
+      throw f.channel_node->Error("'" + f.channel + "' is not a plant input (inputs: " + known(plant.input_names) + ")");
+  }
+  try {
+    if (!groups_.empty()) (void)ConfigFor(spec_.space.Nominal(), groups_[0].amplitude, groups_[0].duration);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(spec_.file, settings_.node ? settings_.node->line() : 0, 0, "rig", std::string("the nominal point cannot be flown: ") + e.what());
+  }
+}
+
+RunConfig RigFlier::ConfigFor(const Eigen::VectorXd& u, double amplitude_rad, double duration_s) const {
+  const Eigen::VectorXd p = spec_.ToModel(u);
+  RunConfig c = PointConfig(*spec_.model, *law_, p, "hil");
+  c.mode = settings_.step;
+  c.plant_rate_hz = settings_.plant_rate_hz;
+  c.frame_divider = settings_.frame_divider;
+  c.num_steps = ToStep(settings_.start_s + duration_s, settings_.plant_rate_hz) + 1;
+  c.noise_seed = settings_.noise_seed;
+  c.manoeuvre.kind = ManoeuvreKind::kPitchStep;
+  c.manoeuvre.amplitude_rad = amplitude_rad;
+  c.manoeuvre.start_s = settings_.start_s;
+  c.sensors.assign(static_cast<std::size_t>(c.model.num_outputs()), SensorModel{});
+  for (const auto& [name, m] : settings_.sensors) c.sensors[static_cast<std::size_t>(c.model.OutputIndex(name))] = m;
+  c.actuators.assign(static_cast<std::size_t>(c.model.num_inputs()), ActuatorModel{});
+  for (const auto& [name, m] : settings_.actuators) c.actuators[static_cast<std::size_t>(c.model.InputIndex(name))] = m;
+  for (const auto& f : settings_.faults) {
+    FaultSpec fs;
+    fs.kind = f.kind;
+    fs.channel = IsSensorFault(f.kind) ? c.model.OutputIndex(f.channel) : IsActuatorFault(f.kind) ? c.model.InputIndex(f.channel) : 0;
+    fs.start_step = ToStep(f.start_s, c.plant_rate_hz);
+    fs.end_step = f.end_s > 0 ? ToStep(f.end_s, c.plant_rate_hz) : 0;
+    fs.value = f.value;
+    c.faults.push_back(fs);
+  }
+  ValidateRunConfig(c);
+  return c;
+}
+
+clearance::ResponseTrace RigFlier::JudgedTrace(const Recording& rec, double start_s) {
+  const RunConfig& c = rec.config;
+  const uint64_t k0 = ToStep(start_s, c.plant_rate_hz);
+  const int th = c.theta_output, n = c.model.num_states(), m = c.model.num_inputs();
+  clearance::ResponseTrace t;
+  std::size_t pilot = 0;
+  double cmd = 0.0;
+  for (const SensorSample& s : rec.sensors) {
+    while (pilot < rec.pilots.size() && rec.pilots[pilot].step <= s.step) cmd = rec.pilots[pilot++].theta_cmd_rad;
+    if (s.step < k0) continue;
+    double y = 0.0;  // true attitude: row th of C x + D u_applied
+    for (int j = 0; j < n; ++j) y += c.model.c(th, j) * s.x[static_cast<std::size_t>(j)];
+    for (int j = 0; j < m; ++j) y += c.model.d(th, j) * s.u_applied[static_cast<std::size_t>(j)];
+    t.time_s.push_back(static_cast<double>(s.step - k0) / c.plant_rate_hz);
+    t.command.push_back(cmd);
+    t.response.push_back(y);
+  }
+  return t;
+}
+
+void RigFlier::Heal() {
+  if (local_ == nullptr) return;
+  const bool restarted = local_->EnsureScasRunning() | local_->EnsurePlantRunning();
+  if (restarted) {
+    clearance::log::Warn("rig: restarted a rig node that had exited");
+    client_.WaitForNodes(std::chrono::milliseconds(static_cast<long long>(settings_.node_timeout_s * 1000)));
+  }
+}
+
+clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u) {
+  using clearance::HilVerdict;
+  clearance::HilRunRecord out;
+  out.verdicts.assign(criteria_.size(), clearance::CriterionVerdict{false, -1.0});
+  out.margin = std::numeric_limits<double>::infinity();
+  clearance::JsonWriter runs;
+  runs.BeginArray();
+  bool failed = false, faulted = false;
+  Recording first;
+  for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
+    const Group& g = groups_[gi];
+    RunConfig c = ConfigFor(u, g.amplitude, g.duration);
+    const auto t0 = std::chrono::steady_clock::now();
+    Recording rec = client_.Fly(std::move(c));
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    runs.BeginObject().Key("amplitude_rad").Number(g.amplitude).Key("steps").Int(static_cast<long long>(rec.config.num_steps));
+    runs.Key("run_id").Int(static_cast<long long>(rec.config.run_id)).Key("outcome").String(RunOutcomeName(rec.outcome));
+    runs.Key("frames").Int(static_cast<long long>(rec.sensors.size())).Key("wall_s").Number(wall);
+    runs.Key("steps_per_s").Number(wall > 0 ? static_cast<double>(rec.sensors.size() * static_cast<std::size_t>(rec.config.frame_divider)) / wall : 0.0);
+    if (!rec.message.empty()) runs.Key("message").String(rec.message);
+    runs.EndObject();
+    if (rec.outcome == RunOutcome::kRigFault) {
+      faulted = true;
+      out.verdict = HilVerdict::kRigFault;
+      out.fault = rec.message;
+      out.margin = std::numeric_limits<double>::quiet_NaN();
+      out.verdicts.clear();
+      Heal();
+      first = std::move(rec);
+      break;
+    }
+    if (rec.outcome == RunOutcome::kDiverged) {
+      for (std::size_t ci : g.criteria) out.verdicts[ci] = {false, -1.0};
+      failed = true;
+    } else {
+      const clearance::ResponseTrace trace = JudgedTrace(rec, settings_.start_s);
+      for (std::size_t ci : g.criteria) {
+        out.verdicts[ci] = criteria_[ci]->EvaluateTrace(trace);
+        failed = failed || !out.verdicts[ci].pass;
+      }
+    }
+    if (gi == 0) first = std::move(rec);
+  }
+  runs.EndArray();
+  if (!faulted) {
+    out.verdict = failed ? HilVerdict::kFail : HilVerdict::kPass;
+    for (const auto& v : out.verdicts) out.margin = std::min(out.margin, v.margin);
+  }
+  // Downsampled trace of the first run (commanded and true attitude, measured attitude, rate, commands).
+  const RunConfig& c = first.config;
+  if (!first.sensors.empty()) {
+    out.channel_names = {"theta_cmd_rad", "theta_rad", "theta_meas_rad", "q_meas_rad_s"};
+    for (int e : c.law.effector_inputs) out.channel_names.push_back(c.model.input_names[static_cast<std::size_t>(e)] + "_cmd_pct");
+    const std::size_t n = first.sensors.size();
+    const std::size_t stride = std::max<std::size_t>(1, (n + static_cast<std::size_t>(settings_.trace_samples) - 1) /
+                                                            static_cast<std::size_t>(settings_.trace_samples));
+    const clearance::ResponseTrace judged = JudgedTrace(first, 0.0);  // true attitude over the whole run
+    for (std::size_t k = 0; k < n; k += stride) {
+      const SensorSample& s = first.sensors[k];
+      clearance::HilTraceSample ts;
+      ts.step = static_cast<std::int64_t>(s.step);
+      ts.time_s = static_cast<double>(s.step) / c.plant_rate_hz;
+      ts.values = {judged.command[k], judged.response[k], s.y[static_cast<std::size_t>(c.theta_output)],
+                   s.y[static_cast<std::size_t>(c.q_output)]};
+      const ActuatorSample* a = k < first.actuators.size() && first.actuators[k].step == s.step ? &first.actuators[k] : nullptr;
+      for (int e : c.law.effector_inputs) ts.values.push_back(a ? a->u_cmd[static_cast<std::size_t>(e)] : std::numeric_limits<double>::quiet_NaN());
+      out.trace.push_back(std::move(ts));
+    }
+  }
+  clearance::JsonWriter d;
+  d.BeginObject().Key("mode").String(settings_.step == StepMode::kLockstep ? "lockstep" : "realtime");
+  d.Key("plant_rate_hz").Number(settings_.plant_rate_hz).Key("frame_divider").Int(settings_.frame_divider);
+  d.Key("manoeuvre").BeginObject().Key("kind").String("pitch_step").Key("start_s").Number(settings_.start_s).EndObject();
+  d.Key("faults").BeginArray();
+  for (const auto& f : settings_.faults) {
+    d.BeginObject().Key("kind").String(FaultKindName(f.kind)).Key("channel").String(f.channel);
+    d.Key("start_s").Number(f.start_s).Key("end_s").Number(f.end_s).Key("value").Number(f.value).EndObject();
+  }
+  d.EndArray().Key("runs").Raw(runs.str()).Key("nodes").BeginArray();
+  for (const auto& [id, v] : client_.nodes()) {
+    const StatusSample& s = v.status;
+    d.BeginObject().Key("name").String(NameOf(s.name)).Key("state").String(NodeStateName(s.state));
+    d.Key("loops").Int(static_cast<long long>(s.loops)).Key("late_loops").Int(static_cast<long long>(s.late_loops));
+    d.Key("overruns").Int(static_cast<long long>(s.overruns));
+    d.Key("jitter_p50_ns").Number(s.jitter_p50_ns).Key("jitter_p99_ns").Number(s.jitter_p99_ns).EndObject();
+  }
+  d.EndArray().EndObject();
+  out.details_json = d.str();
+  return out;
+}
+
+CampaignRig::CampaignRig(const clearance::CampaignSpec& spec, RigSettings settings, const RigStartOptions& options) {
+  if (options.domain >= 0) {
+    domain_ = options.domain;
+  } else if (settings.domain >= 0) {
+    domain_ = settings.domain;
+  } else if (settings.attach) {
+    domain_ = 0;
+  } else {
+    lease_ = DomainLease::Acquire();  // a domain no other local rig on this host uses
+    domain_ = lease_.domain();
+  }
+  DdsNodeOptions dds;
+  dds.domain = domain_;
+  dds.profile_path = options.profile_path;
+  RigClientOptions co;
+  co.dds = dds;
+  co.node_timeout = std::chrono::milliseconds(static_cast<long long>(settings.node_timeout_s * 1000));
+  co.progress_timeout = std::chrono::milliseconds(static_cast<long long>(settings.progress_timeout_s * 1000));
+  client_ = std::make_unique<RigClient>(co);
+  flier_ = std::make_unique<RigFlier>(spec, settings, *client_, nullptr);  // validates before any node starts
+  if (!settings.attach) {
+    LocalRigOptions lo;
+    lo.plant_exe = options.plant_exe.empty() ? DefaultNodeExe("rig-plant") : options.plant_exe;
+    lo.scas_exe = options.scas_exe.empty() ? DefaultNodeExe("rig-scas") : options.scas_exe;
+    lo.dds = dds;
+    lo.realtime_priority = settings.realtime_priority;
+    local_ = std::make_unique<LocalRig>(lo);
+    flier_->set_local(local_.get());
+  }
+  if (!client_->WaitForNodes(co.node_timeout))
+    throw std::runtime_error("rig: rig-plant and rig-scas did not appear on DDS domain " + std::to_string(domain_) + " within " +
+                             std::to_string(settings.node_timeout_s) + " s" + (settings.attach ? " (mode: attach)" : ""));
+  clearance::log::Info(std::string("rig: ") + (settings.attach ? "attached to the rig" : "local rig-plant and rig-scas up") +
+                       " on DDS domain " + std::to_string(domain_));
+}
+
+CampaignRig::~CampaignRig() {
+  flier_.reset();
+  if (local_ && client_) client_->ShutdownNodes();
+  local_.reset();   // waits for the nodes, then SIGTERM/SIGKILL
+  client_.reset();
+}
+
+}  // namespace clearrig::rig

@@ -1,0 +1,163 @@
+// `clearance run` with hil stages, end to end: the CLI starts its own rig-plant and rig-scas,
+// flies the points, stores every run; killing rig-scas mid-campaign costs one retried point,
+// not the campaign.
+#include <gtest/gtest.h>
+
+#include <dirent.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "rig/child_process.h"
+
+using namespace std::chrono_literals;
+
+namespace {
+
+const char* kCampaign = R"(campaign: rig-cli-test
+model: {builtin: qtw}
+scas: baseline
+parameters:
+  - {name: tilt_deg, range: [0, 90], nominal: 15}
+  - {name: M_w_scale, range: [0.0, 3.0], nominal: 1.0}
+criteria:
+  - name: pitch_step
+    type: step_response
+    amplitude_rad: 0.05
+    duration_s: 35
+    dt_s: 0.02
+    overshoot_pct: 95
+    settling_time_s: 30
+stages:
+  - name: fly
+    method: hil
+    points: named
+    named: [{tilt_deg: 5}, {tilt_deg: 10}, {tilt_deg: 15}, {tilt_deg: 20}, {tilt_deg: 25}]
+rig:
+  plant_rate_hz: 200
+  start_s: 0.5
+)";
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("clearrig-" + std::to_string(::getpid()) + "-" + name)).string();
+}
+
+/// Children of `parent` whose command name is `comm`.
+std::vector<pid_t> ChildrenNamed(pid_t parent, const std::string& comm) {
+  std::vector<pid_t> out;
+  DIR* d = ::opendir("/proc");
+  if (d == nullptr) return out;
+  while (dirent* e = ::readdir(d)) {
+    const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
+    if (pid <= 0) continue;
+    std::ifstream in("/proc/" + std::string(e->d_name) + "/stat");
+    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto l = stat.find('('), r = stat.rfind(')');
+    if (l == std::string::npos || r == std::string::npos) continue;
+    const std::string name = stat.substr(l + 1, r - l - 1);
+    int ppid = 0;
+    char state = 0;
+    if (std::sscanf(stat.c_str() + r + 1, " %c %d", &state, &ppid) != 2) continue;
+    if (ppid == parent && name == comm && state != 'Z') out.push_back(pid);
+  }
+  ::closedir(d);
+  return out;
+}
+
+struct StoredRun {
+  long long point;
+  std::string verdict, fault;
+};
+
+std::vector<StoredRun> HilRuns(const std::string& db) {
+  sqlite3* h = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* s = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(h, "SELECT point_index, verdict, fault FROM hil_runs ORDER BY point_index", -1, &s, nullptr), SQLITE_OK);
+  std::vector<StoredRun> out;
+  while (sqlite3_step(s) == SQLITE_ROW)
+    out.push_back({sqlite3_column_int64(s, 0), reinterpret_cast<const char*>(sqlite3_column_text(s, 1)),
+                   reinterpret_cast<const char*>(sqlite3_column_text(s, 2))});
+  sqlite3_finalize(s);
+  sqlite3_close(h);
+  return out;
+}
+
+long long TraceRows(const std::string& db) {
+  sqlite3* h = nullptr;
+  sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(h, "SELECT COUNT(*) FROM hil_trace", -1, &s, nullptr);
+  const long long n = sqlite3_step(s) == SQLITE_ROW ? sqlite3_column_int64(s, 0) : -1;
+  sqlite3_finalize(s);
+  sqlite3_close(h);
+  return n;
+}
+
+TEST(RigCampaignCli, killing_rig_scas_mid_campaign_retries_the_point_and_the_campaign_completes) {
+  const std::string yaml = TempPath("kill.yaml"), db = TempPath("kill.db");
+  std::ofstream(yaml) << kCampaign;
+  std::filesystem::remove(db);
+  auto run = clearrig::rig::ChildProcess::Spawn({CLEARANCE_EXE, "run", yaml, "--db", db, "--quiet"});
+  // Wait for the CLI's own rig-scas, let the first point or two fly, then kill it.
+  std::vector<pid_t> scas;
+  for (int i = 0; i < 300 && scas.empty(); ++i) {
+    std::this_thread::sleep_for(50ms);
+    scas = ChildrenNamed(run.pid(), "rig-scas");
+  }
+  ASSERT_EQ(scas.size(), 1u) << "clearance run did not start rig-scas";
+  std::this_thread::sleep_for(2500ms);
+  ASSERT_EQ(::kill(scas[0], SIGKILL), 0);
+  // The CLI notices the fault and starts a fresh rig-scas.
+  bool restarted = false;
+  for (int i = 0; i < 300 && !restarted; ++i) {
+    std::this_thread::sleep_for(50ms);
+    for (pid_t p : ChildrenNamed(run.pid(), "rig-scas")) restarted = restarted || p != scas[0];
+  }
+  EXPECT_TRUE(restarted) << "no new rig-scas within 15 s of the kill";
+  const auto code = run.Wait(180s);
+  ASSERT_TRUE(code.has_value()) << "campaign did not finish";
+  EXPECT_EQ(*code, 0);
+  // Every point stored once, in order, none lost; the killed point was retried on a restarted
+  // rig-scas, so no point is left as a rig fault.
+  const auto runs = HilRuns(db);
+  ASSERT_EQ(runs.size(), 5u);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    EXPECT_EQ(runs[i].point, static_cast<long long>(i));
+    EXPECT_NE(runs[i].verdict, "rig_fault") << "point " << i << ": " << runs[i].fault;
+  }
+  EXPECT_GT(TraceRows(db), 5 * 100);
+  // The rig nodes were stopped with the campaign.
+  EXPECT_TRUE(ChildrenNamed(run.pid(), "rig-plant").empty());
+  std::filesystem::remove(yaml);
+  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(db + ext);
+}
+
+TEST(RigCampaignCli, a_bad_rig_section_exits_2_before_anything_is_stored_or_started) {
+  const std::string yaml = TempPath("bad.yaml"), db = TempPath("bad.db");
+  std::ofstream(yaml) << kCampaign << "  frame_divder: 2\n";
+  std::filesystem::remove(db);
+  const std::string cmd = std::string(CLEARANCE_EXE) + " run " + yaml + " --db " + db + " --quiet 2>" + yaml + ".err";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  std::ifstream in(yaml + ".err");
+  const std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(err.find("bad.yaml:"), std::string::npos) << err;
+  EXPECT_NE(err.find("frame_divder"), std::string::npos) << err;
+  EXPECT_NE(err.find("frame_divider"), std::string::npos) << "no did-you-mean: " << err;
+  EXPECT_FALSE(std::filesystem::exists(db)) << "the database was touched";
+  std::filesystem::remove(yaml);
+  std::filesystem::remove(yaml + ".err");
+}
+
+}  // namespace
