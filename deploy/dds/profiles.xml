@@ -107,12 +107,16 @@
     </participant>
 
     <!-- Topic QoS. Frames: reliable, volatile, keep-last 4096: a recording driver may lag up to
-         4096 frames without loss, and a writer never blocks on a slow or dead reader. -->
+         4096 frames without loss, and a writer never blocks on a slow or dead reader.
+         Data-sharing is OFF on the frame topics: frames go over the SHM transport. Fast DDS 2.9
+         data-sharing sends one ACKNACK per sample taken (through the transport, waking the
+         writer's receive thread); for one small frame per step that costs more CPU and latency
+         than the SHM copy (bench_rig, docs/benchmarks.md "Rig (bench_rig, issue 9)"). -->
     <data_writer profile_name="clearrig/sensors">
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>1</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
     </data_writer>
@@ -120,7 +124,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>1</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
     </data_reader>
@@ -134,7 +138,7 @@
           <lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration>
           <announcement_period><sec>0</sec><nanosec>100000000</nanosec></announcement_period>
         </liveliness>
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>1</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
     </data_writer>
@@ -146,13 +150,14 @@
           <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration>
         </liveliness>
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>1</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
     </data_reader>
 
     <data_writer profile_name="clearrig/pilot">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
@@ -160,6 +165,7 @@
     </data_writer>
     <data_reader profile_name="clearrig/pilot">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
