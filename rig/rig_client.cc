@@ -143,7 +143,10 @@ Recording RigClient::Fly(RunConfig config) {
     if (Clock::now() - last_progress > opt_.progress_timeout) {
       return fault("no frames for " + std::to_string(opt_.progress_timeout.count()) + " ms");
     }
-    bus_->WaitSensors(std::chrono::milliseconds(5));
+    // Poll, do not wake per frame: a reader wait returns at every frame, and on 2 cores the
+    // driver's wake-ups slowed the lockstep loop it only records (bench_rig, docs/benchmarks.md).
+    // Frames queue meanwhile (keep-last 4096 = 0.4 s at 10 000 steps/s).
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   if (plant_code == 1 || plant_code == 5) return fault(plant_msg);
   if (plant_code == 4) return fault("aborted");
