@@ -1,4 +1,5 @@
 #include <sched.h>
+#include <sys/prctl.h>
 #include <sys/mman.h>
 #include <time.h>
 #include <unistd.h>
@@ -100,6 +101,10 @@ class PlantNode {
     uint32_t code = kFaultNone;
     std::string msg = "done";
     const int64_t period_ns = static_cast<int64_t>(1e9 / plant_.config().plant_rate_hz);
+    // Real time: the default 50 us timer slack of a SCHED_OTHER thread would be most of the
+    // wake-up lateness (bench_rig); ask for 1 ns on this thread for the run, restore after.
+    const int slack_before = lockstep ? -1 : prctl(PR_GET_TIMERSLACK, 0, 0, 0, 0);
+    if (slack_before >= 0) prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
     timespec next{};
     clock_gettime(CLOCK_MONOTONIC, &next);
     std::array<double, kMaxInputs> cmd{};
@@ -157,6 +162,7 @@ class PlantNode {
       }
       MaybeStatus();
     }
+    if (slack_before >= 0) prctl(PR_SET_TIMERSLACK, static_cast<unsigned long>(slack_before), 0, 0, 0);
     status_.step = plant_.step();
     // A finished, diverged or aborted run returns to ready; a rig fault is reported as fault
     // (the driver's ABORT returns the node to ready).
