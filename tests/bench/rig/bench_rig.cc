@@ -9,6 +9,7 @@
 // Every DDS participant is created from the project's loopback profile (DdsNode) on a domain
 // derived from the pid. Counts and durations are bounded (flags).
 #include <sched.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -143,8 +144,12 @@ struct JitterFigures {
   uint64_t loops = 0, late = 0, overruns = 0;
 };
 
-/// The plant's absolute-deadline loop without any work: lateness = wake-up - deadline.
-JitterFigures BareSleepLoop(double rate_hz, double seconds) {
+/// The plant's absolute-deadline loop without any work: lateness = wake-up - deadline. With
+/// `slack_1ns` the thread's timer slack is 1 ns during the loop (as rig-plant in real time),
+/// else the default (50 us for SCHED_OTHER).
+JitterFigures BareSleepLoop(double rate_hz, double seconds, bool slack_1ns) {
+  const int slack_before = prctl(PR_GET_TIMERSLACK, 0, 0, 0, 0);
+  if (slack_1ns) prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
   const int64_t period_ns = static_cast<int64_t>(1e9 / rate_hz);
   const auto loops = static_cast<uint64_t>(rate_hz * seconds);
   rig::LoopStats stats(static_cast<size_t>(loops));
@@ -161,6 +166,7 @@ JitterFigures BareSleepLoop(double rate_hz, double seconds) {
     clock_gettime(CLOCK_MONOTONIC, &now);
     stats.Record((now.tv_sec - next.tv_sec) * 1000000000LL + (now.tv_nsec - next.tv_nsec), period_ns);
   }
+  prctl(PR_SET_TIMERSLACK, static_cast<unsigned long>(slack_before), 0, 0, 0);
   return {stats.Quantile(0.5) / 1e3, stats.Quantile(0.99) / 1e3, stats.loops(), stats.late(), stats.overruns()};
 }
 
@@ -387,10 +393,13 @@ int main(int argc, char** argv) {
 
   // Before any DDS participant: fork-based pipe ping-pong and the bare sleep loops.
   const PingPong pipe = PipePingPong(pings, ping_bytes, pong_bytes);
-  JitterFigures bare[2];
+  JitterFigures bare[2], bare_default_slack[2];
   const double rates[2] = {500.0, 1000.0};
   if (!no_rt) {
-    for (int i = 0; i < 2; ++i) bare[i] = BareSleepLoop(rates[i], rt_seconds);
+    for (int i = 0; i < 2; ++i) {
+      bare[i] = BareSleepLoop(rates[i], rt_seconds, true);
+      bare_default_slack[i] = BareSleepLoop(rates[i], rt_seconds, false);
+    }
   }
   const PingPong dds = DdsPingPong(domain, pings);
 
@@ -452,7 +461,7 @@ int main(int argc, char** argv) {
               rig_fig.steps_per_s >= 10000 ? "met" : "missed");
   if (!no_rt) {
     std::printf("\nReal time (%.1f s each; lateness = wake-up - absolute deadline)\n", rt_seconds);
-    std::printf("| rate | bare clock_nanosleep p50 / p99 (us) | rig-plant p50 / p99 (us) | ratio p50 / p99 | "
+    std::printf("| rate | bare clock_nanosleep (1 ns slack) p50 / p99 (us) | rig-plant p50 / p99 (us) | ratio p50 / p99 | "
                 "plant late / overruns | driver-seen frame period deviation p50 / p99 (us) |\n|---|---|---|---|---|---|\n");
     for (int i = 0; i < 2; ++i) {
       std::printf("| %.0f Hz | %.1f / %.1f | %.1f / %.1f | %.2f / %.2f | %llu / %llu of %llu | %.1f / %.1f |%s\n", rates[i],
@@ -461,6 +470,10 @@ int main(int argc, char** argv) {
                   static_cast<unsigned long long>(rt[i].plant.late), static_cast<unsigned long long>(rt[i].plant.overruns),
                   static_cast<unsigned long long>(rt[i].plant.loops), rt[i].frame_period_dev.p50_us,
                   rt[i].frame_period_dev.p99_us, rt[i].complete ? "" : " (incomplete)");
+    }
+    for (int i = 0; i < 2; ++i) {
+      std::printf("bare loop with the default timer slack at %.0f Hz: p50 %.1f us, p99 %.1f us\n", rates[i],
+                  bare_default_slack[i].p50_us, bare_default_slack[i].p99_us);
     }
   }
   std::printf("loadavg at end %s\n", LoadAvg().c_str());
