@@ -3,11 +3,16 @@
 #include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "clearance/criteria/library.h"
+#include "clearance/campaign/user_model_parse.h"
 #include "clearance/models/model_registry.h"
+#include "clearance/models/pi_rate_scas.h"
+#include "clearance/models/static_feedback_scas.h"
 
 namespace clearance {
 namespace {
@@ -42,25 +47,96 @@ auto At(const YamlView& node, F&& f) -> decltype(f()) {
   }
 }
 
+// The model's default or named built-in law, or a user law (`static_feedback` / `pi_rate`).
+void ParseScas(const YamlView& root, bool builtin_model, CampaignSpec* c) {
+  std::optional<YamlView> s = root.Find("scas");
+  if (s && s->IsMap()) {
+    const int kinds = (s->Has("builtin") ? 1 : 0) + (s->Has("static_feedback") ? 1 : 0) + (s->Has("pi_rate") ? 1 : 0);
+    s->Finish();  // a misspelt key gets its suggestion first
+    if (kinds != 1) throw s->Error("give exactly one of 'builtin', 'static_feedback' or 'pi_rate'");
+  }
+  if (s && s->IsMap() && !s->Has("builtin")) {
+    if (s->Has("static_feedback")) {
+      const models::StaticFeedbackConfig k = ParseStaticFeedbackConfig(s->Get("static_feedback"));
+      c->scas_name = k.name;
+      c->scas = std::make_shared<models::StaticFeedbackScas>(k);
+    } else {
+      const models::PiRateScasConfig k = ParsePiRateConfig(s->Get("pi_rate"));
+      c->scas_name = k.name;
+      c->scas = std::make_shared<models::PiRateScas>(k);
+    }
+    s->Finish();
+    return;
+  }
+  if (!builtin_model) {
+    const std::string msg = "a user model needs a user law: scas: {static_feedback: {...}} or scas: {pi_rate: {...}}";
+    throw s ? s->Error(msg) : root.Get("model").Error(msg);
+  }
+  std::string scas;
+  std::vector<std::string> laws;
+  for (const auto& info : models::BuiltinModels()) {
+    if (info.name != c->model_name) continue;
+    scas = info.default_scas;
+    laws = info.scas;
+  }
+  if (s) {
+    if (s->IsScalar()) {
+      scas = s->AsString();
+    } else {
+      scas = s->String("builtin");
+      s->Finish();
+    }
+    if (std::find(laws.begin(), laws.end(), scas) == laws.end()) (s->IsScalar() ? *s : s->Get("builtin")).AsEnum(laws);
+  }
+  c->scas_name = scas;
+  c->scas = models::MakeBuiltinScas(c->model_name, scas);
+}
+
+// `model:` a built-in name, {builtin: NAME}, {expression: {...}} or {tabulated: {...}}, with an
+// optional operating `point` and `fixed` parameter values.
 void ParseModel(const YamlView& root, CampaignSpec* c) {
   const YamlView m = root.Get("model");
+  bool builtin = true;
   if (m.IsScalar()) {
     c->model_name = m.AsString();
+  } else if (!m.IsMap()) {
+    throw m.Error("expected a model: a built-in name, {builtin: NAME}, {expression: {...}} or {tabulated: {...}}");
   } else {
-    c->model_name = m.String("builtin");
+    const int kinds = (m.Has("builtin") ? 1 : 0) + (m.Has("expression") ? 1 : 0) + (m.Has("tabulated") ? 1 : 0);
+    if (kinds != 1) {
+      m.Has("point");
+      m.Has("fixed");
+      m.Finish();  // an unknown key (e.g. a misspelt 'builtin') is the likelier mistake
+      throw m.Error("give exactly one of 'builtin', 'expression' or 'tabulated'");
+    }
+    if (m.Has("expression")) {
+      builtin = false;
+      c->model = ParseExpressionModel(m.Get("expression"));
+    } else if (m.Has("tabulated")) {
+      builtin = false;
+      c->model = ParseTabulatedModel(m.Get("tabulated"));
+    } else {
+      c->model_name = m.String("builtin");
+    }
   }
-  std::vector<std::string> names;
-  for (const auto& info : models::BuiltinModels()) names.push_back(info.name);
-  if (std::find(names.begin(), names.end(), c->model_name) == names.end()) {
-    const YamlView at = m.IsScalar() ? m : m.Get("builtin");
-    at.AsEnum(names);  // throws with the list and a suggestion
+  if (builtin) {
+    std::vector<std::string> names;
+    for (const auto& info : models::BuiltinModels()) names.push_back(info.name);
+    if (std::find(names.begin(), names.end(), c->model_name) == names.end()) {
+      const YamlView at = m.IsScalar() ? m : m.Get("builtin");
+      at.AsEnum(names);  // throws with the list and a suggestion
+    }
+    c->model = models::MakeBuiltinModel(c->model_name);
+  } else {
+    c->model_name = c->model->name();
   }
-  c->model = models::MakeBuiltinModel(c->model_name);
+  c->builtin_model = builtin;
   c->base = c->model->Nominal();
   if (!m.IsScalar()) {
     if (auto point = m.Find("point")) {
       const std::string p = point->AsString();
       const auto points = c->model->OperatingPointNames();
+      if (points.empty()) throw point->Error("model '" + c->model_name + "' has no named operating points");
       if (std::find(points.begin(), points.end(), p) == points.end()) point->AsEnum(points);
       c->base = c->model->OperatingPoint(p);
     }
@@ -73,25 +149,7 @@ void ParseModel(const YamlView& root, CampaignSpec* c) {
     }
     m.Finish();
   }
-  // Default SCAS: the model's default law.
-  std::string scas = "";
-  for (const auto& info : models::BuiltinModels())
-    if (info.name == c->model_name) scas = info.default_scas;
-  if (auto s = root.Find("scas")) {
-    if (s->IsScalar()) {
-      scas = s->AsString();
-    } else {
-      scas = s->String("builtin");
-      s->Finish();
-    }
-    std::vector<std::string> laws;
-    for (const auto& info : models::BuiltinModels())
-      if (info.name == c->model_name) laws = info.scas;
-    if (std::find(laws.begin(), laws.end(), scas) == laws.end())
-      (s->IsScalar() ? *s : s->Get("builtin")).AsEnum(laws);
-  }
-  c->scas_name = scas;
-  c->scas = models::MakeBuiltinScas(c->model_name, scas);
+  ParseScas(root, builtin, c);
 }
 
 void ParseParameters(const YamlView& root, CampaignSpec* c) {
@@ -101,6 +159,9 @@ void ParseParameters(const YamlView& root, CampaignSpec* c) {
     const auto& info = infos[static_cast<std::size_t>(idx)];
     prob::Distribution d = FromModel(info);
     if (d.kind == prob::Distribution::Kind::kFixed) return;
+    // A named operating point or a fixed value moves the nominal (when it stays in the box).
+    const double base = c->base(idx);
+    if (d.kind == prob::Distribution::Kind::kUniform && base >= d.lo && base <= d.hi) d.nominal = base;
     params.push_back({info.name, d});
     c->model_index.push_back(idx);
     c->units.push_back(info.unit);
@@ -201,7 +262,8 @@ CampaignSpec ParseCampaign(const std::string& text, const std::string& file) {
   ParseParameters(root, &c);
 
   // Channels used by time-domain and sensitivity criteria; defaults from the closed loop.
-  const models::ClosedLoop probe = At(root.Get("model"), [&] { return models::Close(*c.model, *c.scas, c.base); });
+  // A law that does not fit the plant (a missing channel or schedule parameter) fails here.
+  const models::ClosedLoop probe = At(c.builtin_model ? root.Get("model") : root.Get("scas"), [&] { return models::Close(*c.model, *c.scas, c.base); });
   const auto& in = probe.system.input_names;
   const auto& out = probe.system.output_names;
   c.command_input = in.empty() ? "" : in.front();

@@ -37,6 +37,7 @@ struct CampaignSpec {
   models::ScasPtr scas;       ///< the control law under clearance
   std::string scas_name;      ///< its name
   std::string model_name;     ///< builtin name or user model name
+  bool builtin_model = true;  ///< false for a user model (model: {expression | tabulated: ...})
   Eigen::VectorXd base;       ///< full model parameter vector for everything not uncertain
   prob::ParameterSpace space; ///< the uncertain parameters, in stage vector order
   std::vector<int> model_index;  ///< model parameter index of each uncertain parameter
