@@ -1,5 +1,6 @@
 // `clearance run`: parse and validate a campaign, run its stages into the SQLite store.
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <iostream>
 #include <memory>
@@ -76,14 +77,19 @@ int RunCampaignCommand(const RunArgs& a) {
   opt.flier = rig.flier.get();
   const RunResult r = RunCampaign(spec, methods, store, opt);
   printer.Finish();
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   if (!a.junit.empty()) {
     WriteJUnit(a.junit, spec, r, clock.Finish(r), a.db);
     log::Info("JUnit report written to " + a.junit);
   }
   if (a.json) std::cout << RunSummaryJson(spec, r, a.db).dump(2) << std::endl;
   log::Info("campaign '" + spec.name + "' " + ToString(r.status) + ": id " + std::to_string(r.campaign_id) + " in " + a.db);
+  if (server && !g_stop.load()) {  // the dashboard keeps showing the final results until Ctrl-C
+    log::Info("campaign finished; still serving " + server->url() + " (Ctrl-C to stop)");
+    while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    server->Stop();
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   if (r.status == CampaignStatus::kInterrupted) return kExitFailure;
   return kExitOk;
 }
@@ -93,7 +99,7 @@ void RegisterRunCommands(CLI::App& app) {
     auto a = std::make_shared<RunArgs>();
     cmd->add_option("campaign", a->campaign, "Campaign file (YAML, see docs/campaign.md)")->required();
     AddCommonRunOptions(cmd, a.get());
-    cmd->add_flag("--serve", a->serve, "Serve the dashboard while the campaign runs");
+    cmd->add_flag("--serve", a->serve, "Serve the dashboard while the campaign runs, then until Ctrl-C");
     cmd->add_option("--listen", a->listen, "HOST:PORT for --serve")->capture_default_str();
     return [a] { return RunCampaignCommand(*a); };
   });
