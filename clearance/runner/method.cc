@@ -1,6 +1,7 @@
 #include "clearance/runner/method.h"
 
 #include <algorithm>
+#include <future>
 #include <map>
 #include <mutex>
 
@@ -71,12 +72,28 @@ bool EvaluateIndexed(StageContext& ctx, const Evaluator& evaluator, std::int64_t
                      std::int64_t batch) {
   const int jobs = evaluator.thread_safe() ? std::max(1, ctx.jobs) : 1;
   std::int64_t done = 0;
+  // Storing overlaps evaluation: batch k is written on its own thread while batch k+1 is
+  // evaluated. One write at a time, in index order, so the store sees the same sequence of
+  // whole batches as with synchronous writes (and a crash still loses only unwritten batches).
+  std::vector<SampleRecord> written;
+  std::future<void> writing;
+  const auto finish_write = [&] {
+    if (!writing.valid()) return;
+    writing.get();  // rethrows a storage error
+    if (on_batch) on_batch(written);
+    done += static_cast<std::int64_t>(written.size());
+    if (ctx.progress) ctx.progress(ctx.stage.name, done, total);
+  };
   for (std::int64_t lo = 0; lo < total; lo += batch) {
-    if (ctx.stop.load()) return false;
+    if (ctx.stop.load()) {
+      finish_write();
+      return false;
+    }
     const std::int64_t hi = std::min(total, lo + batch);
     bool all_stored = true;
     for (std::int64_t i = lo; i < hi && all_stored; ++i) all_stored = ctx.stored_samples.count(i) > 0;
     if (all_stored) {
+      finish_write();
       done += hi - lo;
       if (ctx.progress) ctx.progress(ctx.stage.name, done, total);
       continue;
@@ -86,11 +103,11 @@ bool EvaluateIndexed(StageContext& ctx, const Evaluator& evaluator, std::int64_t
       const Eigen::VectorXd u = point(i);
       records[static_cast<std::size_t>(i - lo)] = ToSample(i, u, evaluator.Evaluate(u));
     }, 16);
-    ctx.sink.WriteSamples(ctx.stage_id, records);
-    if (on_batch) on_batch(records);
-    done += hi - lo;
-    if (ctx.progress) ctx.progress(ctx.stage.name, done, total);
+    finish_write();
+    written = std::move(records);
+    writing = std::async(std::launch::async, [&ctx, &written] { ctx.sink.WriteSamples(ctx.stage_id, written); });
   }
+  finish_write();
   return true;
 }
 

@@ -99,7 +99,9 @@ std::vector<MethodPtr> BuildMethods(const CampaignSpec& campaign);
 
 /// Evaluates sample indices [0, total) through `point(index)` -> uncertain vector, in batches
 /// of `batch` on ctx.jobs threads (1 when the evaluator is not thread-safe), skipping batches
-/// fully stored already, writing each batch to the sink and reporting progress. Returns the
+/// fully stored already, writing each batch to the sink and reporting progress (a batch is
+/// written on a second thread while the next one is evaluated; writes stay in index order, one
+/// at a time, and progress counts written batches). Returns the
 /// evaluated records of this run (also those of partially stored batches) through `on_batch`.
 /// Returns false when stopped early.
 bool EvaluateIndexed(StageContext& ctx, const Evaluator& evaluator, std::int64_t total,

@@ -40,6 +40,23 @@ struct Tally {
       for (std::size_t k = 0; k < r.verdicts.size() && k < num_criteria; ++k) t.passes[k] -= r.verdicts[k].pass ? 0 : 1;
     return t;
   }
+  // The same tally accumulated from the records a fresh run writes (no read-back): samples are
+  // counted once each (a fresh stage stores every index exactly once), min_margin is the lowest
+  // failing margin with an unknown (NaN) one ranking lowest, as WorstSamples orders them.
+  void Add(const std::vector<SampleRecord>& records, std::size_t num_criteria) {
+    if (passes.size() != num_criteria) passes.assign(num_criteria, 0);
+    for (const auto& r : records) {
+      ++n;
+      for (auto& p : passes) ++p;
+      if (r.pass) {
+        ++all;
+        continue;
+      }
+      for (std::size_t k = 0; k < r.verdicts.size() && k < num_criteria; ++k) passes[k] -= r.verdicts[k].pass ? 0 : 1;
+      if (std::isnan(r.min_margin) || std::isnan(min_margin)) min_margin = NAN;
+      else min_margin = std::min(min_margin, r.min_margin);
+    }
+  }
   std::vector<std::pair<std::string, bool>> CriteriaPass(const std::vector<std::string>& names) const {
     std::vector<std::pair<std::string, bool>> out;
     for (std::size_t k = 0; k < names.size(); ++k) out.emplace_back(names[k], k < passes.size() && passes[k] == n);
@@ -111,8 +128,16 @@ class GridMethod final : public Method {
       }
       return u;
     };
-    const bool done = EvaluateIndexed(ctx, ctx.evaluator, total_, point, nullptr, batch_);
-    const Tally tally = Tally::FromSink(ctx, ctx.evaluator.criterion_names().size());
+    // A fresh stage tallies what it writes; a resumed one reads the exact tally back from the
+    // store (it includes batches stored by the earlier run).
+    const std::size_t nc = ctx.evaluator.criterion_names().size();
+    const bool fresh = ctx.stored_samples.empty();
+    Tally tally;
+    tally.passes.assign(nc, 0);
+    const bool done = EvaluateIndexed(ctx, ctx.evaluator, total_, point, [&](const std::vector<SampleRecord>& batch) {
+      if (fresh) tally.Add(batch, nc);
+    }, batch_);
+    if (!fresh) tally = Tally::FromSink(ctx, nc);
     out.worst_cases = ctx.sink.WorstSamples(ctx.stage_id, static_cast<std::int64_t>(keep_worst_));
     JsonWriter w;
     w.BeginObject();
