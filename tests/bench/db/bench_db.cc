@@ -248,9 +248,9 @@ void BM_BuildAndStore(benchmark::State& state) {
 // ---- A real MH1000 grid campaign through the runner ----
 
 // MH1000 with the Table 4 gain K4, all 16 parameters uncertain, a 3-axis grid (the other 13 at
-// nominal). Criteria "modal": closed-loop eigenvalues and the S_RGS modal windows (cheap, ~6 us per node: the
-// hard case for the store); "demo": those plus S_RPRA bandwidth / phase delay (a frequency sweep
-// per node), the criteria of deploy/campaigns/mh1000-demo.yaml.
+// nominal). Criteria "modal": closed-loop eigenvalues and the S_RGS modal windows (cheap, ~6 us
+// per node: the hard case for the store); "demo": those plus S_RPRA bandwidth / phase delay (a
+// frequency sweep per node, ~1 ms), the criteria of deploy/campaigns/mh1000-demo.yaml.
 std::string Mh1000GridCampaign(bool demo_criteria, int points) {
   std::string text = R"yaml(campaign: bench-mh1000-grid
 model: {builtin: mh1000}
