@@ -62,7 +62,7 @@ Recording RigClient::Fly(RunConfig config) {
   const uint64_t run = config.run_id;
   auto fault = [&](const std::string& why) {
     rec.outcome = RunOutcome::kRigFault;
-    rec.message = "rig fault: " + why;
+    rec.message = why.rfind("rig fault", 0) == 0 ? why : "rig fault: " + why;
     SendControl(RunCommand::kAbort, run);
     return rec;
   };
@@ -184,7 +184,7 @@ namespace {
 void CleanStaleShm() {
   if (::access("/usr/bin/fastdds", X_OK) != 0) return;
   try {
-    ChildProcess c = ChildProcess::Spawn({"/usr/bin/fastdds", "shm", "clean"});
+    ChildProcess c = ChildProcess::Spawn({"/bin/sh", "-c", "exec /usr/bin/fastdds shm clean >/dev/null 2>&1"});
     if (!c.Wait(std::chrono::milliseconds(5000))) c.Stop();
   } catch (const std::exception&) {
   }
