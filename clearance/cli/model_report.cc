@@ -8,6 +8,7 @@
 #include "clearance/lti/margins.h"
 #include "clearance/lti/modal.h"
 #include "clearance/models/model_registry.h"
+#include "clearance/mu/model_studies.h"
 #include "clearance/runner/model_evaluator.h"
 
 namespace clearance::cli {
@@ -22,6 +23,30 @@ nlohmann::json PolesJson(const Eigen::MatrixXd& a) {
                    {"zeta", m.zeta}, {"mode", ModeKindName(m.kind)}});
   }
   return out;
+}
+
+// Seed 002 robustness (J_RS, J_NP, J_RP of eqs. 59-61) of the QTW at a design point of seed 002
+// Table 3 (70, 50, 30, 15, 0, CLEAN), computed by the mu library; null at any other point or
+// with --param overrides (the workflow is defined by the design point and its Table 3 neighbours).
+nlohmann::json QtwRobustnessJson(const ModelQuery& q, const std::string& law) {
+  if (q.point.empty() || !q.params.empty() || q.point == "90") return nullptr;
+  bool design_point = false;
+  for (const auto& dp : mu::QtwDesignPoints()) design_point = design_point || dp.nominal == q.point;
+  if (!design_point) return nullptr;
+  const mu::QtwRobustnessResult rr = mu::QtwRobustnessAt(law, q.weights, q.point);
+  return {{"point", rr.point},
+          {"schedule", law},
+          {"weights", q.weights},
+          {"j_rs", Finite(rr.j_rs)},
+          {"j_np", Finite(rr.j_np)},
+          {"j_rp", Finite(rr.j_rp)},
+          {"j_rp_lower", Finite(rr.j_rp_lower)},
+          {"j_rs_peak_rad_s", Finite(rr.j_rs_peak_rad_s)},
+          {"j_np_peak_rad_s", Finite(rr.j_np_peak_rad_s)},
+          {"j_rp_peak_rad_s", Finite(rr.j_rp_peak_rad_s)},
+          {"nominally_stable", rr.nominally_stable},
+          {"robustly_stable", rr.nominally_stable && rr.j_rs < 1.0},
+          {"robust_performance", rr.nominally_stable && rr.j_rp < 1.0}};
 }
 
 }  // namespace
@@ -97,6 +122,7 @@ nlohmann::json ModelReport(const ModelQuery& q) {
     } else {
       r["nominal_performance"] = {{"weights", q.weights}, {"value", nullptr}, {"peak_rad_s", nullptr}, {"met", false}};
     }
+    if (q.model == "qtw") r["robustness"] = QtwRobustnessJson(q, law);
   }
   return r;
 }

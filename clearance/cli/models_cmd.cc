@@ -85,6 +85,14 @@ int Show(const ShowArgs& a) {
               << Num(r["nominal_performance"]["value"].get<double>(), 6) << " at "
               << Num(r["nominal_performance"]["peak_rad_s"].get<double>()) << " rad/s\n";
   }
+  if (r.contains("robustness") && r["robustness"].is_object()) {
+    const auto& rb = r["robustness"];
+    auto g = [](const nlohmann::json& v) { return v.is_null() ? NAN : v.get<double>(); };
+    std::cout << "  robustness (seed 002): J_RS " << Num(g(rb["j_rs"]), 4) << " at " << Num(g(rb["j_rs_peak_rad_s"]))
+              << " rad/s, J_NP " << Num(g(rb["j_np"]), 4) << " at " << Num(g(rb["j_np_peak_rad_s"]))
+              << " rad/s, J_RP " << Num(g(rb["j_rp"]), 4) << " (lower bound " << Num(g(rb["j_rp_lower"]), 4) << ") at "
+              << Num(g(rb["j_rp_peak_rad_s"])) << " rad/s\n";
+  }
   return kExitOk;
 }
 

@@ -6,6 +6,8 @@
 #include <complex>
 #include <nlohmann/json.hpp>
 
+#include "clearance/lti/freq_response.h"
+#include "clearance/mu/model_studies.h"
 #include "tests/cli/cli_test_util.h"
 
 namespace clearance::test {
@@ -45,6 +47,75 @@ TEST(ModelShow, NominalPerformanceIsAtLeastTheWeightHighFrequencyGain) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_GE(j["nominal_performance"]["value"].get<double>(), 0.7 * (1 - 1e-6));
+}
+
+// min over d > 0 of sigma_max(diag(d, 1) N diag(1/d, 1)) by a dense scan of log d: mu of a 2x2 N with
+// two complex scalar blocks (D-scaling is exact for two blocks), without the library's closed form.
+double ScannedMu2(const Eigen::MatrixXcd& n) {
+  double best = 1e300;
+  for (int k = -6000; k <= 6000; ++k) {
+    Eigen::MatrixXcd s = n;
+    const double d = std::exp(k * 1e-3);
+    s(0, 1) *= d;
+    s(1, 0) /= d;
+    best = std::min(best, Eigen::JacobiSVD<Eigen::MatrixXcd>(s).singularValues()(0));
+  }
+  return best;
+}
+
+TEST(ModelShow, QtwRobustnessAgreesWithIndependentEvaluations) {
+  // GIVEN design point 30 with schedule A and weight set WP0
+  TempDir t;
+  const auto r = RunClearance("model show qtw --point 30 --scas A --weights WP0 --json", t.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("robustness"));
+  const auto& rb = j["robustness"];
+  ASSERT_TRUE(rb.is_object()) << rb.dump();
+  for (const char* k : {"j_rs", "j_np", "j_rp", "j_rp_lower", "j_rs_peak_rad_s", "j_np_peak_rad_s", "j_rp_peak_rad_s"})
+    ASSERT_TRUE(rb.contains(k) && rb[k].is_number()) << k;
+  EXPECT_EQ(rb["point"], "30");
+  EXPECT_TRUE(rb["nominally_stable"].get<bool>());
+  const double j_rs = rb["j_rs"], j_np = rb["j_np"], j_rp = rb["j_rp"];
+  // THEN J_NP equals the nominal performance of the report, which comes from a different code path
+  // (models closed loop, Hamiltonian H-infinity norm of W_S S_theta, not a frequency grid).
+  EXPECT_NEAR(j_np, j["nominal_performance"]["value"].get<double>(), 1e-4 * j_np);
+  // AND the peaks are the values of |N11| and mu(N) at the reported frequencies, mu from a dense
+  // D-scan, N from the mu library's closed loop with its fitted weight.
+  const mu::QtwPointInput in = mu::QtwPointInputAt("A", "WP0", "30");
+  const mu::QtwRobustnessResult lib = mu::QtwRobustnessAt("A", "WP0", "30");
+  const FrequencyResponder fr(mu::QtwClosedLoop(in, lib.w_u));
+  EXPECT_NEAR(std::abs(fr.EvalJw(rb["j_rs_peak_rad_s"].get<double>())(0, 0)), j_rs, 1e-9 * j_rs);
+  EXPECT_NEAR(std::abs(fr.EvalJw(rb["j_np_peak_rad_s"].get<double>())(1, 1)), j_np, 1e-9 * j_np);
+  EXPECT_NEAR(ScannedMu2(fr.EvalJw(rb["j_rp_peak_rad_s"].get<double>())), j_rp, 1e-5 * j_rp);
+  // AND no frequency of a dense grid (4000 points, 1e-2..1e2 rad/s) exceeds the reported peaks.
+  double rs = 0, np = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Eigen::MatrixXcd nw = fr.EvalJw(1e-2 * std::pow(1e4, k / 3999.0));
+    rs = std::max(rs, std::abs(nw(0, 0)));
+    np = std::max(np, std::abs(nw(1, 1)));
+  }
+  EXPECT_LE(rs, j_rs * (1 + 1e-6));
+  EXPECT_LE(np, j_np * (1 + 1e-6));
+  EXPECT_LE(j_rs, j_rp * (1 + 1e-9));
+  EXPECT_LE(j_np, j_rp * (1 + 1e-9));
+  EXPECT_LE(rb["j_rp_lower"].get<double>(), j_rp * (1 + 1e-12));
+  EXPECT_EQ(rb["robust_performance"].get<bool>(), j_rp < 1.0);
+}
+
+TEST(ModelShow, QtwRobustnessIsNullOutsideTheDesignPoints) {
+  TempDir t;
+  for (const char* args : {"model show qtw --point 80 --weights WP0 --json",
+                           "model show qtw --point 30 --weights WP0 --param tilt_deg=31 --json"}) {
+    const auto r = RunClearance(args, t.path());
+    ASSERT_EQ(r.exit_code, 0) << args << "\n" << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_TRUE(j.contains("robustness")) << args;
+    EXPECT_TRUE(j["robustness"].is_null()) << args;
+  }
+  const auto r = RunClearance("model show qtw --point 30 --json", t.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(nlohmann::json::parse(r.out).contains("robustness"));  // only with --weights
 }
 
 TEST(ModelShow, Mh1000Nominal) {
