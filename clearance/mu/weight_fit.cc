@@ -55,29 +55,39 @@ ZpkWeight FitCoveringWeight(const std::vector<double>& w, const std::vector<doub
     th(1 + i) = c;
     th(1 + order + i) = c;
   }
-  auto residual = [&](const Eigen::VectorXd& t) {
+  // Residual and its analytic Jacobian (d/d log z of 0.5 log(w^2 + z^2) is z^2 / (w^2 + z^2));
+  // the corner values are exponentiated once per evaluation, not once per grid point.
+  std::vector<double> w2(static_cast<size_t>(k));
+  for (int i = 0; i < k; ++i) w2[static_cast<size_t>(i)] = w[static_cast<size_t>(i)] * w[static_cast<size_t>(i)];
+  std::vector<double> c2(static_cast<size_t>(2 * order));
+  auto residual = [&](const Eigen::VectorXd& t, Eigen::MatrixXd* jac_out) {
+    for (int j = 0; j < 2 * order; ++j) c2[static_cast<size_t>(j)] = std::exp(2 * t(1 + j));
     Eigen::VectorXd r(k);
+    if (jac_out) jac_out->resize(k, np);
     for (int i = 0; i < k; ++i) {
-      const double wi = w[static_cast<size_t>(i)];
+      const double wi2 = w2[static_cast<size_t>(i)];
       double lm = t(0);
       for (int j = 0; j < order; ++j) {
-        lm += 0.5 * std::log(wi * wi + std::exp(2 * t(1 + j))) - 0.5 * std::log(wi * wi + std::exp(2 * t(1 + order + j)));
+        lm += 0.5 * std::log(wi2 + c2[static_cast<size_t>(j)]) - 0.5 * std::log(wi2 + c2[static_cast<size_t>(order + j)]);
       }
       const double e = lm - target(i);
-      r(i) = e < 0 ? 10.0 * e : e;
+      const double slope = e < 0 ? 10.0 : 1.0;  // under-coverage weighted 10x
+      r(i) = slope * e;
+      if (jac_out) {
+        (*jac_out)(i, 0) = slope;
+        for (int j = 0; j < 2 * order; ++j) {
+          const double cj = c2[static_cast<size_t>(j)];
+          (*jac_out)(i, 1 + j) = (j < order ? slope : -slope) * cj / (wi2 + cj);
+        }
+      }
     }
     return r;
   };
   double lambda = 1e-2;
-  Eigen::VectorXd r = residual(th);
+  Eigen::MatrixXd jac(k, np);
+  Eigen::VectorXd r = residual(th, &jac);
   double cost = r.squaredNorm();
   for (int it = 0; it < 200; ++it) {
-    Eigen::MatrixXd jac(k, np);
-    for (int p = 0; p < np; ++p) {
-      Eigen::VectorXd t2 = th;
-      t2(p) += 1e-6;
-      jac.col(p) = (residual(t2) - r) / 1e-6;
-    }
     const Eigen::MatrixXd jtj = jac.transpose() * jac;
     const Eigen::VectorXd jtr = jac.transpose() * r;
     bool improved = false;
@@ -87,11 +97,12 @@ ZpkWeight FitCoveringWeight(const std::vector<double>& w, const std::vector<doub
       Eigen::VectorXd step = -lhs.ldlt().solve(jtr);
       Eigen::VectorXd tn = th + step;
       for (int p = 1; p < np; ++p) tn(p) = std::clamp(tn(p), a - 4.0, b + 4.0);  // keep corners near the grid
-      const Eigen::VectorXd rn = residual(tn);
+      Eigen::MatrixXd jn;
+      const Eigen::VectorXd rn = residual(tn, &jn);
       const double cn = rn.squaredNorm();
       if (cn < cost) {
         const double rel = (cost - cn) / std::max(cost, 1e-300);
-        th = tn; r = rn; cost = cn;
+        th = tn; r = rn; cost = cn; jac = jn;
         lambda = std::max(lambda * 0.3, 1e-9);
         improved = true;
         if (rel < 1e-10) it = 1000;
