@@ -96,93 +96,123 @@ void OsborneStart(const MatrixXcd& m, const BlockStructure& s, const Layout& l, 
 // Evaluates the (smoothed) largest eigenvalue of
 //   H = Mh^* Mh + j (Gh Mh - Mh^* Gh),  Mh = T M T^-1,
 // whose square root bounds mu (Fan-Tits-Doyle LMI after the congruence D = T^* T).
+// T and Gh are block diagonal, so Mh and Gh Mh are formed block row / column wise in O(n^2 r)
+// (r the largest block) instead of dense products; Mh^* Gh = (Gh Mh)^* since Gh is Hermitian.
+// Work buffers are members: one objective serves every evaluation of one bound.
 class UpperObjective {
  public:
   UpperObjective(const MatrixXcd& m, const BlockStructure& s, const Layout& l)
-      : m_(m), s_(s), l_(l), n_(static_cast<int>(m.rows())) {}
+      : m_(m), s_(s), l_(l), n_(static_cast<int>(m.rows())), es_(n_), blocks_(s.blocks.size()) {}
 
-  // Returns the smoothed value; lambda_max in *exact; gradient in *grad (may be null).
+  // Returns the smoothed value; lambda_max in *exact; gradient in *grad (may be null: then only
+  // the eigenvalues are computed).
   double Eval(const VectorXd& th, double t, double* exact, VectorXd* grad) {
-    MatrixXcd tm = MatrixXcd::Zero(n_, n_), ti = MatrixXcd::Zero(n_, n_), g = MatrixXcd::Zero(n_, n_);
+    mh_ = m_;
     for (size_t i = 0; i < s_.blocks.size(); ++i) {
       const int r = s_.blocks[i].size, o = l_.offset[i];
+      BlockScaling& bs = blocks_[i];
       if (FullT(s_.blocks[i])) {
-        MatrixXcd tb(r, r);
+        bs.t.resize(r, r);
         for (int a = 0; a < r; ++a)
           for (int b = 0; b < r; ++b)
-            tb(a, b) = cd(th(l_.d_off[i] + 2 * (a * r + b)), th(l_.d_off[i] + 2 * (a * r + b) + 1));
-        Eigen::PartialPivLU<MatrixXcd> lu(tb);
+            bs.t(a, b) = cd(th(l_.d_off[i] + 2 * (a * r + b)), th(l_.d_off[i] + 2 * (a * r + b) + 1));
+        Eigen::PartialPivLU<MatrixXcd> lu(bs.t);
         if (!(std::abs(lu.determinant()) > 1e-200)) return Inf(exact);
-        tm.block(o, o, r, r) = tb;
-        ti.block(o, o, r, r) = lu.inverse();
+        bs.ti = lu.inverse();
+        tmp_.noalias() = bs.t * mh_.middleRows(o, r);
+        mh_.middleRows(o, r) = tmp_;
       } else {
-        const double y = std::clamp(th(l_.d_off[i]), -300.0, 300.0);
-        for (int a = 0; a < r; ++a) {
-          tm(o + a, o + a) = std::exp(y);
-          ti(o + a, o + a) = std::exp(-y);
-        }
+        bs.scale = std::exp(std::clamp(th(l_.d_off[i]), -300.0, 300.0));
+        mh_.middleRows(o, r) *= bs.scale;
       }
       if (l_.g_cnt[i] > 0) {
+        bs.g.resize(r, r);
         int p = l_.g_off[i];
-        for (int a = 0; a < r; ++a) g(o + a, o + a) = th(p++);
+        for (int a = 0; a < r; ++a) bs.g(a, a) = th(p++);
         for (int a = 0; a < r; ++a)
           for (int b = a + 1; b < r; ++b) {
-            g(o + a, o + b) = cd(th(p), th(p + 1));
-            g(o + b, o + a) = cd(th(p), -th(p + 1));
+            bs.g(a, b) = cd(th(p), th(p + 1));
+            bs.g(b, a) = cd(th(p), -th(p + 1));
             p += 2;
           }
       }
     }
-    const MatrixXcd mh = tm * m_ * ti;
-    MatrixXcd h = mh.adjoint() * mh;
-    if (has_g_) h += kJ * (g * mh - mh.adjoint() * g);
-    h = 0.5 * (h + h.adjoint()).eval();
-    Eigen::SelfAdjointEigenSolver<MatrixXcd> es(h);
-    const VectorXd& lam = es.eigenvalues();
+    for (size_t i = 0; i < s_.blocks.size(); ++i) {
+      const int r = s_.blocks[i].size, o = l_.offset[i];
+      if (FullT(s_.blocks[i])) {
+        tmp_.noalias() = mh_.middleCols(o, r) * blocks_[i].ti;
+        mh_.middleCols(o, r) = tmp_;
+      } else {
+        mh_.middleCols(o, r) /= blocks_[i].scale;
+      }
+    }
+    h_.noalias() = mh_.adjoint() * mh_;
+    if (has_g_) {
+      gm_.setZero(n_, n_);  // Gh Mh, block rows
+      for (size_t i = 0; i < s_.blocks.size(); ++i) {
+        if (l_.g_cnt[i] == 0) continue;
+        const int r = s_.blocks[i].size, o = l_.offset[i];
+        gm_.middleRows(o, r).noalias() = blocks_[i].g * mh_.middleRows(o, r);
+      }
+      h_ += kJ * gm_;
+      h_ -= kJ * gm_.adjoint();
+    }
+    h_ = 0.5 * (h_ + h_.adjoint()).eval();
+    es_.compute(h_, grad ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
+    const VectorXd& lam = es_.eigenvalues();
     const double lmax = lam(n_ - 1);
     if (exact) *exact = lmax;
     double sum = 0.0;
-    VectorXd w(n_);
+    w_.resize(n_);
     for (int i = 0; i < n_; ++i) {
-      w(i) = std::exp(t * (lam(i) - lmax));
-      sum += w(i);
+      w_(i) = std::exp(t * (lam(i) - lmax));
+      sum += w_(i);
     }
-    w /= sum;
+    w_ /= sum;
     const double f = lmax + std::log(sum) / t;
     if (!grad) return f;
     grad->setZero(l_.total);
     for (int e = 0; e < n_; ++e) {
-      if (w(e) < 1e-14) continue;
-      const VectorXcd x = es.eigenvectors().col(e);
-      const VectorXcd z = mh * x;
-      const VectorXcd r = z - kJ * (g * x);
-      const VectorXcd sv = mh.adjoint() * r;
+      if (w_(e) < 1e-14) continue;
+      const double we = w_(e);
+      x_ = es_.eigenvectors().col(e);
+      z_.noalias() = mh_ * x_;
+      gx_.setZero(n_);  // Gh x
+      if (has_g_) {
+        for (size_t i = 0; i < s_.blocks.size(); ++i) {
+          if (l_.g_cnt[i] == 0) continue;
+          const int r = s_.blocks[i].size, o = l_.offset[i];
+          gx_.segment(o, r).noalias() = blocks_[i].g * x_.segment(o, r);
+        }
+      }
+      r_ = z_ - kJ * gx_;
+      sv_.noalias() = mh_.adjoint() * r_;
       for (size_t i = 0; i < s_.blocks.size(); ++i) {
         const int rr = s_.blocks[i].size, o = l_.offset[i];
         if (FullT(s_.blocks[i])) {
-          const MatrixXcd c = z.segment(o, rr) * r.segment(o, rr).adjoint() -
-                              x.segment(o, rr) * sv.segment(o, rr).adjoint();
-          const MatrixXcd b = ti.block(o, o, rr, rr) * c;
+          const MatrixXcd c = z_.segment(o, rr) * r_.segment(o, rr).adjoint() -
+                              x_.segment(o, rr) * sv_.segment(o, rr).adjoint();
+          const MatrixXcd b = blocks_[i].ti * c;
           for (int a = 0; a < rr; ++a)
             for (int q = 0; q < rr; ++q) {
-              (*grad)(l_.d_off[i] + 2 * (a * rr + q)) += w(e) * 2.0 * b(q, a).real();
-              (*grad)(l_.d_off[i] + 2 * (a * rr + q) + 1) += -w(e) * 2.0 * b(q, a).imag();
+              (*grad)(l_.d_off[i] + 2 * (a * rr + q)) += we * 2.0 * b(q, a).real();
+              (*grad)(l_.d_off[i] + 2 * (a * rr + q) + 1) += -we * 2.0 * b(q, a).imag();
             }
         } else {
           double acc = 0.0;
           for (int a = o; a < o + rr; ++a)
-            acc += (z(a) * std::conj(r(a)) - x(a) * std::conj(sv(a))).real();
-          (*grad)(l_.d_off[i]) += w(e) * 2.0 * acc;
+            acc += (z_(a) * std::conj(r_(a)) - x_(a) * std::conj(sv_(a))).real();
+          (*grad)(l_.d_off[i]) += we * 2.0 * acc;
         }
         if (l_.g_cnt[i] > 0) {
           // dF/dG = Q = j (z x^* - x z^*) restricted to the block.
           int p = l_.g_off[i];
-          auto q = [&](int a, int b) { return kJ * (z(o + a) * std::conj(x(o + b)) - x(o + a) * std::conj(z(o + b))); };
-          for (int a = 0; a < rr; ++a) (*grad)(p++) += w(e) * q(a, a).real();
+          auto q = [&](int a, int b) { return kJ * (z_(o + a) * std::conj(x_(o + b)) - x_(o + a) * std::conj(z_(o + b))); };
+          for (int a = 0; a < rr; ++a) (*grad)(p++) += we * q(a, a).real();
           for (int a = 0; a < rr; ++a)
             for (int b = a + 1; b < rr; ++b) {
-              (*grad)(p) += w(e) * 2.0 * q(a, b).real();
-              (*grad)(p + 1) += w(e) * 2.0 * q(a, b).imag();
+              (*grad)(p) += we * 2.0 * q(a, b).real();
+              (*grad)(p + 1) += we * 2.0 * q(a, b).imag();
               p += 2;
             }
         }
@@ -194,6 +224,10 @@ class UpperObjective {
   void set_has_g(bool v) { has_g_ = v; }
 
  private:
+  struct BlockScaling {
+    double scale = 1.0;  // T = scale I (scalar T)
+    MatrixXcd t, ti, g;  // full T, T^-1, and the block of Gh
+  };
   static double Inf(double* exact) {
     if (exact) *exact = std::numeric_limits<double>::infinity();
     return std::numeric_limits<double>::infinity();
@@ -203,6 +237,11 @@ class UpperObjective {
   const Layout& l_;
   int n_;
   bool has_g_ = false;
+  Eigen::SelfAdjointEigenSolver<MatrixXcd> es_;
+  std::vector<BlockScaling> blocks_;
+  MatrixXcd mh_, h_, gm_, tmp_;
+  VectorXcd x_, z_, gx_, r_, sv_;
+  VectorXd w_;
 };
 
 // BFGS with Armijo backtracking on the smoothed objective; tracks the best exact lambda_max.
@@ -439,6 +478,32 @@ double CertifiedLowerBound(const MatrixXcd& m, const BlockStructure& s, const Ma
   if (!(nd > 0)) return 0.0;
   cd lam;
   return MaxRealEig(m * delta, !s.HasReal(), &lam) / nd;
+}
+
+double UpperBoundAt(const MatrixXcd& m, const BlockStructure& s, const VectorXd& scalings) {
+  CheckInput(m, s);
+  const Layout l(s);
+  if (scalings.size() != l.total) throw std::invalid_argument("mu: scalings do not match the block structure");
+  if (!scalings.allFinite()) return std::numeric_limits<double>::infinity();
+  UpperObjective obj(m, s, l);
+  obj.set_has_g(s.HasReal());
+  double ex = 0.0;
+  obj.Eval(scalings, 1.0, &ex, nullptr);
+  return std::sqrt(std::max(ex, 0.0));
+}
+
+UpperBound OsborneUpperBound(const MatrixXcd& m, const BlockStructure& s) {
+  CheckInput(m, s);
+  const Layout l(s);
+  UpperBound out;
+  out.scalings = InitialParams(s, l);
+  if (m.cwiseAbs().maxCoeff() == 0.0) return out;
+  OsborneStart(m, s, l, &out.scalings);
+  UpperObjective obj(m, s, l);
+  double ex = 0.0;
+  obj.Eval(out.scalings, 1.0, &ex, nullptr);  // G = 0: sqrt(lambda_max) = sigma_max(D M D^-1)
+  out.value = std::sqrt(std::max(ex, 0.0));
+  return out;
 }
 
 UpperBound MuUpperBound(const MatrixXcd& m, const BlockStructure& s, const MuOptions& opt,

@@ -54,6 +54,16 @@ struct MuResult {
 UpperBound MuUpperBound(const Eigen::MatrixXcd& m, const BlockStructure& s,
                         const MuOptions& opt = {}, const Eigen::VectorXd* warm = nullptr);
 
+/// The bound certified by given scalings (no optimisation): sqrt(lambda_max(H)) of the
+/// Fan-Tits-Doyle test at `scalings` (layout of UpperBound::scalings for this structure), one
+/// Hermitian eigenvalue problem. +inf when the scalings are singular; throws std::invalid_argument
+/// as MuUpperBound or when scalings has the wrong size.
+double UpperBoundAt(const Eigen::MatrixXcd& m, const BlockStructure& s, const Eigen::VectorXd& scalings);
+
+/// Osborne-balanced bound (no optimisation): D from Osborne balancing of the block norms of M,
+/// G = 0, value = sigma_max(D M D^-1) >= mu. Throws std::invalid_argument as MuUpperBound.
+UpperBound OsborneUpperBound(const Eigen::MatrixXcd& m, const BlockStructure& s);
+
 /// Lower bound on mu with the perturbation that attains it. `hint` (may be null) is the upper-bound
 /// certificate, used to seed the search. Throws std::invalid_argument as MuUpperBound.
 LowerBound MuLowerBound(const Eigen::MatrixXcd& m, const BlockStructure& s,

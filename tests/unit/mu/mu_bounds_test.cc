@@ -170,6 +170,31 @@ TEST(MuBounds, RealTwoParameterBracketsBruteForce) {
   EXPECT_GT(nonzero, 3);
 }
 
+TEST(MuBounds, CheapCertificatesNeverFallBelowTheTruth) {
+  // The Osborne-balanced sigma_max and the value re-evaluated at returned scalings are upper
+  // bounds too (the sweep skips frequencies with them), so they may not fall below brute force.
+  std::mt19937 rng(12);
+  for (int trial = 0; trial < 12; ++trial) {
+    const MatrixXcd m = Random(2, &rng);
+    const double truth = RealMuBruteForce2(m);
+    const UpperBound osb = OsborneUpperBound(m, RealScalars(2));
+    const UpperBound opt = MuUpperBound(m, RealScalars(2));
+    EXPECT_GE(osb.value, truth * (1 - 1e-9)) << trial;
+    EXPECT_GE(osb.value, opt.value * (1 - 1e-9)) << trial;  // optimisation starts from Osborne
+    // Re-evaluating the certificate reproduces the bound.
+    EXPECT_NEAR(UpperBoundAt(m, RealScalars(2), opt.scalings), opt.value, 1e-9 * opt.value + 1e-12) << trial;
+    // Any scalings (here those of another matrix) certify a bound >= the truth.
+    const MatrixXcd other = Random(2, &rng);
+    EXPECT_GE(UpperBoundAt(m, RealScalars(2), MuUpperBound(other, RealScalars(2)).scalings), truth * (1 - 1e-9)) << trial;
+  }
+  // Complex scalars: the Osborne bound is sigma_max of the balanced matrix.
+  const MatrixXcd m = Random(3, &rng);
+  const UpperBound osb = OsborneUpperBound(m, ComplexScalars(3));
+  EXPECT_GE(osb.value, MuUpperBound(m, ComplexScalars(3)).value * (1 - 1e-9));
+  EXPECT_GE(osb.value, MuLowerBound(m, ComplexScalars(3)).value * (1 - 1e-9));
+  EXPECT_THROW(UpperBoundAt(m, ComplexScalars(3), Eigen::VectorXd::Zero(7)), std::invalid_argument);
+}
+
 TEST(MuBounds, RealThreeParameterRealMatrixBracketsGrid) {
   std::mt19937 rng(7);
   std::normal_distribution<double> nd(0.0, 1.0);
