@@ -17,8 +17,9 @@ std::vector<double> LogGrid(const SweepOptions& opt) {
   return w;
 }
 
-Peak RefinePeak(const std::function<double(double)>& f, const std::vector<double>& grid,
-                const std::vector<double>& values, int max_peaks, int iterations) {
+Peak RefinePeaks(const std::function<double(double, double)>& f, const std::vector<double>& grid,
+                 const std::vector<double>& values, int max_peaks, int iterations,
+                 const std::vector<bool>* candidates) {
   Peak best;
   const int n = static_cast<int>(grid.size());
   if (n == 0) return best;
@@ -27,23 +28,29 @@ Peak RefinePeak(const std::function<double(double)>& f, const std::vector<double
     const double v = values[static_cast<size_t>(i)];
     const bool left = i == 0 || v >= values[static_cast<size_t>(i - 1)];
     const bool right = i == n - 1 || v >= values[static_cast<size_t>(i + 1)];
-    if (left && right) maxima.push_back(i);
+    const bool allowed = !candidates || (*candidates)[static_cast<size_t>(i)];
+    if (left && right && allowed) maxima.push_back(i);
     if (v > best.value || i == 0) best = {v, grid[static_cast<size_t>(i)]};
   }
   std::sort(maxima.begin(), maxima.end(), [&](int a, int b) { return values[static_cast<size_t>(a)] > values[static_cast<size_t>(b)]; });
   if (static_cast<int>(maxima.size()) > max_peaks) maxima.resize(static_cast<size_t>(max_peaks));
   constexpr double kG = 0.6180339887498949;
+  bool first = true;
   for (int i : maxima) {
+    // The largest maximum is refined exactly (floor 0); the others only matter where they rise
+    // above the best value so far, so f may stop below that floor.
+    const double floor = first ? 0.0 : best.value;
+    first = false;
     double a = std::log(grid[static_cast<size_t>(std::max(i - 1, 0))]);
     double b = std::log(grid[static_cast<size_t>(std::min(i + 1, n - 1))]);
     if (b <= a) continue;
     double c = b - kG * (b - a), d = a + kG * (b - a);
-    double fc = f(std::exp(c)), fd = f(std::exp(d));
+    double fc = f(std::exp(c), floor), fd = f(std::exp(d), floor);
     for (int it = 0; it < iterations; ++it) {
       if (fc > fd) {
-        b = d; d = c; fd = fc; c = b - kG * (b - a); fc = f(std::exp(c));
+        b = d; d = c; fd = fc; c = b - kG * (b - a); fc = f(std::exp(c), floor);
       } else {
-        a = c; c = d; fc = fd; d = a + kG * (b - a); fd = f(std::exp(d));
+        a = c; c = d; fc = fd; d = a + kG * (b - a); fd = f(std::exp(d), floor);
       }
     }
     if (fc > best.value) best = {fc, std::exp(c)};
@@ -52,30 +59,100 @@ Peak RefinePeak(const std::function<double(double)>& f, const std::vector<double
   return best;
 }
 
+Peak RefinePeak(const std::function<double(double)>& f, const std::vector<double>& grid,
+                const std::vector<double>& values, int max_peaks, int iterations) {
+  return RefinePeaks([&](double w, double) { return f(w); }, grid, values, max_peaks, iterations, nullptr);
+}
+
+namespace {
+
+// Peak-only grid pass, lazy: every grid value starts as a cheap certified bound (Osborne-balanced
+// sigma_max, G = 0); then, repeatedly, the point with the largest value is "polished" (the full
+// cold optimisation of MuUpperBound, which does not depend on neighbouring frequencies) and its
+// scalings are tried as certificates on the neighbours (one eigenvalue problem each, walking
+// outward while they tighten). It stops when the largest value is a polished one. Every stored
+// value is a certified bound; an unpolished point's value is <= the reported maximum, and so is
+// its polished value, so the grid maximum is that of polishing every point (certificates of
+// neighbours can only make an unpolished value tighter). exact[i] marks polished points.
+void PeakOnlyGrid(const MatrixOfFrequency& m, const BlockStructure& s, const SweepOptions& opt,
+                  MuSweepResult* r, std::vector<Eigen::VectorXd>* scal, std::vector<bool>* exact) {
+  const size_t n = r->w_rad_s.size();
+  std::vector<Eigen::MatrixXcd> mw(n);
+  r->upper.assign(n, 0.0);
+  scal->assign(n, Eigen::VectorXd());
+  exact->assign(n, false);
+  for (size_t i = 0; i < n; ++i) {
+    mw[i] = m(r->w_rad_s[i]);
+    const UpperBound c = OsborneUpperBound(mw[i], s);
+    r->upper[i] = c.value;
+    (*scal)[i] = c.scalings;
+  }
+  for (;;) {
+    const size_t i = static_cast<size_t>(std::max_element(r->upper.begin(), r->upper.end()) - r->upper.begin());
+    if ((*exact)[i]) break;
+    const UpperBound ub = MuUpperBound(mw[i], s, opt.mu);
+    if (ub.value < r->upper[i]) {
+      r->upper[i] = ub.value;
+      (*scal)[i] = ub.scalings;
+    }
+    (*exact)[i] = true;
+    for (int dir : {-1, 1}) {
+      for (long j = static_cast<long>(i) + dir; j >= 0 && j < static_cast<long>(n); j += dir) {
+        const size_t k = static_cast<size_t>(j);
+        if ((*exact)[k]) break;
+        const double c = UpperBoundAt(mw[k], s, (*scal)[i]);
+        if (!(c < r->upper[k])) break;
+        r->upper[k] = c;
+        (*scal)[k] = (*scal)[i];
+      }
+    }
+  }
+  for (size_t i = 0; i < n; ++i) r->skipped += (*exact)[i] ? 0 : 1;
+}
+
+}  // namespace
+
 MuSweepResult MuSweep(const MatrixOfFrequency& m, const BlockStructure& s, const SweepOptions& opt) {
   MuSweepResult r;
   r.w_rad_s = LogGrid(opt);
-  r.upper.reserve(r.w_rad_s.size());
-  Eigen::VectorXd warm;
   std::vector<Eigen::VectorXd> scal;
-  MuOptions go = opt.mu;
-  double running = 0.0;
-  for (double w : r.w_rad_s) {
-    if (opt.peak_only) go.stop_below = running;
-    const UpperBound ub = MuUpperBound(m(w), s, go, warm.size() ? &warm : nullptr);
-    warm = ub.scalings;
-    scal.push_back(warm);
-    r.upper.push_back(ub.value);
-    running = std::max(running, ub.value);
+  std::vector<bool> exact;
+  if (opt.peak_only) {
+    PeakOnlyGrid(m, s, opt, &r, &scal, &exact);
+  } else {
+    r.upper.reserve(r.w_rad_s.size());
+    Eigen::VectorXd warm;
+    for (double w : r.w_rad_s) {
+      const UpperBound ub = MuUpperBound(m(w), s, opt.mu, warm.size() ? &warm : nullptr);
+      warm = ub.scalings;
+      scal.push_back(warm);
+      r.upper.push_back(ub.value);
+    }
   }
-  Eigen::VectorXd pw;
-  auto f = [&](double w) {
-    // Warm start from the nearest grid point's scalings.
+  // Refinement: warm start from the nearest frequency evaluated so far (grid or refinement).
+  double last_w = 0.0;
+  Eigen::VectorXd last_scal;
+  auto f = [&](double w, double floor) {
     const auto it = std::lower_bound(r.w_rad_s.begin(), r.w_rad_s.end(), w);
-    const size_t k = std::min<size_t>(static_cast<size_t>(it - r.w_rad_s.begin()), r.w_rad_s.size() - 1);
-    return MuUpperBound(m(w), s, opt.mu, &scal[k]).value;
+    size_t k = std::min<size_t>(static_cast<size_t>(it - r.w_rad_s.begin()), r.w_rad_s.size() - 1);
+    if (k > 0 && std::abs(std::log(r.w_rad_s[k - 1] / w)) < std::abs(std::log(r.w_rad_s[k] / w))) --k;
+    const bool use_last = last_scal.size() && std::abs(std::log(last_w / w)) < std::abs(std::log(r.w_rad_s[k] / w));
+    MuOptions o = opt.mu;
+    o.stop_below = floor;
+    const UpperBound ub = MuUpperBound(m(w), s, o, use_last ? &last_scal : &scal[k]);
+    last_w = w;
+    last_scal = ub.scalings;
+    return ub.value;
   };
-  r.peak = RefinePeak(f, r.w_rad_s, r.upper, opt.max_peaks, opt.refine_iterations);
+  r.peak = RefinePeaks(f, r.w_rad_s, r.upper, opt.max_peaks, opt.refine_iterations, opt.peak_only ? &exact : nullptr);
+  if (opt.peak_only && !std::binary_search(r.w_rad_s.begin(), r.w_rad_s.end(), r.peak.w_rad_s)) {
+    // The refinement's warm-started value is certified but may be loose: polish it like a grid
+    // point (cold optimisation, keep the smaller), and keep the polished grid maximum if larger.
+    const UpperBound cold = MuUpperBound(m(r.peak.w_rad_s), s, opt.mu);
+    r.peak.value = std::min(r.peak.value, cold.value);
+    const size_t g = static_cast<size_t>(std::max_element(r.upper.begin(), r.upper.end()) - r.upper.begin());
+    if (r.upper[g] >= r.peak.value) r.peak = {r.upper[g], r.w_rad_s[g]};
+  }
   MuOptions o = opt.mu;
   o.compute_lower = opt.lower_at_peak;
   r.at_peak = ComputeMu(m(r.peak.w_rad_s), s, o);

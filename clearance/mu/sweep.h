@@ -38,6 +38,7 @@ struct MuSweepResult {
   std::vector<double> upper;    ///< upper bound at each grid frequency
   Peak peak;                    ///< refined peak of the upper bound
   MuResult at_peak;             ///< both bounds at the peak frequency (lower only if requested)
+  int skipped = 0;              ///< peak_only: grid points certified by a cheap bound, not optimised
 };
 
 /// A matrix-valued function of frequency (rad/s), e.g. M(j w) of an LFT.
@@ -51,6 +52,14 @@ std::vector<double> LogGrid(const SweepOptions& opt);
 /// neighbours of each of the `max_peaks` largest local maxima. Returns the best point found.
 Peak RefinePeak(const std::function<double(double)>& f, const std::vector<double>& grid,
                 const std::vector<double>& values, int max_peaks, int iterations);
+
+/// RefinePeak with a floor: f(w, floor) may return any value below `floor` when its true value
+/// is below it (an early-stopped certified bound); floor is 0 while the largest maximum is
+/// refined and the best value so far for the others. `candidates` (may be null) marks the grid
+/// points that may be refined as local maxima (e.g. only fully optimised ones).
+Peak RefinePeaks(const std::function<double(double w_rad_s, double floor)>& f, const std::vector<double>& grid,
+                 const std::vector<double>& values, int max_peaks, int iterations,
+                 const std::vector<bool>* candidates);
 
 /// Upper bound of mu on the grid (warm-started from the previous frequency), refined peak, and
 /// both bounds at the peak. Throws what m or MuUpperBound throw.

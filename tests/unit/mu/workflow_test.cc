@@ -36,6 +36,68 @@ TEST(MuSweep, FindsLightlyDampedPeakBetweenGridPoints) {
   EXPECT_NEAR(r.peak.w_rad_s, wn * std::sqrt(1 - 2 * zeta * zeta), 1e-5 * wn);
 }
 
+// M(s) = R (sI - A)^-1 L of a random stable 4-state loop with `blocks` real parameters, each
+// entering through a rank-1 direction (one real scalar block per parameter).
+MatrixOfFrequency RandomRealLft(int blocks, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  const int n = 4;
+  Eigen::MatrixXd a(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) a(i, j) = nd(rng);
+  const double shift = Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues().real().maxCoeff();
+  a -= (shift + 0.3) * Eigen::MatrixXd::Identity(n, n);  // stable, lightly damped
+  Eigen::MatrixXd l(n, blocks), r(blocks, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < blocks; ++j) {
+      l(i, j) = nd(rng);
+      r(j, i) = nd(rng);
+    }
+  StateSpace g;
+  g.a = a;
+  g.b = l;
+  g.c = r;
+  g.d = Eigen::MatrixXd::Zero(blocks, blocks);
+  const FrequencyResponder fr(g);
+  return [fr](double w) { return fr.EvalJw(w); };
+}
+
+TEST(MuSweep, SkippedFrequenciesDoNotChangeThePeak) {
+  // GIVEN random real-parameter LFTs; the reference polishes every grid frequency (the cold
+  // optimisation of MuUpperBound at each point, independent of the neighbours), the peak-only
+  // sweep polishes only where no cheap certificate is below the running maximum
+  SweepOptions opt;
+  opt.points = 60;
+  opt.lower_at_peak = false;
+  opt.peak_only = true;
+  int skipped = 0;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const MatrixOfFrequency m = RandomRealLft(5, seed);
+    const BlockStructure s = RealScalars(5);
+    const MuSweepResult sk = MuSweep(m, s, opt);
+    skipped += sk.skipped;
+    double reference = 0.0, grid = 0.0;
+    for (size_t k = 0; k < sk.w_rad_s.size(); ++k) {
+      const Eigen::MatrixXcd mk = m(sk.w_rad_s[k]);
+      reference = std::max(reference, std::min(MuUpperBound(mk, s).value, OsborneUpperBound(mk, s).value));
+      grid = std::max(grid, sk.upper[k]);
+      // THEN every stored value, skipped or not, is a valid upper bound (>= a lower bound there)
+      if (k % 6 == 0) {
+        EXPECT_GE(sk.upper[k], MuLowerBound(mk, s).value * (1 - 1e-9)) << seed << " " << k;
+      }
+    }
+    // AND the grid maximum is that of the fully polished grid (certificates of neighbours can
+    // only tighten a skipped point, so never above it; at the polished maximum they are equal)
+    EXPECT_LE(grid, reference * (1 + 1e-12)) << seed;
+    EXPECT_NEAR(grid, reference, 1e-9 * reference) << seed;
+    // AND the refined peak is certified at its frequency and not below the grid maximum
+    EXPECT_GE(sk.peak.value, grid);
+    EXPECT_LE(sk.peak.value, MuUpperBound(m(sk.peak.w_rad_s), s).value * (1 + 1e-12)) << seed;
+    EXPECT_GE(sk.peak.value, MuLowerBound(m(sk.peak.w_rad_s), s).value * (1 - 1e-9)) << seed;
+  }
+  EXPECT_GT(skipped, 100);  // the shortcut was exercised (240 grid points in all)
+}
+
 TEST(SkewedMu, EqualsWorstCaseGainOfMobiusMap) {
   std::mt19937 rng(11);
   std::normal_distribution<double> nd(0.0, 1.0);
