@@ -67,13 +67,13 @@ Peak RefinePeak(const std::function<double(double)>& f, const std::vector<double
 namespace {
 
 // Peak-only grid pass, lazy: every grid value starts as a cheap certified bound (Osborne-balanced
-// sigma_max, G = 0); then, repeatedly, the point with the largest value is "polished" (the full
-// cold optimisation of MuUpperBound, which does not depend on neighbouring frequencies) and its
+// sigma_max, G = 0); then, repeatedly, the point with the largest value is "polished" (the
+// smaller of the cold optimisation and one warm-started from its certificate) and its
 // scalings are tried as certificates on the neighbours (one eigenvalue problem each, walking
 // outward while they tighten). It stops when the largest value is a polished one. Every stored
-// value is a certified bound; an unpolished point's value is <= the reported maximum, and so is
-// its polished value, so the grid maximum is that of polishing every point (certificates of
-// neighbours can only make an unpolished value tighter). exact[i] marks polished points.
+// value is a certified bound; an unpolished point's value is <= the reported maximum, and so
+// would be its polished value, so the grid maximum is never above that of polishing every point
+// with the cold optimisation (the unskipped reference). exact[i] marks polished points.
 void PeakOnlyGrid(const MatrixOfFrequency& m, const BlockStructure& s, const SweepOptions& opt,
                   MuSweepResult* r, std::vector<Eigen::VectorXd>* scal, std::vector<bool>* exact) {
   const size_t n = r->w_rad_s.size();
@@ -90,10 +90,16 @@ void PeakOnlyGrid(const MatrixOfFrequency& m, const BlockStructure& s, const Swe
   for (;;) {
     const size_t i = static_cast<size_t>(std::max_element(r->upper.begin(), r->upper.end()) - r->upper.begin());
     if ((*exact)[i]) break;
-    const UpperBound ub = MuUpperBound(mw[i], s, opt.mu);
-    if (ub.value < r->upper[i]) {
-      r->upper[i] = ub.value;
-      (*scal)[i] = ub.scalings;
+    // Polish: the cold optimisation and a warm one from the current certificate (a polished
+    // neighbour's scalings when one reached this point); the optimiser stops on iteration limits
+    // of a non-smooth problem, so either can be the looser one: keep the smaller certified bound.
+    for (int pass = 0; pass < 2; ++pass) {
+      const Eigen::VectorXd start = (*scal)[i];
+      const UpperBound ub = pass == 0 ? MuUpperBound(mw[i], s, opt.mu) : MuUpperBound(mw[i], s, opt.mu, &start);
+      if (ub.value < r->upper[i]) {
+        r->upper[i] = ub.value;
+        (*scal)[i] = ub.scalings;
+      }
     }
     (*exact)[i] = true;
     for (int dir : {-1, 1}) {
@@ -146,8 +152,8 @@ MuSweepResult MuSweep(const MatrixOfFrequency& m, const BlockStructure& s, const
   };
   r.peak = RefinePeaks(f, r.w_rad_s, r.upper, opt.max_peaks, opt.refine_iterations, opt.peak_only ? &exact : nullptr);
   if (opt.peak_only && !std::binary_search(r.w_rad_s.begin(), r.w_rad_s.end(), r.peak.w_rad_s)) {
-    // The refinement's warm-started value is certified but may be loose: polish it like a grid
-    // point (cold optimisation, keep the smaller), and keep the polished grid maximum if larger.
+    // The refinement's warm-started value is certified but may be loose: also run the cold
+    // optimisation there (keep the smaller), and keep the polished grid maximum if larger.
     const UpperBound cold = MuUpperBound(m(r.peak.w_rad_s), s, opt.mu);
     r.peak.value = std::min(r.peak.value, cold.value);
     const size_t g = static_cast<size_t>(std::max_element(r.upper.begin(), r.upper.end()) - r.upper.begin());
