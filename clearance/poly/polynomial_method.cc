@@ -102,7 +102,11 @@ class Evaluator {
             PolynomialResult* result)
       : f_(f), region_(region), budget_(budget), result_(result) {}
 
-  EvaluatedPoint Get(const GridPoint& g, bool for_validation) {
+  // Why a point is first asked for (the evaluation counters of PolynomialResult).
+  enum class Purpose { kPartition, kRefit, kValidation, kValidationInterior };
+
+  EvaluatedPoint Get(const GridPoint& g, Purpose purpose) {
+    const bool for_validation = purpose == Purpose::kValidation || purpose == Purpose::kValidationInterior;
     auto it = cache_.find(g);
     if (it != cache_.end()) return result_->points[it->second];
     EvaluatedPoint p;
@@ -112,7 +116,7 @@ class Evaluator {
     p.margin = -std::numeric_limits<double>::infinity();
     if (result_->evaluations >= budget_) {
       result_->budget_exhausted = true;
-      return Store(g, std::move(p), /*counted=*/false);
+      return Store(g, std::move(p), /*counted=*/false, purpose);
     }
     Eigen::VectorXd c;
     bool ok = true;
@@ -134,7 +138,7 @@ class Evaluator {
       p.in_d = region_.ContainsAll(roots);
       p.margin = region_.WorstMargin(roots);
     }
-    return Store(g, std::move(p), /*counted=*/true);
+    return Store(g, std::move(p), /*counted=*/true, purpose);
   }
 
   const EvaluatedPoint* Lookup(const GridPoint& g) const {
@@ -145,13 +149,15 @@ class Evaluator {
   int degree() const { return degree_; }
 
  private:
-  EvaluatedPoint Store(const GridPoint& g, EvaluatedPoint p, bool counted) {
+  EvaluatedPoint Store(const GridPoint& g, EvaluatedPoint p, bool counted, Purpose purpose) {
     if (counted) {
       ++result_->evaluations;
       if (p.for_validation) {
         ++result_->validation_evaluations;
+        if (purpose == Purpose::kValidationInterior) ++result_->validation_interior_evaluations;
       } else {
         ++result_->fit_evaluations;
+        if (purpose == Purpose::kRefit) ++result_->refit_evaluations;
       }
       result_->points.push_back(std::move(p));
       cache_[g] = static_cast<int>(result_->points.size()) - 1;
@@ -167,6 +173,8 @@ class Evaluator {
   std::map<GridPoint, int> cache_;
   int degree_ = -1;
 };
+
+using Purpose = Evaluator::Purpose;
 
 class Runner {
  public:
@@ -189,7 +197,7 @@ class Runner {
     while (!queue.empty()) {
       IntBox b = queue.back();
       queue.pop_back();
-      const int fit = FitOwn(b, /*for_validation=*/false);
+      const int fit = FitOwn(b, Purpose::kPartition);
       const bool fine = AtResolution(b.level, opt_.eps1);
       if (fit < 0 && !fine) {
         for (auto& c : Children(b)) queue.push_back(c);
@@ -225,11 +233,11 @@ class Runner {
   };
 
   // Fit from the box's vertices and centre (evaluating them); -1 when a point is undefined.
-  int FitOwn(const IntBox& b, bool for_validation) {
+  int FitOwn(const IntBox& b, Purpose purpose) {
     std::vector<Eigen::VectorXd> xs, values;
     bool all_defined = true;
     auto add = [&](const GridPoint& g) {
-      const EvaluatedPoint p = eval_.Get(g, for_validation);
+      const EvaluatedPoint p = eval_.Get(g, purpose);
       if (!p.defined) {
         all_defined = false;
         return;
@@ -284,7 +292,7 @@ class Runner {
       EmitWithCentre(w, BoxLabel::kNotCleared, fit_margin);
     } else if (!w.own && fits_[static_cast<size_t>(w.fit)].error > opt_.boundary_d_eps &&
                std::ldexp(1.0, -w.box.level) * kResolutionSlack >= opt_.eps1) {
-      const int refit = FitOwn(w.box, false);  // the box straddles the boundary: refine its fit
+      const int refit = FitOwn(w.box, Purpose::kRefit);  // the box straddles the boundary: refine its fit
       if (refit >= 0) {
         stack_.push_back({w.box, refit, true});
       } else {
@@ -305,15 +313,15 @@ class Runner {
       return;
     }
     bool ok = true;
-    for (size_t v = 0; v < (size_t{1} << k_); ++v) ok = eval_.Get(Vertex(w.box, v), true).in_d && ok;
-    const EvaluatedPoint c = eval_.Get(Centre(w.box), true);
+    for (size_t v = 0; v < (size_t{1} << k_); ++v) ok = eval_.Get(Vertex(w.box, v), Purpose::kValidation).in_d && ok;
+    const EvaluatedPoint c = eval_.Get(Centre(w.box), Purpose::kValidation);
     const double centre_margin = c.margin;
     ok = c.in_d && ok;
     // Boxes below eps1 are already sampled at least as densely as the partition's finest level;
     // the interior points guard the larger boxes, where the affine fit spans more curvature.
     const bool large = std::ldexp(1.0, -w.box.level) * kResolutionSlack >= opt_.eps1;
     for (size_t pattern : InteriorPatterns(k_, large ? opt_.validation_interior_points : 0)) {
-      ok = eval_.Get(Quarter(w.box, pattern), true).in_d && ok;
+      ok = eval_.Get(Quarter(w.box, pattern), Purpose::kValidationInterior).in_d && ok;
     }
     if (ok) {
       Emit(w.box, BoxLabel::kCleared, w.fit, centre_margin, true, true);
@@ -321,7 +329,7 @@ class Runner {
     }
     ++result_->validation_failures;
     if (!w.own) {
-      const int refit = FitOwn(w.box, true);  // all points are cached already
+      const int refit = FitOwn(w.box, Purpose::kValidation);  // all points are cached already
       if (refit >= 0) {
         stack_.push_back({w.box, refit, true});
         return;

@@ -86,7 +86,9 @@ struct PolynomialResult {
   std::vector<EvaluatedPoint> points;   ///< every model evaluation, in order
   int evaluations = 0;                  ///< calls of the coefficient function (= points.size())
   int fit_evaluations = 0;              ///< of which for Procedure 1 / refits
+  int refit_evaluations = 0;            ///< of fit_evaluations: boundary / validation refits
   int validation_evaluations = 0;       ///< of which first asked for by validation
+  int validation_interior_evaluations = 0;  ///< of validation_evaluations: interior points
   int partition_boxes = 0;              ///< leaves of Procedure 1
   int validation_failures = 0;          ///< cleared candidates rejected by the true model
   bool budget_exhausted = false;        ///< max_evaluations was reached

@@ -134,15 +134,17 @@ void BM_Grid65(benchmark::State& state) {
   state.counters["misclassified"] = s.misclassified;
 }
 
-BENCHMARK(BM_Polynomial)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Grid65)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Polynomial)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Grid65)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 
-// Closed-loop aircraft map on two named parameters (others nominal), left half-plane D region.
+// Closed-loop aircraft map on two named parameters (others nominal) in D region `region`.
 // Truth: eigenvalues of the closed-loop A by Eigen's real Schur solver (not the characteristic
 // polynomial the method sees).
 AnalyticFamily AircraftMap(const std::string& model_name, const std::string& scas_name,
                            const std::string& x, double x0, double x1, const std::string& y,
-                           double y0, double y1) {
+                           double y0, double y1,
+                           const clearance::poly::DRegion& region = clearance::poly::DRegion::HalfPlane(0.0),
+                           const std::string& label = "") {
   auto model = clearance::models::MakeBuiltinModel(model_name);
   auto scas = clearance::models::MakeBuiltinScas(model_name, scas_name);
   Eigen::VectorXd nominal(static_cast<Eigen::Index>(model->parameters().size()));
@@ -157,13 +159,13 @@ AnalyticFamily AircraftMap(const std::string& model_name, const std::string& sca
     return clearance::models::Close(*model, *scas, p).system.a;
   };
   AnalyticFamily f;
-  f.name = model_name + ":" + x + "x" + y;
+  f.name = model_name + ":" + scas_name + ":" + x + "x" + y + label;
   f.space = clearance::poly::testing::Box2(x.c_str(), x0, x1, y.c_str(), y0, y1);
-  f.region = clearance::poly::DRegion::HalfPlane(0.0);
+  f.region = region;
   f.coefficients = [=](const Eigen::VectorXd& xy) { return clearance::CharPoly(a_of(xy)); };
   f.truth = [=](const Eigen::VectorXd& xy) {
     const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(a_of(xy), false).eigenvalues();
-    return (ev.real().array() < 0.0).all();
+    return region.ContainsAll(ev);
   };
   return f;
 }
@@ -181,8 +183,8 @@ double Millis(const std::function<void()>& fn, int reps) {
 
 // One markdown table row per family, both methods run in this process.
 void Summary() {
-  std::printf("| case | poly evals (fit+valid.) | grid evals | eval ratio | poly misclassified | grid misclassified | poly undetermined | poly ms | grid ms |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| case | poly evals | partition / refit / validation (of which interior) | grid evals | eval ratio | poly misclassified | grid misclassified | poly undetermined | poly ms | grid ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<AnalyticFamily> cases = clearance::poly::testing::AllFamilies2D();
   try {
     for (auto& m : AircraftMaps()) cases.push_back(m);
@@ -198,8 +200,9 @@ void Summary() {
     const auto truth = Truth(f);
     const Score ps = ScorePoly(truth, Raster(f, r));
     const Score gs = ScoreGrid(truth, g);
-    std::printf("| %s | %d (%d+%d) | %d | %.1fx | %.5f | %.5f | %.5f | %.2f | %.2f |\n", f.name.c_str(),
-                r.evaluations, r.fit_evaluations, r.validation_evaluations, ge,
+    std::printf("| %s | %d | %d / %d / %d (%d) | %d | %.1fx | %.5f | %.5f | %.5f | %.2f | %.2f |\n",
+                f.name.c_str(), r.evaluations, r.fit_evaluations - r.refit_evaluations,
+                r.refit_evaluations, r.validation_evaluations, r.validation_interior_evaluations, ge,
                 static_cast<double>(ge) / r.evaluations, ps.misclassified, gs.misclassified,
                 ps.undetermined, poly_ms, grid_ms);
   }

@@ -93,6 +93,45 @@ inline AnalyticFamily Hurwitz4() {
   return f;
 }
 
+/// Quartic with a1 = 1.2 + q, a2 = 1.5 + p q + 0.5 p, a3 = 0.5 + 2 p^2, a4 = 0.2 + 0.6 q exp(-p) in
+/// the shifted half-plane Re s < -0.1: true iff the Taylor-shifted polynomial p(z - 0.1)
+/// (binomial expansion) is Hurwitz by the n = 4 Routh-Hurwitz conditions. Two boundaries cross
+/// the box (a stable band).
+inline AnalyticFamily Hurwitz4Shifted() {
+  constexpr double kSigma = 0.1;
+  AnalyticFamily f;
+  f.name = "hurwitz4_shift";
+  f.space = Box2("p", 0.0, 2.0, "q", 0.0, 3.0);
+  f.region = DRegion::HalfPlane(kSigma);
+  auto a = [](const Eigen::VectorXd& x) {
+    return Eigen::Vector4d(1.2 + x[1], 1.5 + x[0] * x[1] + 0.5 * x[0], 0.5 + 2.0 * x[0] * x[0],
+                           0.2 + 0.6 * x[1] * std::exp(-x[0]));
+  };
+  f.coefficients = [a](const Eigen::VectorXd& x) {
+    const Eigen::Vector4d c = a(x);
+    Eigen::VectorXd p(5);
+    p << 1.0, c[0], c[1], c[2], c[3];
+    return p;
+  };
+  f.truth = [a](const Eigen::VectorXd& x) {
+    const Eigen::Vector4d c = a(x);
+    const double coef[5] = {1.0, c[0], c[1], c[2], c[3]};
+    // b = coefficients of p(z - sigma): sum_i coef_i (z - sigma)^(4 - i), descending in z.
+    double b[5] = {0, 0, 0, 0, 0};
+    for (int i = 0; i <= 4; ++i) {
+      const int d = 4 - i;
+      for (int k = 0; k <= d; ++k) {
+        double binom = 1.0;
+        for (int m = 0; m < k; ++m) binom = binom * (d - m) / (m + 1);
+        b[4 - k] += coef[i] * binom * std::pow(-kSigma, d - k);
+      }
+    }
+    return b[1] > 0 && b[2] > 0 && b[3] > 0 && b[4] > 0 &&
+           b[1] * b[2] * b[3] - b[3] * b[3] - b[1] * b[1] * b[4] > 0;
+  };
+  return f;
+}
+
 /// (s^2 + a1 s + a2)(s + 2) with a1 = 0.1 + 2p (1 + 0.2 sin 2q), a2 = q^2 in the damping sector
 /// zeta > 0.35: true iff a2 > 0 and a1 > 2 zeta_min sqrt(a2) (the real root -2 has zeta = 1).
 inline AnalyticFamily SectorCubic() {
@@ -195,7 +234,7 @@ inline AnalyticFamily Hurwitz3K(int k) {
 
 /// The two-parameter families used by the tests and the benchmark.
 inline std::vector<AnalyticFamily> AllFamilies2D() {
-  return {Hurwitz3(), Hurwitz4(), SectorCubic(), DiskCubic(), BandSector()};
+  return {Hurwitz3(), Hurwitz4(), SectorCubic(), DiskCubic(), BandSector(), Hurwitz4Shifted()};
 }
 
 }  // namespace clearance::poly::testing
