@@ -15,7 +15,8 @@ namespace clearance::poly {
 namespace {
 
 // Normalised coordinates live on a dyadic grid of 2^kGridLevels cells per axis, so every box
-// vertex, centre and quarter point has exact integer coordinates (the evaluation cache key).
+// vertex, centre, edge midpoint and quarter point has exact integer coordinates (the evaluation
+// cache key). Boxes are dyadic per axis: axis i has side 2^-level[i] (anisotropic splitting).
 constexpr int kGridLevels = 30;
 constexpr int64_t kGridMax = int64_t{1} << kGridLevels;
 constexpr int kMaxLevel = kGridLevels - 2;  // quarter points must stay on the grid
@@ -25,12 +26,23 @@ using GridPoint = std::vector<int64_t>;
 
 struct IntBox {
   GridPoint lower;
-  int level = 0;
-  int64_t Side() const { return kGridMax >> level; }
+  std::vector<int> level;  // per axis
+  int64_t Side(size_t i) const { return kGridMax >> level[i]; }
+  int MinLevel() const { return *std::min_element(level.begin(), level.end()); }
+  int MaxLevel() const { return *std::max_element(level.begin(), level.end()); }
 };
 
-bool AtResolution(int level, double eps) {
+bool AxisAtResolution(int level, double eps) {
   return level >= kMaxLevel || std::ldexp(1.0, -level) <= eps * kResolutionSlack;
+}
+
+bool AtResolution(const IntBox& b, double eps) {
+  return std::all_of(b.level.begin(), b.level.end(), [&](int l) { return AxisAtResolution(l, eps); });
+}
+
+// The longest side is not smaller than eps (with the seed's rounding slack).
+bool LongestSideAtLeast(const IntBox& b, double eps) {
+  return std::ldexp(1.0, -b.MinLevel()) * kResolutionSlack >= eps;
 }
 
 Eigen::VectorXd ToUnit(const GridPoint& g) {
@@ -44,14 +56,21 @@ Eigen::VectorXd ToUnit(const GridPoint& g) {
 GridPoint Vertex(const IntBox& b, size_t v) {
   GridPoint g = b.lower;
   for (size_t i = 0; i < g.size(); ++i) {
-    if (v & (size_t{1} << i)) g[i] += b.Side();
+    if (v & (size_t{1} << i)) g[i] += b.Side(i);
   }
   return g;
 }
 
 GridPoint Centre(const IntBox& b) {
   GridPoint g = b.lower;
-  for (auto& c : g) c += b.Side() / 2;
+  for (size_t i = 0; i < g.size(); ++i) g[i] += b.Side(i) / 2;
+  return g;
+}
+
+// Midpoint of the edge along `axis` that starts at vertex v (bit `axis` of v is 0).
+GridPoint EdgeMidpoint(const IntBox& b, size_t v, size_t axis) {
+  GridPoint g = Vertex(b, v);
+  g[axis] += b.Side(axis) / 2;
   return g;
 }
 
@@ -59,23 +78,37 @@ GridPoint Centre(const IntBox& b) {
 GridPoint Quarter(const IntBox& b, size_t pattern) {
   GridPoint g = b.lower;
   for (size_t i = 0; i < g.size(); ++i) {
-    g[i] += (pattern & (size_t{1} << i)) ? 3 * (b.Side() / 4) : b.Side() / 4;
+    g[i] += (pattern & (size_t{1} << i)) ? 3 * (b.Side(i) / 4) : b.Side(i) / 4;
   }
   return g;
 }
 
-std::vector<IntBox> Children(const IntBox& b) {
-  const size_t k = b.lower.size();
+bool Contains(const IntBox& b, const GridPoint& g) {  // closed box
+  for (size_t i = 0; i < g.size(); ++i) {
+    if (g[i] < b.lower[i] || g[i] > b.lower[i] + b.Side(i)) return false;
+  }
+  return true;
+}
+
+// Bisects b along each of `axes` (2^|axes| children).
+std::vector<IntBox> Split(const IntBox& b, const std::vector<size_t>& axes) {
   std::vector<IntBox> out;
-  const int64_t half = b.Side() / 2;
-  for (size_t c = 0; c < (size_t{1} << k); ++c) {
-    IntBox child{b.lower, b.level + 1};
-    for (size_t i = 0; i < k; ++i) {
-      if (c & (size_t{1} << i)) child.lower[i] += half;
+  for (size_t c = 0; c < (size_t{1} << axes.size()); ++c) {
+    IntBox child = b;
+    for (size_t a = 0; a < axes.size(); ++a) {
+      const size_t i = axes[a];
+      child.level[i] = b.level[i] + 1;
+      if (c & (size_t{1} << a)) child.lower[i] += b.Side(i) / 2;
     }
     out.push_back(child);
   }
   return out;
+}
+
+std::vector<size_t> AllAxes(size_t k) {
+  std::vector<size_t> a(k);
+  for (size_t i = 0; i < k; ++i) a[i] = i;
+  return a;
 }
 
 // Interior validation patterns: all-1/4, all-3/4, then alternating bit patterns.
@@ -141,6 +174,11 @@ class Evaluator {
     return Store(g, std::move(p), /*counted=*/true, purpose);
   }
 
+  /// True when an evaluated point in the closed box b is outside D or undefined.
+  bool BadPointIn(const IntBox& b) const {
+    return std::any_of(bad_.begin(), bad_.end(), [&](const GridPoint& g) { return Contains(b, g); });
+  }
+
   const EvaluatedPoint* Lookup(const GridPoint& g) const {
     auto it = cache_.find(g);
     return it == cache_.end() ? nullptr : &result_->points[it->second];
@@ -159,6 +197,7 @@ class Evaluator {
         ++result_->fit_evaluations;
         if (purpose == Purpose::kRefit) ++result_->refit_evaluations;
       }
+      if (!p.in_d) bad_.push_back(g);
       result_->points.push_back(std::move(p));
       cache_[g] = static_cast<int>(result_->points.size()) - 1;
       return result_->points.back();
@@ -171,6 +210,7 @@ class Evaluator {
   int budget_;
   PolynomialResult* result_;
   std::map<GridPoint, int> cache_;
+  std::vector<GridPoint> bad_;  // evaluated points outside D or undefined
   int degree_ = -1;
 };
 
@@ -192,35 +232,54 @@ class Runner {
       int fit;
     };
     std::vector<Leaf> leaves;
-    std::vector<IntBox> queue{IntBox{GridPoint(k_, 0), 0}};
-    // Procedure 1: adaptive partition.
+    std::vector<IntBox> queue{IntBox{GridPoint(k_, 0), std::vector<int>(k_, 0)}};
+    // Procedure 1: adaptive partition (seed 001), splitting only the axes that need it.
     while (!queue.empty()) {
       IntBox b = queue.back();
       queue.pop_back();
       const int fit = FitOwn(b, Purpose::kPartition);
-      const bool fine = AtResolution(b.level, opt_.eps1);
-      if (fit < 0 && !fine) {
-        for (auto& c : Children(b)) queue.push_back(c);
-      } else if (fit >= 0 && fits_[static_cast<size_t>(fit)].error > opt_.d_eps && !fine) {
-        for (auto& c : Children(b)) queue.push_back(c);
-      } else {
+      std::vector<size_t> coarse;  // axes still above eps1
+      for (size_t i = 0; i < k_; ++i) {
+        if (!AxisAtResolution(b.level[i], opt_.eps1)) coarse.push_back(i);
+      }
+      std::vector<size_t> axes;
+      if (!coarse.empty() && fit < 0) {
+        axes = coarse;
+      } else if (!coarse.empty() && fits_[static_cast<size_t>(fit)].error > opt_.d_eps) {
+        axes = opt_.anisotropic ? CurvedAxes(b, coarse) : coarse;
+      }
+      if (axes.empty()) {
         leaves.push_back({b, fit});
+      } else {
+        for (auto& c : Split(b, axes)) queue.push_back(c);
       }
     }
     result_->partition_boxes = static_cast<int>(leaves.size());
     // Procedure 2: D-stability of each box of the partition.
     for (const auto& leaf : leaves) {
       if (leaf.fit < 0) {
-        Emit(leaf.box, BoxLabel::kUndetermined, -1, -std::numeric_limits<double>::infinity(),
-             false, false);
+        Emit(leaf.box, BoxLabel::kUndetermined, NaN(), -std::numeric_limits<double>::infinity(),
+             false, false, -1, true);
         continue;
       }
       stack_.push_back({leaf.box, leaf.fit, true});
-      while (!stack_.empty()) {
-        Work w = stack_.back();
-        stack_.pop_back();
-        Examine(w);
+      ProcessStack();
+    }
+    // Points evaluated after a box was cleared (by its neighbours) may lie on its closed
+    // boundary: a cleared box that contains any evaluated point outside D is examined again.
+    for (bool again = opt_.validate_cleared; again;) {
+      again = false;
+      for (size_t e = 0; e < emitted_.size(); ++e) {
+        if (emitted_[e].removed || emitted_[e].out.label != BoxLabel::kCleared) continue;
+        if (!eval_.BadPointIn(emitted_[e].box)) continue;
+        emitted_[e].removed = true;
+        again = true;
+        RejectCleared({emitted_[e].box, emitted_[e].fit, emitted_[e].own});
       }
+      ProcessStack();
+    }
+    for (auto& e : emitted_) {
+      if (!e.removed) result_->boxes.push_back(std::move(e.out));
     }
   }
 
@@ -231,8 +290,38 @@ class Runner {
     bool own;       // fit computed from this box's own vertices and centre
     int extra = 0;  // levels below eps2 (affine fit only, for the map verdict)
   };
+  struct Emitted {
+    ResultBox out;
+    IntBox box;
+    int fit = -1;
+    bool own = false;
+    bool removed = false;
+  };
+  // Cleared candidates of one partition leaf united into a dyadic box before validation.
+  struct Group {
+    IntBox box;
+    std::vector<Work> parts;
+  };
 
-  // Fit from the box's vertices and centre (evaluating them); -1 when a point is undefined.
+  static double NaN() { return std::numeric_limits<double>::quiet_NaN(); }
+
+  // Examines the stack; cleared candidates are merged with their siblings and validated.
+  void ProcessStack() {
+    while (true) {
+      while (!stack_.empty()) {
+        Work w = stack_.back();
+        stack_.pop_back();
+        Examine(w);
+      }
+      if (candidates_.empty()) break;
+      std::vector<Group> groups = Merge(std::move(candidates_));
+      candidates_.clear();
+      for (const auto& g : groups) ValidateGroup(g);
+    }
+  }
+
+  // Fit from the box's vertices and centre (evaluating them) plus its edge midpoints that were
+  // already evaluated; -1 when a point is undefined. Least squares, seed 001 Procedure 1.
   int FitOwn(const IntBox& b, Purpose purpose) {
     std::vector<Eigen::VectorXd> xs, values;
     bool all_defined = true;
@@ -248,9 +337,86 @@ class Runner {
     for (size_t v = 0; v < (size_t{1} << k_); ++v) add(Vertex(b, v));
     add(Centre(b));
     if (!all_defined) return -1;
-    fits_.push_back(FitAffine(xs, values, ToUnit(Centre(b)),
-                              0.5 * static_cast<double>(b.Side()) / static_cast<double>(kGridMax)));
+    for (size_t i = 0; i < k_; ++i) {
+      for (size_t v = 0; v < (size_t{1} << k_); ++v) {
+        if (v & (size_t{1} << i)) continue;
+        const GridPoint g = EdgeMidpoint(b, v, i);
+        const EvaluatedPoint* p = eval_.Lookup(g);
+        if (p == nullptr || !p->defined) continue;
+        xs.push_back(ToUnit(g));
+        values.push_back(p->coefficients.tail(p->coefficients.size() - 1));
+      }
+    }
+    // Local coordinate z = (x - centre) / h with h the half of the longest side.
+    const double half = 0.5 * static_cast<double>(b.Side(static_cast<size_t>(
+                                  std::min_element(b.level.begin(), b.level.end()) - b.level.begin()))) /
+                        static_cast<double>(kGridMax);
+    fits_.push_back(FitAffine(xs, values, ToUnit(Centre(b)), half));
     return static_cast<int>(fits_.size()) - 1;
+  }
+
+  // Split-axis choice for Procedure 1 (beyond seed): the relative second difference of the
+  // coefficients along each axis at the midpoints of the box edges, |a(mid) - (a(v0) + a(v1))/2|
+  // / scale. Returns the coarse axes where it exceeds d_eps / 2; none when only axes already at
+  // eps1 are curved (the fit error cannot be reduced by splitting); all coarse axes when no axis
+  // is curved (the error is a twist or interior curvature) or a midpoint is undefined.
+  std::vector<size_t> CurvedAxes(const IntBox& b, const std::vector<size_t>& coarse) {
+    const size_t nv = size_t{1} << k_;
+    std::vector<Eigen::VectorXd> vc(nv);
+    Eigen::VectorXd scale;
+    for (size_t v = 0; v < nv; ++v) {
+      const EvaluatedPoint* p = eval_.Lookup(Vertex(b, v));
+      vc[v] = p->coefficients;  // defined: the box has a fit
+      if (v == 0) {
+        scale = vc[v].cwiseAbs();
+      } else {
+        scale = scale.cwiseMax(vc[v].cwiseAbs());
+      }
+    }
+    const double floor = std::max(1e-9 * scale.maxCoeff(), 1e-300);
+    scale = scale.cwiseMax(floor);
+    bool undefined = false;
+    auto curvature = [&](size_t axis) {
+      double c = 0.0;
+      for (size_t v = 0; v < nv; ++v) {
+        if (v & (size_t{1} << axis)) continue;
+        const EvaluatedPoint p = eval_.Get(EdgeMidpoint(b, v, axis), Purpose::kPartition);
+        if (!p.defined) {
+          undefined = true;
+          continue;
+        }
+        const Eigen::VectorXd d = p.coefficients - 0.5 * (vc[v] + vc[v | (size_t{1} << axis)]);
+        c = std::max(c, d.cwiseAbs().cwiseQuotient(scale).maxCoeff());
+      }
+      return c;
+    };
+    std::vector<size_t> chosen;
+    for (size_t i : coarse) {
+      if (curvature(i) > 0.5 * opt_.d_eps) chosen.push_back(i);
+    }
+    if (undefined) return coarse;
+    if (!chosen.empty()) return chosen;
+    for (size_t i = 0; i < k_; ++i) {
+      if (std::find(coarse.begin(), coarse.end(), i) != coarse.end()) continue;
+      if (curvature(i) > 0.5 * opt_.d_eps && !undefined) return {};
+    }
+    return coarse;
+  }
+
+  // Procedure 2 split: the longest sides among the axes still above eps2.
+  std::vector<size_t> LongestAxes(const IntBox& b) const {
+    std::vector<size_t> coarse;
+    int min_level = std::numeric_limits<int>::max();
+    for (size_t i = 0; i < k_; ++i) {
+      if (AxisAtResolution(b.level[i], opt_.eps2)) continue;
+      coarse.push_back(i);
+      min_level = std::min(min_level, b.level[i]);
+    }
+    std::vector<size_t> out;
+    for (size_t i : coarse) {
+      if (b.level[i] == min_level) out.push_back(i);
+    }
+    return out;
   }
 
   Eigen::VectorXd FittedPoly(int fit, const GridPoint& g) const {
@@ -260,6 +426,8 @@ class Runner {
     p.tail(f.offset.size()) = f.At(ToUnit(g));
     return p;
   }
+
+  double FitError(int fit) const { return fit >= 0 ? fits_[static_cast<size_t>(fit)].error : NaN(); }
 
   void Examine(const Work& w) {
     std::vector<Eigen::VectorXd> vertex_polys;
@@ -282,51 +450,138 @@ class Runner {
     }
     if (w.extra > 0) {  // below eps2: the affine fit only refines the map verdict
       if (all_clear || not_cleared || w.extra >= extra_levels_) {
-        Emit(w.box, BoxLabel::kUndetermined, w.fit, fit_margin, false, false);
+        Emit(w.box, BoxLabel::kUndetermined, FitError(w.fit), fit_margin, false, false, w.fit, w.own);
       } else {
-        for (auto& c : Children(w.box)) stack_.push_back({c, w.fit, false, w.extra + 1});
+        for (auto& c : Split(w.box, AllAxes(k_))) stack_.push_back({c, w.fit, false, w.extra + 1});
       }
     } else if (all_clear && !not_cleared) {
-      Cleared(w, fit_margin);
+      if (opt_.validate_cleared) {
+        candidates_.push_back(w);
+      } else {
+        EmitWithCentre(w, BoxLabel::kCleared, fit_margin);
+      }
     } else if (not_cleared) {
       EmitWithCentre(w, BoxLabel::kNotCleared, fit_margin);
-    } else if (!w.own && fits_[static_cast<size_t>(w.fit)].error > opt_.boundary_d_eps &&
-               std::ldexp(1.0, -w.box.level) * kResolutionSlack >= opt_.eps1) {
+    } else if (!w.own && FitError(w.fit) > opt_.boundary_d_eps && LongestSideAtLeast(w.box, opt_.eps1)) {
       const int refit = FitOwn(w.box, Purpose::kRefit);  // the box straddles the boundary: refine its fit
       if (refit >= 0) {
         stack_.push_back({w.box, refit, true});
       } else {
-        for (auto& c : Children(w.box)) stack_.push_back({c, w.fit, false});
+        for (auto& c : Split(w.box, LongestAxes(w.box))) stack_.push_back({c, w.fit, false});
       }
-    } else if (!AtResolution(w.box.level, opt_.eps2)) {
-      for (auto& c : Children(w.box)) stack_.push_back({c, w.fit, false});
+    } else if (!AtResolution(w.box, opt_.eps2)) {
+      for (auto& c : Split(w.box, LongestAxes(w.box))) stack_.push_back({c, w.fit, false});
     } else if (extra_levels_ > 0) {
-      for (auto& c : Children(w.box)) stack_.push_back({c, w.fit, false, 1});
+      for (auto& c : Split(w.box, AllAxes(k_))) stack_.push_back({c, w.fit, false, 1});
     } else {
       EmitWithCentre(w, BoxLabel::kUndetermined, fit_margin);
     }
   }
 
-  void Cleared(const Work& w, double fit_margin) {
-    if (!opt_.validate_cleared) {
-      EmitWithCentre(w, BoxLabel::kCleared, fit_margin);
-      return;
+  // Unites cleared candidates that are the two halves of a dyadic box (repeatedly), so one
+  // validation covers them (beyond seed). A union of boxes whose affine families are all
+  // zero-exclusion certified is certified.
+  std::vector<Group> Merge(std::vector<Work> cands) const {
+    std::vector<Group> groups;
+    for (auto& w : cands) groups.push_back({w.box, {w}});
+    if (!opt_.merge_cleared) return groups;
+    using Key = std::pair<std::vector<int>, GridPoint>;
+    std::map<Key, size_t> index;
+    std::vector<bool> alive(groups.size(), true);
+    std::vector<size_t> work;
+    for (size_t g = 0; g < groups.size(); ++g) {
+      index[{groups[g].box.level, groups[g].box.lower}] = g;
+      work.push_back(g);
     }
+    while (!work.empty()) {
+      const size_t a = work.back();
+      work.pop_back();
+      if (!alive[a]) continue;
+      for (size_t i = 0; i < k_; ++i) {
+        const IntBox& x = groups[a].box;
+        if (x.level[i] == 0) continue;
+        const int64_t side = x.Side(i);
+        const bool low_half = x.lower[i] % (2 * side) == 0;
+        GridPoint partner = x.lower;
+        partner[i] += low_half ? side : -side;
+        auto it = index.find({x.level, partner});
+        if (it == index.end() || !alive[it->second]) continue;
+        const size_t b = it->second;
+        Group u{low_half ? x : groups[b].box, groups[a].parts};
+        u.box.level[i] -= 1;
+        u.parts.insert(u.parts.end(), groups[b].parts.begin(), groups[b].parts.end());
+        index.erase(it);
+        index.erase({x.level, x.lower});
+        alive[a] = false;
+        alive[b] = false;
+        index[{u.box.level, u.box.lower}] = groups.size();
+        work.push_back(groups.size());
+        groups.push_back(std::move(u));
+        alive.push_back(true);
+        break;
+      }
+    }
+    std::vector<Group> out;
+    for (size_t g = 0; g < groups.size(); ++g) {
+      if (alive[g]) out.push_back(std::move(groups[g]));
+    }
+    return out;
+  }
+
+  // Interior quarter points guard boxes larger than eps1 (a box of side eps1 checked at its
+  // vertices and centre is sampled like the finest fit box of Procedure 1), unless every part's fit is the
+  // box's own least-squares fit and its residual is at most validation_affine_error (the
+  // coefficients were measured to be affine over the box to that tolerance).
+  bool NeedsInterior(const IntBox& box, const std::vector<Work>& parts) const {
+    if (std::ldexp(1.0, -box.MinLevel()) <= opt_.eps1 * kResolutionSlack) return false;
+    for (const auto& p : parts) {
+      if (!p.own || !(FitError(p.fit) <= opt_.validation_affine_error)) return true;
+    }
+    return parts.size() > 1;  // a union is never its own fit box
+  }
+
+  // Evaluates the vertices, centre (and interior points) of box on the true model; true when no
+  // evaluated point in the closed box is outside D or undefined.
+  bool Validate(const IntBox& box, bool interior, EvaluatedPoint* centre) {
     bool ok = true;
-    for (size_t v = 0; v < (size_t{1} << k_); ++v) ok = eval_.Get(Vertex(w.box, v), Purpose::kValidation).in_d && ok;
-    const EvaluatedPoint c = eval_.Get(Centre(w.box), Purpose::kValidation);
-    const double centre_margin = c.margin;
-    ok = c.in_d && ok;
-    // Boxes below eps1 are already sampled at least as densely as the partition's finest level;
-    // the interior points guard the larger boxes, where the affine fit spans more curvature.
-    const bool large = std::ldexp(1.0, -w.box.level) * kResolutionSlack >= opt_.eps1;
-    for (size_t pattern : InteriorPatterns(k_, large ? opt_.validation_interior_points : 0)) {
-      ok = eval_.Get(Quarter(w.box, pattern), Purpose::kValidationInterior).in_d && ok;
+    for (size_t v = 0; v < (size_t{1} << k_); ++v) ok = eval_.Get(Vertex(box, v), Purpose::kValidation).in_d && ok;
+    *centre = eval_.Get(Centre(box), Purpose::kValidation);
+    ok = centre->in_d && ok;
+    if (interior) {
+      for (size_t pattern : InteriorPatterns(k_, opt_.validation_interior_points)) {
+        ok = eval_.Get(Quarter(box, pattern), Purpose::kValidationInterior).in_d && ok;
+      }
     }
-    if (ok) {
-      Emit(w.box, BoxLabel::kCleared, w.fit, centre_margin, true, true);
+    return ok && !eval_.BadPointIn(box);
+  }
+
+  void ValidateGroup(const Group& g) {
+    if (g.parts.size() == 1) {
+      Cleared(g.parts[0]);
       return;
     }
+    EvaluatedPoint c;
+    if (Validate(g.box, NeedsInterior(g.box, g.parts), &c)) {
+      double err = 0.0;
+      for (const auto& p : g.parts) err = std::max(err, FitError(p.fit));
+      Emit(g.box, BoxLabel::kCleared, err, c.margin, true, true, g.parts[0].fit, false);
+      return;
+    }
+    for (const auto& p : g.parts) Cleared(p);  // the union failed: validate the parts one by one
+  }
+
+  void Cleared(const Work& w) {
+    EvaluatedPoint c;
+    if (Validate(w.box, NeedsInterior(w.box, {w}), &c)) {
+      Emit(w.box, BoxLabel::kCleared, FitError(w.fit), c.margin, true, true, w.fit, w.own);
+      return;
+    }
+    RejectCleared(w);
+  }
+
+  // A cleared candidate failed on the true model: refit it from its own points, else split it,
+  // else (at eps2) it is undetermined.
+  void RejectCleared(const Work& w) {
     ++result_->validation_failures;
     if (!w.own) {
       const int refit = FitOwn(w.box, Purpose::kValidation);  // all points are cached already
@@ -335,40 +590,43 @@ class Runner {
         return;
       }
     }
-    if (!AtResolution(w.box.level, opt_.eps2)) {
-      for (auto& ch : Children(w.box)) stack_.push_back({ch, w.fit, false});
-    } else {
-      Emit(w.box, BoxLabel::kUndetermined, w.fit, c.defined ? centre_margin : fit_margin, c.defined,
-           false);
+    if (!AtResolution(w.box, opt_.eps2)) {
+      for (auto& ch : Split(w.box, LongestAxes(w.box))) stack_.push_back({ch, w.fit, false});
+      return;
     }
+    const EvaluatedPoint* c = eval_.Lookup(Centre(w.box));
+    const bool defined = c != nullptr && c->defined;
+    const double fit_margin = region_.WorstMargin(PolynomialRoots(FittedPoly(w.fit, Centre(w.box))));
+    Emit(w.box, BoxLabel::kUndetermined, FitError(w.fit), defined ? c->margin : fit_margin, defined,
+         false, w.fit, w.own);
   }
 
   void EmitWithCentre(const Work& w, BoxLabel label, double fit_margin) {
     const EvaluatedPoint* p = eval_.Lookup(Centre(w.box));
     if (p && p->defined) {
-      Emit(w.box, label, w.fit, p->margin, true, false);
+      Emit(w.box, label, FitError(w.fit), p->margin, true, false, w.fit, w.own);
     } else {
-      Emit(w.box, label, w.fit, fit_margin, false, false);
+      Emit(w.box, label, FitError(w.fit), fit_margin, false, false, w.fit, w.own);
     }
   }
 
-  void Emit(const IntBox& b, BoxLabel label, int fit, double margin, bool margin_true,
-            bool validated) {
+  void Emit(const IntBox& b, BoxLabel label, double fit_error, double margin, bool margin_true,
+            bool validated, int fit, bool own) {
     const ParameterSpace& s = result_->space;
     ResultBox out;
     GridPoint upper = b.lower;
-    for (auto& u : upper) u += b.Side();
+    for (size_t i = 0; i < k_; ++i) upper[i] += b.Side(i);
     const Eigen::VectorXd range = s.upper - s.lower;
     out.lower = s.lower + ToUnit(b.lower).cwiseProduct(range);
     out.upper = s.lower + ToUnit(upper).cwiseProduct(range);
     out.label = label;
     out.centre_margin = margin;
     out.centre_margin_true = margin_true;
-    out.fit_error = fit >= 0 ? fits_[static_cast<size_t>(fit)].error
-                             : std::numeric_limits<double>::quiet_NaN();
-    out.depth = b.level;
+    out.fit_error = fit_error;
+    out.levels = b.level;
+    out.depth = b.MaxLevel();
     out.validated = validated;
-    result_->boxes.push_back(out);
+    emitted_.push_back({std::move(out), b, fit, own, false});
   }
 
   const DRegion& region_;
@@ -379,6 +637,8 @@ class Runner {
   int extra_levels_;
   std::vector<AffineFit> fits_;
   std::vector<Work> stack_;
+  std::vector<Work> candidates_;
+  std::vector<Emitted> emitted_;
 };
 
 }  // namespace
@@ -415,9 +675,8 @@ void ParameterSpace::Validate() {
 
 double PolynomialResult::Fraction(BoxLabel label) const {
   double f = 0.0;
-  const int k = space.size();
   for (const auto& b : boxes) {
-    if (b.label == label) f += std::ldexp(1.0, -k * b.depth);
+    if (b.label == label) f += b.VolumeFraction();
   }
   return f;
 }
@@ -478,6 +737,9 @@ PolynomialResult RunPolynomialMethod(const CoefficientFunction& coefficients, Pa
   const int max_patterns = 1 << space.size();
   if (options.validation_interior_points < 0 || options.validation_interior_points > max_patterns) {
     throw std::invalid_argument("polynomial method: validation_interior_points must be in 0..2^k");
+  }
+  if (!(options.validation_affine_error >= 0.0)) {
+    throw std::invalid_argument("polynomial method: validation_affine_error must be >= 0");
   }
   if (options.max_evaluations < 1) {
     throw std::invalid_argument("polynomial method: max_evaluations must be >= 1");

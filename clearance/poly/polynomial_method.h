@@ -3,8 +3,10 @@
 // (adaptive partition of the normalised box with affine least-squares fits of the characteristic
 // polynomial coefficients) and Procedure 2 (per box, exact zero exclusion of the affine family on
 // the boundary of D, then one root check at the centre), plus validation of every cleared box
-// against the true coefficient function.
+// against the true coefficient function: no evaluated point of the run that lies in a cleared
+// (closed) box is outside D or undefined.
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -46,9 +48,18 @@ struct PolynomialOptions {
                                   ///< levels on the affine fit alone (no evaluations), so the
                                   ///< centre margins give a finer map verdict; they stay
                                   ///< undetermined. Applied for k <= 2; at most 1 for k = 3; 0 above
+  bool anisotropic = true;        ///< beyond seed: Procedure 1 splits only the axes along which
+                                  ///< the coefficients' second difference at the edge midpoints
+                                  ///< exceeds d_eps / 2 (all axes when none does); false: the
+                                  ///< seed's bisection of every axis
   bool validate_cleared = true;        ///< check cleared boxes on the true model (beyond seed)
+  bool merge_cleared = true;           ///< unite sibling cleared candidates of one partition box
+                                       ///< (halves of a dyadic box) before validating them
   int validation_interior_points = 2;  ///< interior points per cleared box not smaller than
                                        ///< eps1 (quarter points), 0 .. 2^k
+  double validation_affine_error = 0.005;  ///< no interior points for a box whose own fit
+                                           ///< (its vertices, centre and evaluated edge
+                                           ///< midpoints) has at most this relative error
   int max_evaluations = 1000000;       ///< evaluation budget; beyond it points count as undefined
 };
 
@@ -65,8 +76,17 @@ struct ResultBox {
   double centre_margin = 0.0;      ///< D margin of the worst root at the centre (region units)
   bool centre_margin_true = false; ///< margin from the true model (else from the affine fit)
   double fit_error = 0.0;          ///< relative error of the affine fit used for the box [-]
-  int depth = 0;                   ///< side = 2^-depth of each normalised range
+                                   ///< (the largest of its parts' for a united cleared box)
+  std::vector<int> levels;         ///< k, side of axis i = 2^-levels[i] of its normalised range
+  int depth = 0;                   ///< the largest of levels (the shortest side is 2^-depth)
   bool validated = false;          ///< cleared and checked on the true model
+
+  /// Volume as a fraction of the parameter box, 2^-(sum of levels).
+  double VolumeFraction() const {
+    int sum = 0;
+    for (int l : levels) sum += l;
+    return std::ldexp(1.0, -sum);
+  }
 };
 
 /// One evaluation of the coefficient function. Plain value type.

@@ -210,21 +210,23 @@ void Summary() {
 
 // Trade-off table over the method's options (not part of the recorded benchmark).
 void Sweep() {
-  std::printf("case d_eps eps2 interior validate | evals fit valid | miscl undet\n");
-  for (const auto& f : clearance::poly::testing::AllFamilies2D()) {
-    for (double d_eps : {0.04, 0.01, 0.0025}) {
-      for (double eps2 : {0.0156}) {
-        for (int interior : {0, 2}) {
-          clearance::poly::PolynomialOptions o;
-          o.boundary_d_eps = d_eps;
-          o.eps2 = eps2;
-          o.validation_interior_points = interior;
-          const PolynomialResult r = clearance::poly::RunPolynomialMethod(f.coefficients, f.space, f.region, o);
-          const Score s = ScorePoly(Truth(f), Raster(f, r));
-          std::printf("%-9s %.4f %.4f %d | %5d %5d %5d | %.5f %.5f\n", f.name.c_str(), d_eps, eps2,
-                      interior, r.evaluations, r.fit_evaluations, r.validation_evaluations,
-                      s.misclassified, s.undetermined);
-        }
+  std::printf("case boundary_d_eps interior | evals fit valid | miscl undet | grid miscl\n");
+  std::vector<AnalyticFamily> cases = clearance::poly::testing::AllFamilies2D();
+  for (auto& m : AircraftMaps()) cases.push_back(m);
+  for (const auto& f : cases) {
+    const auto truth = Truth(f);
+    int ge = 0;
+    const Score gs = ScoreGrid(truth, GridVerdicts(f, &ge));
+    for (double boundary_d_eps : {0.005, 0.01, 0.02}) {
+      for (int interior : {0, 2}) {
+        clearance::poly::PolynomialOptions o;
+        o.boundary_d_eps = boundary_d_eps;
+        o.validation_interior_points = interior;
+        const PolynomialResult r = clearance::poly::RunPolynomialMethod(f.coefficients, f.space, f.region, o);
+        const Score s = ScorePoly(truth, Raster(f, r));
+        std::printf("%-12.12s %.4f %d | %5d %5d %5d | %.5f %.5f | %.5f\n", f.name.c_str(), boundary_d_eps,
+                    interior, r.evaluations, r.fit_evaluations, r.validation_evaluations,
+                    s.misclassified, s.undetermined, gs.misclassified);
       }
     }
   }

@@ -102,6 +102,24 @@ TEST_P(AnalyticFamilies, DenseSamplingInsideClearedBoxesFindsNoPointOutsideD) {
   EXPECT_GT(cleared, 0);
 }
 
+TEST_P(AnalyticFamilies, NoEvaluatedPointOutsideDLiesInAClearedBox) {
+  // The guarantee in its strong form: every model evaluation of the run, whichever box asked for
+  // it, counts against every cleared box that contains it (closed boxes).
+  const AnalyticFamily f = family();
+  const PolynomialResult r = RunPolynomialMethod(f.coefficients, f.space, f.region);
+  SCOPED_TRACE(f.name);
+  for (const auto& p : r.points) {
+    if (p.in_d) continue;
+    for (const auto& b : r.boxes) {
+      if (b.label != BoxLabel::kCleared) continue;
+      const bool inside = (p.params.array() >= b.lower.array()).all() &&
+                          (p.params.array() <= b.upper.array()).all();
+      EXPECT_FALSE(inside) << "point (" << p.params.transpose() << ") outside D in cleared box ["
+                           << b.lower.transpose() << "] - [" << b.upper.transpose() << "]";
+    }
+  }
+}
+
 TEST_P(AnalyticFamilies, EveryPointIsEvaluatedOnceAndCounted) {
   const AnalyticFamily f = family();
   int calls = 0;
@@ -126,11 +144,12 @@ TEST_P(AnalyticFamilies, EveryPointIsEvaluatedOnceAndCounted) {
     }
   }
   double area = 0.0;
-  for (const auto& b : r.boxes) area += std::ldexp(1.0, -2 * b.depth);
+  for (const auto& b : r.boxes) area += b.VolumeFraction();
   EXPECT_NEAR(area, 1.0, 1e-12) << "boxes must tile the space";
 }
 
-INSTANTIATE_TEST_SUITE_P(Poly, AnalyticFamilies, ::testing::Range(0, 5));
+INSTANTIATE_TEST_SUITE_P(Poly, AnalyticFamilies,
+                         ::testing::Range(0, static_cast<int>(testing::AllFamilies2D().size())));
 
 TEST(PolynomialMethod, ThreeAndFourParametersClearOnlyStablePoints) {
   for (int k : {3, 4}) {
@@ -161,9 +180,46 @@ TEST(PolynomialMethod, ThreeAndFourParametersClearOnlyStablePoints) {
     // A slice through the middle of the extra axes tiles the (p, q) plane.
     const Eigen::VectorXd at = ToParams(f.space, Eigen::VectorXd::Constant(k, 0.3));
     double area = 0.0;
-    for (const auto& b : r.Slice(0, 1, at)) area += std::ldexp(1.0, -2 * b.depth);
+    for (const auto& b : r.Slice(0, 1, at)) area += std::ldexp(1.0, -b.levels[0] - b.levels[1]);
     EXPECT_NEAR(area, 1.0, 1e-12);
   }
+}
+
+TEST(PolynomialMethod, AnisotropicPartitionSplitsOnlyTheCurvedAxis) {
+  // GIVEN coefficients curved along p only (additively affine in q) and no D constraint, so Procedure 2
+  // keeps the partition as it is. WHEN partitioning with and without the split-axis choice THEN
+  // the anisotropic partition never splits q, and needs far fewer evaluations.
+  auto coeffs = [](const Eigen::VectorXd& x) {
+    Eigen::VectorXd c(4);
+    c << 1.0, 2.0 + std::sin(4.0 * x[0]), 3.0 + x[1], 1.0 + std::exp(x[0]) + 0.5 * x[1];
+    return c;
+  };
+  const ParameterSpace box = testing::Box2("p", 0.0, 2.0, "q", 0.0, 2.0);
+  PolynomialOptions opt;
+  opt.merge_cleared = false;
+  opt.validate_cleared = false;
+  const PolynomialResult aniso = RunPolynomialMethod(coeffs, box, DRegion(), opt);
+  opt.anisotropic = false;
+  const PolynomialResult iso = RunPolynomialMethod(coeffs, box, DRegion(), opt);
+  ASSERT_GT(aniso.partition_boxes, 4);
+  int q_split = 0;
+  for (const auto& b : aniso.boxes) q_split += b.levels[1] > 0 ? 1 : 0;
+  EXPECT_EQ(q_split, 0);
+  EXPECT_LT(aniso.evaluations * 2, iso.evaluations);
+  double area = 0.0;
+  for (const auto& b : aniso.boxes) area += b.VolumeFraction();
+  EXPECT_NEAR(area, 1.0, 1e-12);
+}
+
+TEST(PolynomialMethod, MergingSiblingClearedBoxesSavesValidationEvaluations) {
+  const AnalyticFamily f = testing::Hurwitz3();
+  PolynomialOptions opt;
+  const PolynomialResult merged = RunPolynomialMethod(f.coefficients, f.space, f.region, opt);
+  opt.merge_cleared = false;
+  const PolynomialResult separate = RunPolynomialMethod(f.coefficients, f.space, f.region, opt);
+  EXPECT_LT(merged.validation_evaluations, separate.validation_evaluations);
+  EXPECT_LT(merged.boxes.size(), separate.boxes.size());
+  EXPECT_NEAR(merged.Fraction(BoxLabel::kCleared), separate.Fraction(BoxLabel::kCleared), 0.01);
 }
 
 TEST(PolynomialMethod, UndefinedPointsBecomeUndeterminedBoxes) {
