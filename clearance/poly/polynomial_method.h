@@ -55,8 +55,8 @@ struct PolynomialOptions {
   bool validate_cleared = true;        ///< check cleared boxes on the true model (beyond seed)
   bool merge_cleared = true;           ///< unite sibling cleared candidates of one partition box
                                        ///< (halves of a dyadic box) before validating them
-  int validation_interior_points = 2;  ///< interior points per cleared box not smaller than
-                                       ///< eps1 (quarter points), 0 .. 2^k
+  int validation_interior_points = 2;  ///< interior points per cleared box larger than eps1
+                                       ///< (quarter points), 0 .. 2^k
   double validation_affine_error = 0.005;  ///< no interior points for a box whose own fit
                                            ///< (its vertices, centre and evaluated edge
                                            ///< midpoints) has at most this relative error

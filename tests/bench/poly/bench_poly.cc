@@ -172,7 +172,27 @@ AnalyticFamily AircraftMap(const std::string& model_name, const std::string& sca
 
 std::vector<AnalyticFamily> AircraftMaps() {
   return {AircraftMap("qtw", "baseline", "tilt_deg", 0.0, 90.0, "M_w_scale", -2.0, 6.0),
-          AircraftMap("mh1000", "K1", "flight_speed_mps", 10.0, 40.0, "mass_kg", 1.0, 6.0)};
+          AircraftMap("mh1000", "K1", "flight_speed_mps", 10.0, 40.0, "mass_kg", 1.0, 6.0),
+          // The two maps of deploy/campaigns/mh1000-demo.yaml (Table 2 boxes in SI units).
+          AircraftMap("mh1000", "K4", "flight_speed_mps", 11.049, 14.9504, "mass_kg", 1.35171, 1.65108,
+                      clearance::poly::DRegion::HalfPlane(0.2).Intersect(clearance::poly::DRegion::Sector(0.1))),
+          AircraftMap("mh1000", "K4", "flight_speed_mps", 11.049, 14.9504, "pitch_inertia_kgm2", 0.0509895, 0.0623674,
+                      clearance::poly::DRegion::HalfPlane(0.2).Intersect(clearance::poly::DRegion::Sector(0.1)))};
+}
+
+// Eigenvalues at the corners and centre of an aircraft map (to choose a D region that cuts it).
+void Eigen5(const std::string& name) {
+  for (const auto& f : AircraftMaps()) {
+    if (f.name != name) continue;
+    for (double u : {0.0, 0.5, 1.0}) {
+      for (double v : {0.0, 0.5, 1.0}) {
+        const Eigen::VectorXcd r = clearance::poly::PolynomialRoots(f.coefficients(At(f, u, v)));
+        std::printf("(%.2f,%.2f):", u, v);
+        for (Eigen::Index i = 0; i < r.size(); ++i) std::printf(" %.4f%+.4fj", r[i].real(), r[i].imag());
+        std::printf("\n");
+      }
+    }
+  }
 }
 
 double Millis(const std::function<void()>& fn, int reps) {
@@ -267,6 +287,9 @@ int main(int argc, char** argv) {
       summary = true;
     } else if (std::strcmp(argv[i], "--sweep") == 0) {
       Sweep();
+      return 0;
+    } else if (std::strncmp(argv[i], "--eig=", 6) == 0) {
+      Eigen5(argv[i] + 6);
       return 0;
     } else if (std::strncmp(argv[i], "--ascii=", 8) == 0) {
       ascii = argv[i] + 8;
