@@ -22,14 +22,17 @@ criteria:
 stages:
   - {name: nominal, method: nominal}
   - {name: grid, method: grid, axes: [flight_speed_mps, mass_kg], points: 21}
+  # Decay rate of at least 0.2 1/s (phugoid half-amplitude time <= 3.5 s) and zeta > 0.1: the
+  # phugoid real part runs from about -0.13 (slow, heavy / high inertia) to -0.30 (fast, light),
+  # so both maps show a boundary across the box (with sigma 0.1 each map was one cleared box).
   - name: map-speed-mass
     method: polynomial
     axes: [flight_speed_mps, mass_kg]
-    region: [{half_plane: {sigma: 0.1}}, {sector: {zeta_min: 0.1}}]
+    region: [{half_plane: {sigma: 0.2}}, {sector: {zeta_min: 0.1}}]
   - name: map-speed-inertia
     method: polynomial
     axes: [flight_speed_mps, pitch_inertia_kgm2]
-    region: [{half_plane: {sigma: 0.1}}, {sector: {zeta_min: 0.1}}]
+    region: [{half_plane: {sigma: 0.2}}, {sector: {zeta_min: 0.1}}]
   - name: monte-carlo
     method: probabilistic
     samples: 1000
