@@ -112,7 +112,9 @@ class PolynomialStage final : public Method {
     JsonWriter w;
     w.BeginObject();
     w.Key("evaluations").Int(r.evaluations).Key("fit_evaluations").Int(r.fit_evaluations);
+    w.Key("refit_evaluations").Int(r.refit_evaluations);
     w.Key("validation_evaluations").Int(r.validation_evaluations).Key("validation_failures").Int(r.validation_failures);
+    w.Key("validation_interior_evaluations").Int(r.validation_interior_evaluations);
     w.Key("boxes").Int(static_cast<long long>(r.boxes.size())).Key("partition_boxes").Int(r.partition_boxes);
     w.Key("cleared_fraction").Number(r.Fraction(poly::BoxLabel::kCleared));
     w.Key("not_cleared_fraction").Number(r.Fraction(poly::BoxLabel::kNotCleared));
