@@ -134,15 +134,17 @@ void BM_Grid65(benchmark::State& state) {
   state.counters["misclassified"] = s.misclassified;
 }
 
-BENCHMARK(BM_Polynomial)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Grid65)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Polynomial)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Grid65)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 
-// Closed-loop aircraft map on two named parameters (others nominal), left half-plane D region.
+// Closed-loop aircraft map on two named parameters (others nominal) in D region `region`.
 // Truth: eigenvalues of the closed-loop A by Eigen's real Schur solver (not the characteristic
 // polynomial the method sees).
 AnalyticFamily AircraftMap(const std::string& model_name, const std::string& scas_name,
                            const std::string& x, double x0, double x1, const std::string& y,
-                           double y0, double y1) {
+                           double y0, double y1,
+                           const clearance::poly::DRegion& region = clearance::poly::DRegion::HalfPlane(0.0),
+                           const std::string& label = "") {
   auto model = clearance::models::MakeBuiltinModel(model_name);
   auto scas = clearance::models::MakeBuiltinScas(model_name, scas_name);
   Eigen::VectorXd nominal(static_cast<Eigen::Index>(model->parameters().size()));
@@ -157,20 +159,40 @@ AnalyticFamily AircraftMap(const std::string& model_name, const std::string& sca
     return clearance::models::Close(*model, *scas, p).system.a;
   };
   AnalyticFamily f;
-  f.name = model_name + ":" + x + "x" + y;
+  f.name = model_name + ":" + scas_name + ":" + x + "x" + y + label;
   f.space = clearance::poly::testing::Box2(x.c_str(), x0, x1, y.c_str(), y0, y1);
-  f.region = clearance::poly::DRegion::HalfPlane(0.0);
+  f.region = region;
   f.coefficients = [=](const Eigen::VectorXd& xy) { return clearance::CharPoly(a_of(xy)); };
   f.truth = [=](const Eigen::VectorXd& xy) {
     const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(a_of(xy), false).eigenvalues();
-    return (ev.real().array() < 0.0).all();
+    return region.ContainsAll(ev);
   };
   return f;
 }
 
 std::vector<AnalyticFamily> AircraftMaps() {
   return {AircraftMap("qtw", "baseline", "tilt_deg", 0.0, 90.0, "M_w_scale", -2.0, 6.0),
-          AircraftMap("mh1000", "K1", "flight_speed_mps", 10.0, 40.0, "mass_kg", 1.0, 6.0)};
+          AircraftMap("mh1000", "K1", "flight_speed_mps", 10.0, 40.0, "mass_kg", 1.0, 6.0),
+          // The two maps of deploy/campaigns/mh1000-demo.yaml (Table 2 boxes in SI units).
+          AircraftMap("mh1000", "K4", "flight_speed_mps", 11.049, 14.9504, "mass_kg", 1.35171, 1.65108,
+                      clearance::poly::DRegion::HalfPlane(0.2).Intersect(clearance::poly::DRegion::Sector(0.1))),
+          AircraftMap("mh1000", "K4", "flight_speed_mps", 11.049, 14.9504, "pitch_inertia_kgm2", 0.0509895, 0.0623674,
+                      clearance::poly::DRegion::HalfPlane(0.2).Intersect(clearance::poly::DRegion::Sector(0.1)))};
+}
+
+// Eigenvalues at the corners and centre of an aircraft map (to choose a D region that cuts it).
+void Eigen5(const std::string& name) {
+  for (const auto& f : AircraftMaps()) {
+    if (f.name != name) continue;
+    for (double u : {0.0, 0.5, 1.0}) {
+      for (double v : {0.0, 0.5, 1.0}) {
+        const Eigen::VectorXcd r = clearance::poly::PolynomialRoots(f.coefficients(At(f, u, v)));
+        std::printf("(%.2f,%.2f):", u, v);
+        for (Eigen::Index i = 0; i < r.size(); ++i) std::printf(" %.4f%+.4fj", r[i].real(), r[i].imag());
+        std::printf("\n");
+      }
+    }
+  }
 }
 
 double Millis(const std::function<void()>& fn, int reps) {
@@ -181,8 +203,8 @@ double Millis(const std::function<void()>& fn, int reps) {
 
 // One markdown table row per family, both methods run in this process.
 void Summary() {
-  std::printf("| case | poly evals (fit+valid.) | grid evals | eval ratio | poly misclassified | grid misclassified | poly undetermined | poly ms | grid ms |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| case | poly evals | partition / refit / validation (of which interior) | grid evals | eval ratio | poly misclassified | grid misclassified | poly undetermined | poly ms | grid ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<AnalyticFamily> cases = clearance::poly::testing::AllFamilies2D();
   try {
     for (auto& m : AircraftMaps()) cases.push_back(m);
@@ -198,8 +220,9 @@ void Summary() {
     const auto truth = Truth(f);
     const Score ps = ScorePoly(truth, Raster(f, r));
     const Score gs = ScoreGrid(truth, g);
-    std::printf("| %s | %d (%d+%d) | %d | %.1fx | %.5f | %.5f | %.5f | %.2f | %.2f |\n", f.name.c_str(),
-                r.evaluations, r.fit_evaluations, r.validation_evaluations, ge,
+    std::printf("| %s | %d | %d / %d / %d (%d) | %d | %.1fx | %.5f | %.5f | %.5f | %.2f | %.2f |\n",
+                f.name.c_str(), r.evaluations, r.fit_evaluations - r.refit_evaluations,
+                r.refit_evaluations, r.validation_evaluations, r.validation_interior_evaluations, ge,
                 static_cast<double>(ge) / r.evaluations, ps.misclassified, gs.misclassified,
                 ps.undetermined, poly_ms, grid_ms);
   }
@@ -207,21 +230,23 @@ void Summary() {
 
 // Trade-off table over the method's options (not part of the recorded benchmark).
 void Sweep() {
-  std::printf("case d_eps eps2 interior validate | evals fit valid | miscl undet\n");
-  for (const auto& f : clearance::poly::testing::AllFamilies2D()) {
-    for (double d_eps : {0.04, 0.01, 0.0025}) {
-      for (double eps2 : {0.0156}) {
-        for (int interior : {0, 2}) {
-          clearance::poly::PolynomialOptions o;
-          o.boundary_d_eps = d_eps;
-          o.eps2 = eps2;
-          o.validation_interior_points = interior;
-          const PolynomialResult r = clearance::poly::RunPolynomialMethod(f.coefficients, f.space, f.region, o);
-          const Score s = ScorePoly(Truth(f), Raster(f, r));
-          std::printf("%-9s %.4f %.4f %d | %5d %5d %5d | %.5f %.5f\n", f.name.c_str(), d_eps, eps2,
-                      interior, r.evaluations, r.fit_evaluations, r.validation_evaluations,
-                      s.misclassified, s.undetermined);
-        }
+  std::printf("case boundary_d_eps interior | evals fit valid | miscl undet | grid miscl\n");
+  std::vector<AnalyticFamily> cases = clearance::poly::testing::AllFamilies2D();
+  for (auto& m : AircraftMaps()) cases.push_back(m);
+  for (const auto& f : cases) {
+    const auto truth = Truth(f);
+    int ge = 0;
+    const Score gs = ScoreGrid(truth, GridVerdicts(f, &ge));
+    for (double boundary_d_eps : {0.005, 0.01, 0.02}) {
+      for (int interior : {0, 2}) {
+        clearance::poly::PolynomialOptions o;
+        o.boundary_d_eps = boundary_d_eps;
+        o.validation_interior_points = interior;
+        const PolynomialResult r = clearance::poly::RunPolynomialMethod(f.coefficients, f.space, f.region, o);
+        const Score s = ScorePoly(truth, Raster(f, r));
+        std::printf("%-12.12s %.4f %d | %5d %5d %5d | %.5f %.5f | %.5f\n", f.name.c_str(), boundary_d_eps,
+                    interior, r.evaluations, r.fit_evaluations, r.validation_evaluations,
+                    s.misclassified, s.undetermined, gs.misclassified);
       }
     }
   }
@@ -262,6 +287,9 @@ int main(int argc, char** argv) {
       summary = true;
     } else if (std::strcmp(argv[i], "--sweep") == 0) {
       Sweep();
+      return 0;
+    } else if (std::strncmp(argv[i], "--eig=", 6) == 0) {
+      Eigen5(argv[i] + 6);
       return 0;
     } else if (std::strncmp(argv[i], "--ascii=", 8) == 0) {
       ascii = argv[i] + 8;
