@@ -390,22 +390,32 @@ function hilPanel(list) {
   return el('div', {}, el('strong', {}, `HIL runs (${list.items.length} of ${list.total})`), table, trace);
 }
 
+// One plot per unit (the channel name's suffix: _rad, _rad_s, _pct, ...), so attitudes in rad are
+// not flattened by actuator commands in %.
 function tracePlot(run) {
   const t = run.trace || {};
   const chans = t.channels || [];
+  const unitOf = c => (c.match(/_(rad_s|rad|pct|deg|m_s|m|s)$/) || [null, 'value'])[1];
+  const units = [...new Set(chans.map(unitOf))];
   const svg = svgEl('svg', { class: 'plot trace', 'data-run': run.id, 'data-channel-count': chans.length });
-  const vals = chans.flatMap(c => t.values[c]);
-  const { X, Y } = frame(svg, 460, 260, extent(t.time_s || []), extent(vals),
-                         { xlabel: 'rig time (s)', ylabel: 'value' });
+  const plots = [svg];
   const legend = el('div', { class: 'legend' });
-  chans.forEach((c, k) => {
-    const color = COLORS[k % COLORS.length];
-    polyline(svg, t.time_s.map((x, i) => [x, t.values[c][i]]), X, Y, { stroke: color });
-    legend.append(el('span', {}, el('span', { class: 'swatch', 'data-color': color }), c));
+  let k = 0;
+  units.forEach((u, j) => {
+    const group = chans.filter(c => unitOf(c) === u);
+    const target = j === 0 ? svg : svgEl('svg', { class: 'plot trace-unit', 'data-unit': u });
+    if (j > 0) plots.push(target);
+    const { X, Y } = frame(target, 460, 200, extent(t.time_s || []), extent(group.flatMap(c => t.values[c])),
+                           { xlabel: 'rig time (s)', ylabel: u });
+    for (const c of group) {
+      const color = COLORS[k++ % COLORS.length];
+      polyline(target, t.time_s.map((x, i) => [x, t.values[c][i]]), X, Y, { stroke: color });
+      legend.append(el('span', {}, el('span', { class: 'swatch', 'data-color': color }), c));
+    }
   });
   for (const sw of legend.querySelectorAll('.swatch')) sw.style.background = sw.dataset.color;
   return el('div', {}, el('div', { class: 'muted' },
-      `run ${run.id}: ${run.point_label} · rig ${run.verdict}` + (run.fault ? ` (${run.fault})` : '')), svg, legend);
+      `run ${run.id}: ${run.point_label} · rig ${run.verdict}` + (run.fault ? ` (${run.fault})` : '')), ...plots, legend);
 }
 
 // ---------- start ----------
