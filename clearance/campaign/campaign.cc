@@ -35,17 +35,6 @@ prob::Distribution FromModel(const models::ParameterInfo& p) {
   return prob::Distribution::Uniform(p.lo, p.hi, p.nominal);
 }
 
-// Rethrows a core std::invalid_argument at a YAML node's location.
-template <typename F>
-auto At(const YamlView& node, F&& f) -> decltype(f()) {
-  try {
-    return f();
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::invalid_argument& e) {
-    throw node.Error(e.what());
-  }
-}
 
 // The model's default or named built-in law, or a user law (`static_feedback` / `pi_rate`).
 void ParseScas(const YamlView& root, bool builtin_model, CampaignSpec* c) {
@@ -143,7 +132,7 @@ void ParseModel(const YamlView& root, CampaignSpec* c) {
     if (auto fixed = m.Find("fixed")) {
       for (const std::string& key : fixed->Keys()) {
         const YamlView v = fixed->Get(key);
-        const int idx = At(v, [&] { return c->model->ParameterIndex(key); });
+        const int idx = RethrowAt(v, [&] { return c->model->ParameterIndex(key); });
         c->base(idx) = v.AsDouble();
       }
     }
@@ -174,7 +163,7 @@ void ParseParameters(const YamlView& root, CampaignSpec* c) {
     for (std::size_t i = 0; i < p->Size(); ++i) {
       const YamlView e = p->At(i);
       const std::string name = e.IsScalar() ? e.AsString() : e.String("name");
-      const int idx = At(e, [&] { return c->model->ParameterIndex(name); });
+      const int idx = RethrowAt(e, [&] { return c->model->ParameterIndex(name); });
       if (!seen.insert(name).second) throw e.Error("parameter '" + name + "' listed twice");
       const auto& info = infos[static_cast<std::size_t>(idx)];
       prob::Distribution d = FromModel(info);
@@ -204,7 +193,7 @@ void ParseParameters(const YamlView& root, CampaignSpec* c) {
       } else if (d.kind == prob::Distribution::Kind::kFixed) {
         throw e.Error("parameter '" + name + "' is fixed in the model; give it a 'range'");
       }
-      At(e, [&] { d.Validate(name); return 0; });
+      RethrowAt(e, [&] { d.Validate(name); return 0; });
       // The box must stay inside the model's validity limits.
       if (d.BoxLo() < info.valid_min || d.BoxHi() > info.valid_max)
         throw e.Error("parameter '" + name + "' box [" + std::to_string(d.BoxLo()) + ", " + std::to_string(d.BoxHi()) +
@@ -263,7 +252,7 @@ CampaignSpec ParseCampaign(const std::string& text, const std::string& file) {
 
   // Channels used by time-domain and sensitivity criteria; defaults from the closed loop.
   // A law that does not fit the plant (a missing channel or schedule parameter) fails here.
-  const models::ClosedLoop probe = At(c.builtin_model ? root.Get("model") : root.Get("scas"), [&] { return models::Close(*c.model, *c.scas, c.base); });
+  const models::ClosedLoop probe = RethrowAt(c.builtin_model ? root.Get("model") : root.Get("scas"), [&] { return models::Close(*c.model, *c.scas, c.base); });
   const auto& in = probe.system.input_names;
   const auto& out = probe.system.output_names;
   c.command_input = in.empty() ? "" : in.front();

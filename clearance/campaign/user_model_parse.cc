@@ -151,17 +151,6 @@ std::vector<double> Limits(const YamlView& node, const std::string& key) {
   return v ? v->AsDoubles() : std::vector<double>{};
 }
 
-// Rethrows a core std::invalid_argument at `node`.
-template <typename F>
-auto Located(const YamlView& node, F&& f) -> decltype(f()) {
-  try {
-    return f();
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::invalid_argument& e) {
-    throw node.Error(e.what());
-  }
-}
 
 }  // namespace
 
@@ -253,7 +242,7 @@ models::TabulatedModelConfig ParseTabulatedModelConfig(const YamlView& node) {
 
 models::ModelPtr ParseTabulatedModel(const YamlView& node) {
   const models::TabulatedModelConfig config = ParseTabulatedModelConfig(node);
-  return Located(node, [&] { return models::ModelPtr(std::make_shared<models::TabulatedModel>(config)); });
+  return RethrowAt(node, [&] { return models::ModelPtr(std::make_shared<models::TabulatedModel>(config)); });
 }
 
 models::StaticFeedbackConfig ParseStaticFeedbackConfig(const YamlView& node) {
@@ -271,7 +260,7 @@ models::StaticFeedbackConfig ParseStaticFeedbackConfig(const YamlView& node) {
   c.output_min = Limits(node, "output_min");
   c.output_max = Limits(node, "output_max");
   node.Finish();
-  Located(node, [&] { models::ValidateStaticFeedbackConfig(c); return 0; });
+  RethrowAt(node, [&] { models::ValidateStaticFeedbackConfig(c); return 0; });
   return c;
 }
 
@@ -313,7 +302,7 @@ models::PiRateScasConfig ParsePiRateConfig(const YamlView& node) {
   c.integrator_limit = node.Double("integrator_limit", c.integrator_limit);
   if (node.Has("integrator_limit") && !(c.integrator_limit > 0)) throw node.Get("integrator_limit").Error("expected integrator_limit > 0");
   node.Finish();
-  Located(node, [&] { models::ValidatePiRateConfig(c); return 0; });
+  RethrowAt(node, [&] { models::ValidatePiRateConfig(c); return 0; });
   return c;
 }
 

@@ -101,4 +101,17 @@ std::size_t EditDistance(const std::string& a, const std::string& b);
 /// The candidate closest to `word` when within a small edit distance, else "".
 std::string ClosestMatch(const std::string& word, const std::vector<std::string>& candidates);
 
+/// Runs f() and rethrows a core std::invalid_argument (not already an InputError) at `node`'s
+/// file:line:column, so errors from model/law validation name the campaign entry they came from.
+template <typename F>
+auto RethrowAt(const YamlView& node, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    throw node.Error(e.what());
+  }
+}
+
 }  // namespace clearance
