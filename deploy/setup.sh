@@ -46,8 +46,12 @@ fi
 [ "$do_build" -eq 1 ] || exit 0
 jobs="$(nproc)"
 if [ ! -f "$build_dir/CMakeCache.txt" ]; then
+  launcher=()  # ccache, when the machine has it (not installed by this script)
+  if command -v ccache >/dev/null 2>&1; then
+    launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+  fi
   cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
-    -DCLEARRIG_SANITIZE="$sanitize" -DCLEARRIG_WERROR="$werror" >/dev/null
+    -DCLEARRIG_SANITIZE="$sanitize" -DCLEARRIG_WERROR="$werror" "${launcher[@]}" >/dev/null
 else
   cmake "$build_dir" -DCLEARRIG_SANITIZE="$sanitize" -DCLEARRIG_WERROR="$werror" >/dev/null
 fi
