@@ -4,10 +4,12 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <string_view>
 #include <vector>
 
 #include "clearance/runner/records.h"
 #include "db/codec.h"
+#include "db/json_text.h"
 #include "db/sample_chunks.h"
 #include "db/schema.h"
 
@@ -28,16 +30,6 @@ namespace {
 
 /// A finite double as a JSON number, anything else as null.
 json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-/// [a, b] as a JSON array.
-json Pair(double a, double b) {
-  json j(json::value_t::array);
-  auto& arr = j.get_ref<json::array_t&>();
-  arr.reserve(2);
-  arr.emplace_back(a);
-  arr.emplace_back(b);
-  return j;
-}
 
 /// Stored JSON text as JSON; text that does not parse is returned as a string.
 json ParseStored(const std::string& text) {
@@ -274,10 +266,10 @@ std::optional<json> Reader::Campaign(std::int64_t campaign_id) {
   return out;
 }
 
-std::optional<json> Reader::MapSlice(std::int64_t campaign_id, std::int64_t stage_id,
-                                     const std::string& x, const std::string& y,
-                                     const std::map<std::string, double>& at, std::int64_t limit,
-                                     std::int64_t offset) {
+std::optional<std::string> Reader::MapSliceText(std::int64_t campaign_id, std::int64_t stage_id,
+                                               const std::string& x, const std::string& y,
+                                               const std::map<std::string, double>& at,
+                                               std::int64_t limit, std::int64_t offset) {
   CheckPage(limit, offset);
   std::lock_guard<std::mutex> lock(mu_);
   ReadTransaction tx(conn_);
@@ -317,115 +309,210 @@ std::optional<json> Reader::MapSlice(std::int64_t campaign_id, std::int64_t stag
                        names[k] + ":VALUE");
     }
   }
-  auto axis = [&](std::size_t k) {
-    return json{{"name", names[k]}, {"lo", Num(At(st->lo, k))}, {"hi", Num(At(st->hi, k))}};
+  // The document is streamed as text (keys in nlohmann's sorted order, so it reads like the
+  // dump of the equivalent json); "counts" precedes "items" but is known only after the scan,
+  // so the items go to their own buffer first.
+  std::string items;
+  std::int64_t total = 0, emitted = 0;
+  // Label counts in first-seen order after the fixed labels of the kind; printed sorted.
+  std::vector<std::pair<std::string, std::int64_t>> counts;
+  auto count = [&](std::string_view label) {
+    for (auto& c : counts)
+      if (c.first == label) {
+        ++c.second;
+        return;
+      }
+    counts.emplace_back(std::string(label), 1);
   };
-  json out = {{"campaign_id", campaign_id}, {"stage_id", stage_id}, {"method", st->method},
-              {"x", axis(ix)},            {"y", axis(iy)},         {"limit", limit},
-              {"offset", offset}};
-  json items = json::array();
-  std::int64_t total = 0;
-  std::map<std::string, std::int64_t> counts;
+  // True when the item at this position belongs to the requested page.
+  auto on_page = [&] {
+    if (total++ < offset || emitted >= limit) return false;
+    items += emitted++ > 0 ? ",{" : "{";
+    return true;
+  };
+  auto pair = [&](const char* key, double a, double b) {
+    items += key;
+    items += '[';
+    AppendNumber(items, a);
+    items += ',';
+    AppendNumber(items, b);
+    items += ']';
+  };
+  const char* kind = nullptr;
 
   const std::int64_t n_boxes =
       Count(conn_, "SELECT count(*) FROM boxes WHERE stage_id = ?1", stage_id);
   if (n_boxes > 0) {
-    out["kind"] = "boxes";
+    kind = "boxes";
     counts = {{"cleared", 0}, {"not_cleared", 0}, {"undetermined", 0}};
+    items.reserve(static_cast<std::size_t>(std::min(n_boxes, limit)) * 140);
     Statement& s = conn_.Use(
         "SELECT idx, label, margin, fit_error, depth, lo, hi FROM boxes WHERE stage_id = ?1 "
         "ORDER BY idx");
     s.Bind(1, stage_id);
     while (s.Step()) {
-      const std::vector<double> lo = s.Doubles(5), hi = s.Doubles(6);
-      if (lo.size() != names.size() || hi.size() != names.size()) continue;
+      // lo and hi are read in place from the row (np float64 each).
+      std::size_t lo_bytes = 0, hi_bytes = 0;
+      const unsigned char* lo = s.Blob(5, &lo_bytes);
+      const unsigned char* hi = s.Blob(6, &hi_bytes);
+      if (lo_bytes % 8 != 0 || hi_bytes % 8 != 0)
+        throw DbError("corrupt float64 blob of " +
+                      std::to_string(lo_bytes % 8 != 0 ? lo_bytes : hi_bytes) + " bytes");
+      if (lo_bytes != 8 * np || hi_bytes != 8 * np) continue;
       bool inside = true;
-      for (std::size_t k : others) inside = inside && lo[k] <= slice[k] && slice[k] <= hi[k];
-      if (!inside) continue;
-      const std::string label = s.Text(1);
-      ++counts[label];
-      if (total++ < offset || static_cast<std::int64_t>(items.size()) >= limit) continue;
-      // Built by emplace, not initializer lists: this loop serves 10 000-box maps.
-      json item(json::value_t::object);
-      auto& o = item.get_ref<json::object_t&>();
-      o.emplace("index", s.Int(0));
-      o.emplace("x", Pair(lo[ix], hi[ix]));
-      o.emplace("y", Pair(lo[iy], hi[iy]));
-      o.emplace("label", label);
-      o.emplace("margin", Num(s.Real(2)));
-      o.emplace("fit_error", Num(s.Real(3)));
-      o.emplace("depth", s.Int(4));
-      items.get_ref<json::array_t&>().push_back(std::move(item));
-    }
-  } else if (st->method == "grid" || st->method == "nominal") {
-    out["kind"] = "cells";
-    counts = {{"cleared", 0}, {"not_cleared", 0}};
-    // Pass 1: snap each slice value to the nearest stored grid value.
-    std::vector<std::set<double>> values(names.size());
-    ForEachSample(conn_, stage_id, np, nc, [&](const clearance::SampleRecord& r) {
-      for (std::size_t k : others) values[k].insert(r.params[k]);
-      values[ix].insert(r.params[ix]);
-      values[iy].insert(r.params[iy]);
-    });
-    for (std::size_t k : others) {
-      double best = slice[k], dist = std::numeric_limits<double>::infinity();
-      for (double v : values[k])
-        if (std::abs(v - slice[k]) < dist) dist = std::abs(v - slice[k]), best = v;
-      slice[k] = best;
-    }
-    // Pass 2: the samples on the slice, with bounds from the grid values on each axis.
-    const std::vector<double> xs(values[ix].begin(), values[ix].end());
-    const std::vector<double> ys(values[iy].begin(), values[iy].end());
-    const auto xb = xs.empty() ? decltype(CellBounds(xs, 0, 0)){}
-                               : CellBounds(xs, At(st->lo, ix), At(st->hi, ix));
-    const auto yb = ys.empty() ? decltype(CellBounds(ys, 0, 0)){}
-                               : CellBounds(ys, At(st->lo, iy), At(st->hi, iy));
-    std::vector<clearance::SampleRecord> cells;
-    ForEachSample(conn_, stage_id, np, nc, [&](clearance::SampleRecord r) {
       for (std::size_t k : others)
-        if (r.params[k] != slice[k]) return;
-      cells.push_back(std::move(r));
-    });
-    std::sort(cells.begin(), cells.end(),
-              [](const auto& a, const auto& b) { return a.index < b.index; });
-    for (const auto& r : cells) {
-      const std::vector<double>& v = r.params;
-      ++counts[r.pass ? "cleared" : "not_cleared"];
-      if (total++ < offset || static_cast<std::int64_t>(items.size()) >= limit) continue;
-      const auto& bx = xb[IndexOf(xs, v[ix])];
-      const auto& by = yb[IndexOf(ys, v[iy])];
-      items.push_back({{"index", r.index},
-                       {"x", {bx.first, bx.second}},
-                       {"y", {by.first, by.second}},
-                       {"x_value", v[ix]},
-                       {"y_value", v[iy]},
-                       {"label", r.pass ? "cleared" : "not_cleared"},
-                       {"margin", Num(r.min_margin)}});
+        inside = inside && GetF64(lo + 8 * k) <= slice[k] && slice[k] <= GetF64(hi + 8 * k);
+      if (!inside) continue;
+      const std::string_view label = s.TextView(1);
+      count(label);
+      if (!on_page()) continue;
+      items += "\"depth\":";
+      AppendInt(items, s.Int(4));
+      items += ",\"fit_error\":";
+      AppendNumber(items, s.Real(3));
+      items += ",\"index\":";
+      AppendInt(items, s.Int(0));
+      items += ",\"label\":";
+      AppendString(items, label);
+      items += ",\"margin\":";
+      AppendNumber(items, s.Real(2));
+      pair(",\"x\":", GetF64(lo + 8 * ix), GetF64(hi + 8 * ix));
+      pair(",\"y\":", GetF64(lo + 8 * iy), GetF64(hi + 8 * iy));
+      items += '}';
     }
   } else {
-    out["kind"] = "points";
+    // Samples read in place from the chunks; only what the map prints is kept.
+    struct Point {
+      std::int64_t index;
+      bool pass;
+      double margin, xv, yv;
+    };
+    std::vector<Point> pts;
+    const bool cells = st->method == "grid" || st->method == "nominal";
+    std::vector<double> xs, ys;
+    std::vector<std::pair<double, double>> xb, yb;
+    if (cells) {
+      kind = "cells";
+      // Pass 1: snap each slice value to the nearest stored grid value.
+      std::vector<std::set<double>> values(names.size());
+      ForEachSampleView(conn_, stage_id, np, nc, [&](const SampleView& r) {
+        for (std::size_t k : others) values[k].insert(r.param(k));
+        values[ix].insert(r.param(ix));
+        values[iy].insert(r.param(iy));
+      });
+      for (std::size_t k : others) {
+        double best = slice[k], dist = std::numeric_limits<double>::infinity();
+        for (double v : values[k])
+          if (std::abs(v - slice[k]) < dist) dist = std::abs(v - slice[k]), best = v;
+        slice[k] = best;
+      }
+      // Pass 2 (below): the samples on the slice, with bounds from the grid values on each axis.
+      xs.assign(values[ix].begin(), values[ix].end());
+      ys.assign(values[iy].begin(), values[iy].end());
+      if (!xs.empty()) xb = CellBounds(xs, At(st->lo, ix), At(st->hi, ix));
+      if (!ys.empty()) yb = CellBounds(ys, At(st->lo, iy), At(st->hi, iy));
+    } else {
+      kind = "points";
+    }
     counts = {{"cleared", 0}, {"not_cleared", 0}};
-    std::vector<clearance::SampleRecord> pts;
-    ForEachSample(conn_, stage_id, np, nc,
-                  [&](clearance::SampleRecord r) { pts.push_back(std::move(r)); });
-    std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
-    for (const auto& r : pts) {
-      ++counts[r.pass ? "cleared" : "not_cleared"];
-      if (total++ < offset || static_cast<std::int64_t>(items.size()) >= limit) continue;
-      items.push_back({{"index", r.index},
-                       {"x_value", r.params[ix]},
-                       {"y_value", r.params[iy]},
-                       {"label", r.pass ? "cleared" : "not_cleared"},
-                       {"margin", Num(r.min_margin)}});
+    ForEachSampleView(conn_, stage_id, np, nc, [&](const SampleView& r) {
+      if (cells)
+        for (std::size_t k : others)
+          if (r.param(k) != slice[k]) return;
+      pts.push_back({r.index, r.pass, r.min_margin, r.param(ix), r.param(iy)});
+    });
+    std::sort(pts.begin(), pts.end(),
+              [](const Point& a, const Point& b) { return a.index < b.index; });
+    items.reserve(std::min(pts.size(), static_cast<std::size_t>(limit)) * 150);
+    for (const Point& r : pts) {
+      const char* label = r.pass ? "cleared" : "not_cleared";
+      count(label);
+      if (!on_page()) continue;
+      items += "\"index\":";
+      AppendInt(items, r.index);
+      items += ",\"label\":\"";
+      items += label;
+      items += "\",\"margin\":";
+      AppendNumber(items, r.margin);
+      if (cells) {
+        const auto& bx = xb[IndexOf(xs, r.xv)];
+        const auto& by = yb[IndexOf(ys, r.yv)];
+        pair(",\"x\":", bx.first, bx.second);
+        items += ",\"x_value\":";
+        AppendNumber(items, r.xv);
+        pair(",\"y\":", by.first, by.second);
+        items += ",\"y_value\":";
+        AppendNumber(items, r.yv);
+      } else {
+        items += ",\"x_value\":";
+        AppendNumber(items, r.xv);
+        items += ",\"y_value\":";
+        AppendNumber(items, r.yv);
+      }
+      items += '}';
     }
   }
-  json at_used = json::object();
-  for (std::size_t k : others) at_used[names[k]] = slice[k];
-  out["at"] = std::move(at_used);
-  out["counts"] = counts;
-  out["items"] = std::move(items);
-  out["total"] = total;
+
+  std::string out;
+  out.reserve(items.size() + 512);
+  auto axis = [&](const char* key, std::size_t k) {
+    out += key;
+    out += "{\"hi\":";
+    AppendNumber(out, At(st->hi, k));
+    out += ",\"lo\":";
+    AppendNumber(out, At(st->lo, k));
+    out += ",\"name\":";
+    AppendString(out, names[k]);
+    out += '}';
+  };
+  // "at": the slice values of the other parameters, by name.
+  std::vector<std::size_t> by_name = others;
+  std::sort(by_name.begin(), by_name.end(),
+            [&](std::size_t a, std::size_t b) { return names[a] < names[b]; });
+  out += "{\"at\":{";
+  for (std::size_t j = 0; j < by_name.size(); ++j) {
+    if (j > 0) out += ',';
+    AppendString(out, names[by_name[j]]);
+    out += ':';
+    AppendNumber(out, slice[by_name[j]]);
+  }
+  out += "},\"campaign_id\":";
+  AppendInt(out, campaign_id);
+  out += ",\"counts\":{";
+  std::sort(counts.begin(), counts.end());
+  for (std::size_t j = 0; j < counts.size(); ++j) {
+    if (j > 0) out += ',';
+    AppendString(out, counts[j].first);
+    out += ':';
+    AppendInt(out, counts[j].second);
+  }
+  out += "},\"items\":[";
+  out += items;
+  out += "],\"kind\":\"";
+  out += kind;
+  out += "\",\"limit\":";
+  AppendInt(out, limit);
+  out += ",\"method\":";
+  AppendString(out, st->method);
+  out += ",\"offset\":";
+  AppendInt(out, offset);
+  out += ",\"stage_id\":";
+  AppendInt(out, stage_id);
+  out += ",\"total\":";
+  AppendInt(out, total);
+  axis(",\"x\":", ix);
+  axis(",\"y\":", iy);
+  out += '}';
   return out;
+}
+
+std::optional<json> Reader::MapSlice(std::int64_t campaign_id, std::int64_t stage_id,
+                                     const std::string& x, const std::string& y,
+                                     const std::map<std::string, double>& at, std::int64_t limit,
+                                     std::int64_t offset) {
+  std::optional<std::string> text = MapSliceText(campaign_id, stage_id, x, y, at, limit, offset);
+  if (!text) return std::nullopt;
+  return json::parse(*text);
 }
 
 std::optional<json> Reader::Probabilities(std::int64_t campaign_id, std::int64_t stage_id) {

@@ -65,6 +65,14 @@ class Reader {
                                          const std::map<std::string, double>& at,
                                          std::int64_t limit, std::int64_t offset);
 
+  /// The same map document as MapSlice, as JSON text streamed from the rows (no document is
+  /// built; numbers are shortest round-trip, keys sorted as nlohmann::json::dump sorts them).
+  /// This is what the HTTP server sends. Same nullopt and BadQuery cases as MapSlice.
+  std::optional<std::string> MapSliceText(std::int64_t campaign_id, std::int64_t stage_id,
+                                          const std::string& x, const std::string& y,
+                                          const std::map<std::string, double>& at,
+                                          std::int64_t limit, std::int64_t offset);
+
   /// Probability estimates of a stage: {"items":[...], "curves":[{candidate, criterion,
   /// points:[{rho,n,passes,p_hat,ci_lo,ci_hi}]}]} (a curve per (candidate, criterion) ordered by
   /// rho); nullopt if unknown.

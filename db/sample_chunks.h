@@ -46,4 +46,40 @@ void ForEachSample(Connection& c, std::int64_t stage_id, std::size_t np, std::si
   }
 }
 
+/// One sample of a chunk read in place from the row's blob (no copy, no allocation): the ranking
+/// fields decoded, the parameters on demand. Valid only inside the ForEachSampleView callback.
+struct SampleView {
+  std::int64_t index = 0;
+  bool pass = false;
+  double min_margin = 0.0;
+  const unsigned char* params = nullptr;  ///< np little-endian float64
+  /// Parameter k (k < np).
+  double param(std::size_t k) const { return GetF64(params + 8 * k); }
+};
+
+/// Calls f(const SampleView&) for every stored sample of the stage in chunk order, decoding in
+/// place from SQLite's buffer. Throws DbError on a chunk whose size does not match np/nc.
+template <typename F>
+void ForEachSampleView(Connection& c, std::int64_t stage_id, std::size_t np, std::size_t nc,
+                       F&& f) {
+  Statement& s = c.Use("SELECT n, data FROM sample_chunks WHERE stage_id = ?1 ORDER BY first_idx, id");
+  s.Bind(1, stage_id);
+  while (s.Step()) {
+    const ChunkLayout L{static_cast<std::size_t>(s.Int(0)), np, nc};
+    std::size_t bytes = 0;
+    const unsigned char* d = s.Blob(1, &bytes);
+    if (bytes != L.total_bytes() || (d == nullptr && L.n > 0))
+      throw DbError("results database '" + c.path() + "': corrupt sample chunk of stage " +
+                    std::to_string(stage_id));
+    SampleView v;
+    for (std::size_t i = 0; i < L.n; ++i) {
+      v.index = static_cast<std::int64_t>(GetU64(d + 8 * i));
+      v.pass = d[L.pass_off() + i] != 0;
+      v.min_margin = GetF64(d + L.margin_off() + 8 * i);
+      v.params = d + L.params_off() + 8 * i * np;
+      f(static_cast<const SampleView&>(v));
+    }
+  }
+}
+
 }  // namespace clearrig::db

@@ -92,6 +92,16 @@ std::vector<unsigned char> Statement::Bytes(int i) const {
   if (!p) return {};
   return std::vector<unsigned char>(p, p + n);
 }
+std::string_view Statement::TextView(int i) const {
+  const unsigned char* t = sqlite3_column_text(stmt_, i);
+  if (!t) return {};
+  return {reinterpret_cast<const char*>(t), static_cast<std::size_t>(sqlite3_column_bytes(stmt_, i))};
+}
+const unsigned char* Statement::Blob(int i, std::size_t* bytes) const {
+  const auto* p = static_cast<const unsigned char*>(sqlite3_column_blob(stmt_, i));
+  *bytes = p ? static_cast<std::size_t>(sqlite3_column_bytes(stmt_, i)) : 0;
+  return p;
+}
 bool Statement::IsNull(int i) const { return sqlite3_column_type(stmt_, i) == SQLITE_NULL; }
 
 // ---- Connection ----

@@ -7,6 +7,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -67,6 +68,11 @@ class Statement {
   std::vector<double> Doubles(int i) const;
   /// Column i raw blob bytes.
   std::vector<unsigned char> Bytes(int i) const;
+  /// Column i as text without a copy ("" for NULL); valid until the next Step() or Reset().
+  std::string_view TextView(int i) const;
+  /// Column i blob without a copy: its bytes (nullptr for NULL or empty), size in *bytes; valid
+  /// until the next Step() or Reset().
+  const unsigned char* Blob(int i, std::size_t* bytes) const;
   /// True when column i is NULL.
   bool IsNull(int i) const;
 

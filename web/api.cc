@@ -52,12 +52,17 @@ json Unwrap(std::optional<json> doc, const std::string& what) {
   return std::move(*doc);
 }
 
-Response JsonResponse(const json& doc) {
+// A response whose body is JSON text already serialized (streamed by the data source).
+Response JsonTextResponse(std::string text) {
   Response r;
   r.content_type = kJsonType;
-  r.body = doc.dump(-1, ' ', false, json::error_handler_t::replace);
+  r.body = std::move(text);
   r.headers.emplace_back("Cache-Control", "no-store");
   return r;
+}
+
+Response JsonResponse(const json& doc) {
+  return JsonTextResponse(doc.dump(-1, ' ', false, json::error_handler_t::replace));
 }
 
 // Constant-time comparison so a wrong token's length of matching prefix is not observable.
@@ -176,8 +181,9 @@ Response Api::RouteApi(const std::vector<std::string>& s, const std::string& raw
             throw HttpError(400, "bad_parameter", "at: '" + name + "' given twice");
         }
         const Page p = ParsePage(q, kDefaultMapLimit, kMaxMapLimit);
-        return JsonResponse(
-            Unwrap(data_.MapSlice(cid, mid, x, y, at, p.limit, p.offset), what));
+        std::optional<std::string> text = data_.MapSliceText(cid, mid, x, y, at, p.limit, p.offset);
+        if (!text) NotFound(what);
+        return JsonTextResponse(std::move(*text));
       }
       if (leaf == "probabilities") {
         q.CheckAllowed({});

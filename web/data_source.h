@@ -34,6 +34,16 @@ class DataSource {
                                                  const std::string& x, const std::string& y,
                                                  const std::map<std::string, double>& at,
                                                  std::int64_t limit, std::int64_t offset) = 0;
+  /// The MapSlice document as JSON text, which is what the API sends. The default dumps
+  /// MapSlice(); the database implementation streams the text from the rows instead.
+  virtual std::optional<std::string> MapSliceText(std::int64_t campaign, std::int64_t stage,
+                                                  const std::string& x, const std::string& y,
+                                                  const std::map<std::string, double>& at,
+                                                  std::int64_t limit, std::int64_t offset) {
+    std::optional<nlohmann::json> doc = MapSlice(campaign, stage, x, y, at, limit, offset);
+    if (!doc) return std::nullopt;
+    return doc->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
   /// Probabilities with intervals and degradation curves of a stage.
   virtual std::optional<nlohmann::json> Probabilities(std::int64_t campaign,
                                                       std::int64_t stage) = 0;

@@ -37,6 +37,13 @@ class ReaderPool final : public DataSource {
                                std::int64_t limit, std::int64_t offset) override {
     return With([&](db::Reader& r) { return r.MapSlice(campaign, stage, x, y, at, limit, offset); });
   }
+  std::optional<std::string> MapSliceText(std::int64_t campaign, std::int64_t stage,
+                                          const std::string& x, const std::string& y,
+                                          const std::map<std::string, double>& at,
+                                          std::int64_t limit, std::int64_t offset) override {
+    return With(
+        [&](db::Reader& r) { return r.MapSliceText(campaign, stage, x, y, at, limit, offset); });
+  }
   std::optional<json> Probabilities(std::int64_t campaign, std::int64_t stage) override {
     return With([&](db::Reader& r) { return r.Probabilities(campaign, stage); });
   }
