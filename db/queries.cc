@@ -515,6 +515,26 @@ std::optional<json> Reader::MapSlice(std::int64_t campaign_id, std::int64_t stag
   return json::parse(*text);
 }
 
+std::optional<std::string> Reader::CompletedStageTag(std::int64_t campaign_id,
+                                                     std::int64_t stage_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  ReadTransaction tx(conn_);
+  Statement& s = conn_.Use(
+      "SELECT c.status, s.status, c.text_hash, c.created_utc, c.finished_utc, s.evaluations, "
+      "(SELECT count(*) FROM boxes WHERE stage_id = s.id), "
+      "(SELECT coalesce(sum(n), 0) FROM sample_chunks WHERE stage_id = s.id) "
+      "FROM stages s JOIN campaigns c ON c.id = s.campaign_id WHERE s.id = ?1 AND "
+      "s.campaign_id = ?2");
+  s.Bind(1, stage_id).Bind(2, campaign_id);
+  std::optional<std::string> tag;
+  if (s.Step() && s.Text(0) == "completed" && s.Text(1) == "completed")
+    tag = std::to_string(campaign_id) + "/" + std::to_string(stage_id) + "/" + s.Text(2) + "/" +
+          s.Text(3) + "/" + s.Text(4) + "/" + std::to_string(s.Int(5)) + "/" +
+          std::to_string(s.Int(6)) + "/" + std::to_string(s.Int(7));
+  s.Reset();
+  return tag;
+}
+
 std::optional<json> Reader::Probabilities(std::int64_t campaign_id, std::int64_t stage_id) {
   std::lock_guard<std::mutex> lock(mu_);
   ReadTransaction tx(conn_);

@@ -73,6 +73,11 @@ class Reader {
                                           const std::map<std::string, double>& at,
                                           std::int64_t limit, std::int64_t offset);
 
+  /// A token naming the final contents of a stage that can no longer change: the stage and its
+  /// campaign are both completed (the token covers the campaign's identity and the stored row
+  /// counts). nullopt while either may still be written, or when the stage is unknown.
+  std::optional<std::string> CompletedStageTag(std::int64_t campaign_id, std::int64_t stage_id);
+
   /// Probability estimates of a stage: {"items":[...], "curves":[{candidate, criterion,
   /// points:[{rho,n,passes,p_hat,ci_lo,ci_hi}]}]} (a curve per (candidate, criterion) ordered by
   /// rho); nullopt if unknown.

@@ -1,5 +1,7 @@
 #include "web/api.h"
 
+#include <cstdint>
+#include <cstdio>
 #include <exception>
 #include <map>
 #include <stdexcept>
@@ -65,6 +67,48 @@ Response JsonResponse(const json& doc) {
   return JsonTextResponse(doc.dump(-1, ' ', false, json::error_handler_t::replace));
 }
 
+// A strong entity tag: 64-bit FNV-1a of `key` in hex, quoted.
+std::string EntityTag(const std::string& key) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : key) h = (h ^ c) * 1099511628211ull;
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "\"%016llx\"", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// True when an If-None-Match value ("*" or a comma-separated list, weak tags allowed) names etag.
+bool Matches(const std::string& if_none_match, const std::string& etag) {
+  std::size_t pos = 0;
+  while (pos < if_none_match.size()) {
+    std::size_t end = if_none_match.find(',', pos);
+    if (end == std::string::npos) end = if_none_match.size();
+    std::string item = if_none_match.substr(pos, end - pos);
+    const std::size_t a = item.find_first_not_of(" \t"), b = item.find_last_not_of(" \t");
+    item = a == std::string::npos ? "" : item.substr(a, b - a + 1);
+    if (item.compare(0, 2, "W/") == 0) item.erase(0, 2);
+    if (item == "*" || item == etag) return true;
+    pos = end + 1;
+  }
+  return false;
+}
+
+// Responses of a completed stage may be stored, but are revalidated on every use (a database
+// file can be replaced under the same ids).
+void CacheAsImmutable(Response& r, const std::string& etag) {
+  for (auto& [name, value] : r.headers)
+    if (name == "Cache-Control") value = "no-cache";
+  r.headers.emplace_back("ETag", etag);
+}
+
+Response NotModified(const std::string& etag) {
+  Response r;
+  r.status = 304;
+  r.content_type = kJsonType;
+  r.headers.emplace_back("Cache-Control", "no-cache");
+  r.headers.emplace_back("ETag", etag);
+  return r;
+}
+
 // Constant-time comparison so a wrong token's length of matching prefix is not observable.
 bool SameSecret(const std::string& a, const std::string& b) {
   unsigned char diff = a.size() == b.size() ? 0 : 1;
@@ -120,7 +164,7 @@ Response Api::Route(const Request& request) const {
   if (request.path == prefix || request.path.compare(0, prefix.size() + 1, prefix + "/") == 0) {
     std::vector<std::string> segs = Split(request.path);
     segs.erase(segs.begin(), segs.begin() + 2);  // "api", "v1"
-    return RouteApi(segs, request.query);
+    return RouteApi(segs, request);
   }
 
   const Asset* asset = FindAsset(request.path);
@@ -133,8 +177,8 @@ Response Api::Route(const Request& request) const {
   return r;
 }
 
-Response Api::RouteApi(const std::vector<std::string>& s, const std::string& raw_query) const {
-  const Query q = Query::Parse(raw_query);
+Response Api::RouteApi(const std::vector<std::string>& s, const Request& request) const {
+  const Query q = Query::Parse(request.query);
   const std::size_t n = s.size();
   for (const auto& seg : s)
     if (seg.empty()) NotFound("endpoint");
@@ -181,9 +225,22 @@ Response Api::RouteApi(const std::vector<std::string>& s, const std::string& raw
             throw HttpError(400, "bad_parameter", "at: '" + name + "' given twice");
         }
         const Page p = ParsePage(q, kDefaultMapLimit, kMaxMapLimit);
+        // A completed stage's map never changes: it gets an ETag (the stage's tag and the
+        // normalized request), and a matching If-None-Match is answered 304 without a query.
+        std::string etag;
+        if (const auto tag = data_.CompletedStageTag(cid, mid)) {
+          std::string key = *tag + "\nmap\n" + x + "\n" + y + "\n" + std::to_string(p.limit) +
+                            "\n" + std::to_string(p.offset);
+          for (const auto& [name, value] : at)
+            key += "\n" + name + ":" + json(value).dump();
+          etag = EntityTag(key);
+          if (Matches(request.if_none_match, etag)) return NotModified(etag);
+        }
         std::optional<std::string> text = data_.MapSliceText(cid, mid, x, y, at, p.limit, p.offset);
         if (!text) NotFound(what);
-        return JsonTextResponse(std::move(*text));
+        Response r = JsonTextResponse(std::move(*text));
+        if (!etag.empty()) CacheAsImmutable(r, etag);
+        return r;
       }
       if (leaf == "probabilities") {
         q.CheckAllowed({});

@@ -30,6 +30,7 @@ struct Request {
   std::string path;           ///< decoded path without the query, e.g. "/api/v1/campaigns"
   std::string query;          ///< raw query string after '?', still percent-encoded ("" if none)
   std::string authorization;  ///< value of the Authorization header ("" if absent)
+  std::string if_none_match;  ///< value of the If-None-Match header ("" if absent)
 };
 
 /// One response. The body is sent for GET only; HEAD gets the same headers with no body.
@@ -58,7 +59,7 @@ class Api {
 
  private:
   Response Route(const Request& request) const;
-  Response RouteApi(const std::vector<std::string>& segments, const std::string& raw_query) const;
+  Response RouteApi(const std::vector<std::string>& segments, const Request& request) const;
   void CheckToken(const std::string& authorization) const;
 
   DataSource& data_;

@@ -44,6 +44,13 @@ class DataSource {
     if (!doc) return std::nullopt;
     return doc->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   }
+  /// A token naming the final contents of a stage that can no longer change (stage and
+  /// campaign completed), used to derive HTTP validators; nullopt (the default) when the stage
+  /// may still change or is unknown, and its responses must not be cached.
+  virtual std::optional<std::string> CompletedStageTag(std::int64_t /*campaign*/,
+                                                       std::int64_t /*stage*/) {
+    return std::nullopt;
+  }
   /// Probabilities with intervals and degradation curves of a stage.
   virtual std::optional<nlohmann::json> Probabilities(std::int64_t campaign,
                                                       std::int64_t stage) = 0;

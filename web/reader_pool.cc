@@ -44,6 +44,9 @@ class ReaderPool final : public DataSource {
     return With(
         [&](db::Reader& r) { return r.MapSliceText(campaign, stage, x, y, at, limit, offset); });
   }
+  std::optional<std::string> CompletedStageTag(std::int64_t campaign, std::int64_t stage) override {
+    return With([&](db::Reader& r) { return r.CompletedStageTag(campaign, stage); });
+  }
   std::optional<json> Probabilities(std::int64_t campaign, std::int64_t stage) override {
     return With([&](db::Reader& r) { return r.Probabilities(campaign, stage); });
   }

@@ -62,7 +62,8 @@ void Send(mg_connection* conn, const Response& r, bool with_body) {
   mg_response_header_start(conn, r.status);
   mg_response_header_add(conn, "Content-Type", r.content_type.c_str(), -1);
   const std::string length = std::to_string(r.body.size());
-  mg_response_header_add(conn, "Content-Length", length.c_str(), -1);
+  if (r.status != 304)  // a 304 has no body, and no length of its own
+    mg_response_header_add(conn, "Content-Length", length.c_str(), -1);
   mg_response_header_add(conn, "X-Content-Type-Options", "nosniff", -1);
   mg_response_header_add(conn, "Referrer-Policy", "no-referrer", -1);
   mg_response_header_add(conn, "X-Frame-Options", "DENY", -1);
@@ -86,6 +87,8 @@ int HandleRequest(mg_connection* conn, void* cbdata) {
   req.query = info->query_string ? info->query_string : "";
   const char* auth = mg_get_header(conn, "Authorization");
   req.authorization = auth ? auth : "";
+  const char* inm = mg_get_header(conn, "If-None-Match");
+  req.if_none_match = inm ? std::string(inm).substr(0, 1024) : "";
   const Response r = api.Handle(req);
   Send(conn, r, req.method != "HEAD");
   return r.status;

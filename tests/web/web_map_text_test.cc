@@ -149,6 +149,16 @@ class WebMapTextTest : public ::testing::Test {
       store.WriteSamples(prob_, prob);
       grid_samples_ = grid;
       prob_samples_ = prob;
+
+      // A completed campaign with a completed box stage (its map can be cached); the campaign
+      // above is still running.
+      c.name = "done";
+      done_campaign_ = store.BeginCampaign(c);
+      p.campaign_id = done_campaign_;
+      done_poly_ = store.BeginStage(p);
+      store.WriteBoxes(done_poly_, std::vector<BoxRecord>(boxes_.begin(), boxes_.begin() + 50));
+      store.FinishStage(done_poly_, clearance::StageStatus::kCompleted, "{}", 50);
+      store.FinishCampaign(done_campaign_, clearance::CampaignStatus::kCompleted);
     }
     ServerOptions o;
     o.listen = "127.0.0.1:0";
@@ -163,6 +173,13 @@ class WebMapTextTest : public ::testing::Test {
     boxes_.clear();
     grid_samples_.clear();
     prob_samples_.clear();
+  }
+
+  static testing::HttpResponse GetMap(std::int64_t campaign, std::int64_t stage,
+                                      const std::string& query, const std::string& headers = "") {
+    return testing::Get(server_->port(), "/api/v1/campaigns/" + std::to_string(campaign) +
+                                             "/methods/" + std::to_string(stage) + "/map?" + query,
+                        headers);
   }
 
   static json Served(std::int64_t stage, const std::string& query) {
@@ -205,7 +222,7 @@ class WebMapTextTest : public ::testing::Test {
 
   static testing::TempDir* dir_;
   static Server* server_;
-  static std::int64_t campaign_, poly_, grid_, prob_;
+  static std::int64_t campaign_, poly_, grid_, prob_, done_campaign_, done_poly_;
   static std::vector<BoxRecord> boxes_;
   static std::vector<SampleRecord> grid_samples_, prob_samples_;
 };
@@ -213,7 +230,8 @@ class WebMapTextTest : public ::testing::Test {
 testing::TempDir* WebMapTextTest::dir_ = nullptr;
 Server* WebMapTextTest::server_ = nullptr;
 std::int64_t WebMapTextTest::campaign_ = 0, WebMapTextTest::poly_ = 0, WebMapTextTest::grid_ = 0,
-             WebMapTextTest::prob_ = 0;
+             WebMapTextTest::prob_ = 0, WebMapTextTest::done_campaign_ = 0,
+             WebMapTextTest::done_poly_ = 0;
 std::vector<BoxRecord> WebMapTextTest::boxes_;
 std::vector<SampleRecord> WebMapTextTest::grid_samples_, WebMapTextTest::prob_samples_;
 
@@ -287,6 +305,40 @@ TEST_F(WebMapTextTest, PointMapMatchesTheStoredSamplesInIndexOrder) {
                      {"items", items},            {"limit", 200},
                      {"offset", 10},              {"total", 300}};
   ExpectSameJson(want, Served(prob_, "x=b&y=a&limit=200&offset=10"));
+}
+
+TEST_F(WebMapTextTest, CompletedStageMapHasAnEtagAndRevalidatesWith304) {
+  const testing::HttpResponse first = GetMap(done_campaign_, done_poly_, "x=a&y=b");
+  ASSERT_EQ(first.status, 200);
+  const std::string etag = first.Header("etag");
+  ASSERT_FALSE(etag.empty());
+  EXPECT_EQ(first.Header("cache-control"), "no-cache");
+  EXPECT_EQ(json::parse(first.body)["kind"], "boxes");
+  // The same request with the tag: 304, no body; a list with a weak form of it matches too.
+  const testing::HttpResponse again =
+      GetMap(done_campaign_, done_poly_, "x=a&y=b", "If-None-Match: " + etag + "\r\n");
+  EXPECT_EQ(again.status, 304);
+  EXPECT_TRUE(again.body.empty());
+  EXPECT_EQ(again.Header("etag"), etag);
+  EXPECT_EQ(GetMap(done_campaign_, done_poly_, "x=a&y=b",
+                   "If-None-Match: \"nope\", W/" + etag + "\r\n")
+                .status,
+            304);
+  // Another slice, page or axis order is another document with another tag.
+  for (const char* q : {"x=a&y=b&at=c:0.25", "x=a&y=b&limit=3", "x=b&y=a"}) {
+    const testing::HttpResponse other =
+        GetMap(done_campaign_, done_poly_, q, "If-None-Match: " + etag + "\r\n");
+    EXPECT_EQ(other.status, 200) << q;
+    EXPECT_NE(other.Header("etag"), etag) << q;
+    EXPECT_FALSE(other.Header("etag").empty()) << q;
+  }
+}
+
+TEST_F(WebMapTextTest, MapOfARunningCampaignIsNeverCached) {
+  const testing::HttpResponse r = GetMap(campaign_, poly_, "x=a&y=b", "If-None-Match: *\r\n");
+  EXPECT_EQ(r.status, 200);
+  EXPECT_TRUE(r.Header("etag").empty());
+  EXPECT_EQ(r.Header("cache-control"), "no-store");
 }
 
 }  // namespace
