@@ -248,7 +248,7 @@ class UpperObjective {
 void Bfgs(UpperObjective& obj, double t, int iters, double tol, double stop_sq, VectorXd* th, double* best_exact,
           VectorXd* best_th) {
   const int p = static_cast<int>(th->size());
-  VectorXd g(p), gn(p);
+  VectorXd g(p), gn(p), hy(p);
   double ex = 0.0;
   double f = obj.Eval(*th, t, &ex, &g);
   if (ex < *best_exact) {
@@ -287,10 +287,13 @@ void Bfgs(UpperObjective& obj, double t, int iters, double tol, double stop_sq, 
     const VectorXd sv = tn - *th, y = gn - g;
     const double sy = sv.dot(y);
     if (sy > 1e-16 * sv.norm() * y.norm()) {
+      // BFGS inverse update (Nocedal & Wright, Numerical Optimization, eq. 6.17) expanded as a
+      // rank-2 correction, O(p^2): H+ = H - rho (s (Hy)^T + (Hy) s^T) + (rho + rho^2 y^T H y) s s^T.
       const double rho = 1.0 / sy;
-      const Eigen::MatrixXd id = Eigen::MatrixXd::Identity(p, p);
-      hinv = (id - rho * sv * y.transpose()) * hinv * (id - rho * y * sv.transpose()) +
-             rho * sv * sv.transpose();
+      hy.noalias() = hinv * y;
+      const double c = rho + rho * rho * y.dot(hy);
+      hinv.noalias() -= rho * (sv * hy.transpose() + hy * sv.transpose());
+      hinv.noalias() += c * (sv * sv.transpose());
     }
     const double df = f - fn;
     *th = tn;
