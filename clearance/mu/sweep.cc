@@ -19,7 +19,7 @@ std::vector<double> LogGrid(const SweepOptions& opt) {
 
 Peak RefinePeaks(const std::function<double(double, double)>& f, const std::vector<double>& grid,
                  const std::vector<double>& values, int max_peaks, int iterations,
-                 const std::vector<bool>* candidates) {
+                 const std::vector<bool>* candidates, double tolerance_log_w) {
   Peak best;
   const int n = static_cast<int>(grid.size());
   if (n == 0) return best;
@@ -44,13 +44,16 @@ Peak RefinePeaks(const std::function<double(double, double)>& f, const std::vect
     double a = std::log(grid[static_cast<size_t>(std::max(i - 1, 0))]);
     double b = std::log(grid[static_cast<size_t>(std::min(i + 1, n - 1))]);
     if (b <= a) continue;
+    // Golden-section search (Kiefer 1953) on log w. A new point is only compared with the
+    // retained interior point and, when below it, becomes a bracket end whose value is never used
+    // again, so its evaluation may stop below max(floor, retained value): same decisions, less work.
     double c = b - kG * (b - a), d = a + kG * (b - a);
-    double fc = f(std::exp(c), floor), fd = f(std::exp(d), floor);
-    for (int it = 0; it < iterations; ++it) {
+    double fc = f(std::exp(c), floor), fd = f(std::exp(d), std::max(floor, fc));
+    for (int it = 0; it < iterations && b - a > tolerance_log_w; ++it) {
       if (fc > fd) {
-        b = d; d = c; fd = fc; c = b - kG * (b - a); fc = f(std::exp(c), floor);
+        b = d; d = c; fd = fc; c = b - kG * (b - a); fc = f(std::exp(c), std::max(floor, fd));
       } else {
-        a = c; c = d; fc = fd; d = a + kG * (b - a); fd = f(std::exp(d), floor);
+        a = c; c = d; fc = fd; d = a + kG * (b - a); fd = f(std::exp(d), std::max(floor, fc));
       }
     }
     if (fc > best.value) best = {fc, std::exp(c)};
@@ -65,6 +68,10 @@ Peak RefinePeak(const std::function<double(double)>& f, const std::vector<double
 }
 
 namespace {
+
+// Exact-curve sweep: a warm-started value whose ratio to the Osborne certificate rose by more than
+// this factor from the previous frequency is re-checked by a cold optimisation.
+constexpr double kStallRatio = 1.05;
 
 // Peak-only grid pass, lazy: every grid value starts as a cheap certified bound (Osborne-balanced
 // sigma_max, G = 0); then, repeatedly, the point with the largest value is "polished" (the
@@ -87,21 +94,27 @@ void PeakOnlyGrid(const MatrixOfFrequency& m, const BlockStructure& s, const Swe
     r->upper[i] = c.value;
     (*scal)[i] = c.scalings;
   }
+  double polished_max = 0.0;  // largest value of a fully polished point so far
   for (;;) {
     const size_t i = static_cast<size_t>(std::max_element(r->upper.begin(), r->upper.end()) - r->upper.begin());
     if ((*exact)[i]) break;
     // Polish: the cold optimisation and a warm one from the current certificate (a polished
     // neighbour's scalings when one reached this point); the optimiser stops on iteration limits
     // of a non-smooth problem, so either can be the looser one: keep the smaller certified bound.
-    for (int pass = 0; pass < 2; ++pass) {
+    // Both may stop once certified below polished_max: such a point cannot hold the maximum, so
+    // the maximum is still a fully polished value.
+    MuOptions o = opt.mu;
+    o.stop_below = std::max(o.stop_below, polished_max);
+    for (int pass = 0; pass < 2 && !(r->upper[i] < o.stop_below); ++pass) {
       const Eigen::VectorXd start = (*scal)[i];
-      const UpperBound ub = pass == 0 ? MuUpperBound(mw[i], s, opt.mu) : MuUpperBound(mw[i], s, opt.mu, &start);
+      const UpperBound ub = pass == 0 ? MuUpperBound(mw[i], s, o) : MuUpperBound(mw[i], s, o, &start);
       if (ub.value < r->upper[i]) {
         r->upper[i] = ub.value;
         (*scal)[i] = ub.scalings;
       }
     }
     (*exact)[i] = true;
+    if (!(r->upper[i] < o.stop_below)) polished_max = std::max(polished_max, r->upper[i]);
     for (int dir : {-1, 1}) {
       for (long j = static_cast<long>(i) + dir; j >= 0 && j < static_cast<long>(n); j += dir) {
         const size_t k = static_cast<size_t>(j);
@@ -128,8 +141,19 @@ MuSweepResult MuSweep(const MatrixOfFrequency& m, const BlockStructure& s, const
   } else {
     r.upper.reserve(r.w_rad_s.size());
     Eigen::VectorXd warm;
+    double prev_ratio = 0.0;  // previous value / its Osborne certificate
     for (double w : r.w_rad_s) {
-      const UpperBound ub = MuUpperBound(m(w), s, opt.mu, warm.size() ? &warm : nullptr);
+      const Eigen::MatrixXcd mw = m(w);
+      UpperBound ub = MuUpperBound(mw, s, opt.mu, warm.size() ? &warm : nullptr);
+      // Stall check: the warm chain can stay in the basin of a kink it has passed (found 1.8x
+      // above the cold optimisation after a sharp peak). Relative to the Osborne certificate of
+      // the same frequency such a value stands out; then also restart cold, keep the smaller.
+      const double osb = OsborneUpperBound(mw, s).value;
+      if (warm.size() && osb > 0 && ub.value > kStallRatio * prev_ratio * osb) {
+        const UpperBound cold = MuUpperBound(mw, s, opt.mu);
+        if (cold.value < ub.value) ub = cold;
+      }
+      prev_ratio = osb > 0 ? ub.value / osb : 0.0;
       warm = ub.scalings;
       scal.push_back(warm);
       r.upper.push_back(ub.value);
@@ -150,7 +174,8 @@ MuSweepResult MuSweep(const MatrixOfFrequency& m, const BlockStructure& s, const
     last_scal = ub.scalings;
     return ub.value;
   };
-  r.peak = RefinePeaks(f, r.w_rad_s, r.upper, opt.max_peaks, opt.refine_iterations, opt.peak_only ? &exact : nullptr);
+  r.peak = RefinePeaks(f, r.w_rad_s, r.upper, opt.max_peaks, opt.refine_iterations, opt.peak_only ? &exact : nullptr,
+                       opt.refine_tolerance_log_w);
   if (opt.peak_only && !std::binary_search(r.w_rad_s.begin(), r.w_rad_s.end(), r.peak.w_rad_s)) {
     // The refinement's warm-started value is certified but may be loose: also run the cold
     // optimisation there (keep the smaller), and keep the polished grid maximum if larger.

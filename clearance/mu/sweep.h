@@ -17,7 +17,10 @@ struct SweepOptions {
   double w_max_rad_s = 1e2;      ///< last grid frequency, rad/s
   int points = 300;              ///< log-spaced grid points
   int max_peaks = 3;             ///< local maxima refined (largest first)
-  int refine_iterations = 30;    ///< golden-section steps per peak (on log w)
+  int refine_iterations = 30;    ///< maximum golden-section steps per peak (on log w)
+  /// MuSweep's refinement stops once the bracket on log w is narrower than this (2e-5: the peak
+  /// frequency to 1e-5 relative, ~17 steps from a 2-grid-spacing bracket of the default grid).
+  double refine_tolerance_log_w = 2e-5;
   bool lower_at_peak = true;     ///< compute the lower bound (and worst Delta) at the peak
   /// Peak search only: at a grid frequency the upper-bound optimisation stops once it certifies a
   /// value below the largest grid value so far (MuSweepResult::upper then holds valid but not
@@ -54,12 +57,14 @@ Peak RefinePeak(const std::function<double(double)>& f, const std::vector<double
                 const std::vector<double>& values, int max_peaks, int iterations);
 
 /// RefinePeak with a floor: f(w, floor) may return any value below `floor` when its true value
-/// is below it (an early-stopped certified bound); floor is 0 while the largest maximum is
-/// refined and the best value so far for the others. `candidates` (may be null) marks the grid
-/// points that may be refined as local maxima (e.g. only fully optimised ones).
+/// is below it (an early-stopped certified bound); floor is at least the retained golden-section
+/// point's value, 0 at the first evaluation of the largest maximum and the best value so far for
+/// the others. `candidates` (may be null) marks the grid points that may be refined as local
+/// maxima (e.g. only fully optimised ones). Each search stops after `iterations` steps or when
+/// its bracket on log w is narrower than `tolerance_log_w` (0: always `iterations` steps).
 Peak RefinePeaks(const std::function<double(double w_rad_s, double floor)>& f, const std::vector<double>& grid,
                  const std::vector<double>& values, int max_peaks, int iterations,
-                 const std::vector<bool>* candidates);
+                 const std::vector<bool>* candidates, double tolerance_log_w = 0.0);
 
 /// Upper bound of mu on the grid (warm-started from the previous frequency), refined peak, and
 /// both bounds at the peak. Throws what m or MuUpperBound throw.
