@@ -1,6 +1,8 @@
 // The mu workflows on the built-in QTW and MH1000 models.
 #include "clearance/mu/model_studies.h"
 
+#include "clearance/lti/freq_response.h"
+
 #include <cmath>
 #include <cstdio>
 
@@ -57,6 +59,31 @@ TEST(Mh1000Study, SensitivitiesAndSkewedMuAreConsistent) {
   EXPECT_GE(s.allowable_scaling, r.stability_margin * (1 - 1e-6));
   std::printf("skewed (free C_mq, C_Zq): allowable %.3f, destabilising %.3f at %.3g rad/s\n", s.allowable_scaling,
               s.destabilising_scaling, s.w_rad_s);
+}
+
+TEST(Mh1000Study, PeakOnlySweepMatchesTheExhaustiveSweepOn14Parameters) {
+  // GIVEN the 14-parameter MH1000 LFT of bench_mu (BM_RealMu14Sweep), default 300-point grid
+  const ParametricLft lft = Mh1000Lft("K1", Mh1000NonCriticalParameters());
+  const FrequencyResponder fr(lft.m);
+  auto m = [&](double w) { return fr.EvalJw(w); };
+  SweepOptions fast;
+  fast.lower_at_peak = false;
+  fast.peak_only = true;
+  SweepOptions full = fast;  // every grid point optimised, 30 full golden-section steps
+  full.peak_only = false;
+  full.refine_tolerance_log_w = 0.0;
+  const MuSweepResult a = MuSweep(m, lft.structure, fast), b = MuSweep(m, lft.structure, full);
+  const double lo_a = MuLowerBound(m(a.peak.w_rad_s), lft.structure).value;
+  const double lo_b = MuLowerBound(m(b.peak.w_rad_s), lft.structure).value;
+  std::printf("MH1000 14 parameters: peak-only %.5f @ %.5g (lower %.5f), exhaustive %.5f @ %.5g (lower %.5f), skipped %d\n",
+              a.peak.value, a.peak.w_rad_s, lo_a, b.peak.value, b.peak.w_rad_s, lo_b, a.skipped);
+  // THEN the peak-only peak is certified (>= the lower bound at both peak frequencies), at most
+  // 1 % above the exhaustive peak, and within 2 % of the lower bound (the bound gap)
+  EXPECT_GE(a.peak.value, lo_a * (1 - 1e-9));
+  EXPECT_GE(a.peak.value, lo_b * (1 - 1e-9));
+  EXPECT_LE(a.peak.value, b.peak.value * (1 + 1e-2));
+  EXPECT_LE(a.peak.value, std::max(lo_a, lo_b) * (1 + 2e-2));
+  EXPECT_GT(a.skipped, 250);
 }
 
 }  // namespace
