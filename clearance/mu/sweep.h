@@ -66,8 +66,9 @@ Peak RefinePeaks(const std::function<double(double w_rad_s, double floor)>& f, c
                  const std::vector<double>& values, int max_peaks, int iterations,
                  const std::vector<bool>* candidates, double tolerance_log_w = 0.0);
 
-/// Upper bound of mu on the grid (warm-started from the previous frequency), refined peak, and
-/// both bounds at the peak. Throws what m or MuUpperBound throw.
+/// Upper bound of mu on the grid (warm-started from the previous frequency and re-checked cold
+/// where the warm value stalls; lazy when opt.peak_only), refined peak, and both bounds at the
+/// peak. Throws what m or MuUpperBound throw.
 MuSweepResult MuSweep(const MatrixOfFrequency& m, const BlockStructure& s, const SweepOptions& opt);
 
 }  // namespace clearance::mu
