@@ -129,6 +129,21 @@ struct BadCase {
   const char* expect;  // substring of the message, which also carries file:line:col
 };
 
+// Every case must fail to parse with a message that starts with bad.yaml:LINE and contains `expect`.
+void ExpectErrors(const std::vector<BadCase>& cases) {
+  for (const auto& c : cases) {
+    try {
+      ParseCampaign(c.text, "bad.yaml");
+      ADD_FAILURE() << c.what << ": no error";
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(c.expect), std::string::npos) << c.what << ": got '" << msg << "'";
+      EXPECT_EQ(msg.rfind("bad.yaml:", 0), 0u) << c.what << ": message must start with file:line: '" << msg << "'";
+      EXPECT_GT(e.line(), 0) << c.what;
+    }
+  }
+}
+
 TEST(CampaignParse, EveryValidationErrorNamesFileLineAndField) {
   const std::string v = kValid;
   const std::vector<BadCase> cases = {
@@ -167,17 +182,7 @@ TEST(CampaignParse, EveryValidationErrorNamesFileLineAndField) {
       {"step without requirement", Replace(v, "  - name: damped\n    type: d_region\n    region: [{sector: {zeta_min: 0.1}}, {disk: {radius: 100}}]", "  - name: s\n    type: step_response"), "needs at least one requirement"},
       {"modal bad window", Replace(v, "  - name: damped\n    type: d_region\n    region: [{sector: {zeta_min: 0.1}}, {disk: {radius: 100}}]", "  - name: m\n    type: modal\n    short_period: {wn: [6, 4]}"), "short_period.wn: expected lo < hi"},
   };
-  for (const auto& c : cases) {
-    try {
-      ParseCampaign(c.text, "bad.yaml");
-      ADD_FAILURE() << c.what << ": no error";
-    } catch (const InputError& e) {
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find(c.expect), std::string::npos) << c.what << ": got '" << msg << "'";
-      EXPECT_EQ(msg.rfind("bad.yaml:", 0), 0u) << c.what << ": message must start with file:line: '" << msg << "'";
-      EXPECT_GT(e.line(), 0) << c.what;
-    }
-  }
+  ExpectErrors(cases);
 }
 
 TEST(CampaignParse, UserExpressionModelWithStaticFeedback) {
@@ -253,17 +258,7 @@ TEST(CampaignParse, EveryUserModelValidationErrorNamesFileLineAndField) {
       {"pi rate schedule not in model", Replace(t, "schedule_parameter: V\n    breakpoints", "schedule_parameter: tilt_deg\n    breakpoints"), "bad.yaml:14:3: scas: pitch-table: unknown parameter 'tilt_deg' (known: V)"},
       {"pi rate effector not in plant", Replace(t, "effectors: [de]", "effectors: [d_e]"), "scas: PI+rate law 'user-pi'"},
   };
-  for (const auto& c : cases) {
-    try {
-      ParseCampaign(c.text, "bad.yaml");
-      ADD_FAILURE() << c.what << ": no error";
-    } catch (const InputError& e) {
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find(c.expect), std::string::npos) << c.what << ": got '" << msg << "'";
-      EXPECT_EQ(msg.rfind("bad.yaml:", 0), 0u) << c.what << ": message must start with file:line: '" << msg << "'";
-      EXPECT_GT(e.line(), 0) << c.what;
-    }
-  }
+  ExpectErrors(cases);
 }
 
 TEST(CampaignParse, HashIdentifiesTheText) {
