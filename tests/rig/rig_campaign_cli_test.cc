@@ -10,12 +10,15 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "rig/child_process.h"
 
@@ -158,6 +161,59 @@ TEST(RigCampaignCli, a_bad_rig_section_exits_2_before_anything_is_stored_or_star
   EXPECT_FALSE(std::filesystem::exists(db)) << "the database was touched";
   std::filesystem::remove(yaml);
   std::filesystem::remove(yaml + ".err");
+}
+
+std::vector<std::vector<double>> HilParams(const std::string& db) {
+  sqlite3* h = nullptr;
+  sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(h, "SELECT params FROM hil_runs ORDER BY point_index", -1, &s, nullptr);
+  std::vector<std::vector<double>> out;
+  while (sqlite3_step(s) == SQLITE_ROW) {
+    std::vector<double> v(static_cast<std::size_t>(sqlite3_column_bytes(s, 0)) / sizeof(double));  // little-endian float64 (x86)
+    std::memcpy(v.data(), sqlite3_column_blob(s, 0), v.size() * sizeof(double));
+    out.push_back(std::move(v));
+  }
+  sqlite3_finalize(s);
+  sqlite3_close(h);
+  return out;
+}
+
+TEST(RigCampaignCli, random_hil_points_are_reproducible_and_give_a_clopper_pearson_probability) {
+  std::string text = kCampaign;
+  text.replace(text.find("    points: named"), std::string("    points: named\n    named: [{tilt_deg: 5}, {tilt_deg: 10}, {tilt_deg: 15}, {tilt_deg: 20}, {tilt_deg: 25}]").size(),
+               "    points: random\n    count: 3");
+  const std::string yaml = TempPath("random.yaml");
+  std::ofstream(yaml) << text;
+  std::vector<std::vector<double>> params[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string db = TempPath("random" + std::to_string(k) + ".db"), out = db + ".json";
+    std::filesystem::remove(db);
+    const std::string cmd = std::string(CLEARANCE_EXE) + " run " + yaml + " --db " + db + " --quiet --json >" + out;
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    std::ifstream in(out);
+    const auto j = nlohmann::json::parse(in);
+    const auto& sum = j["stages"].at(0)["summary"];
+    ASSERT_EQ(sum["judged"].get<int>() + sum["rig_faults"].get<int>(), 3) << sum.dump();
+    const double p = sum["probability"].get<double>(), lo = sum["ci_lo"].get<double>(), hi = sum["ci_hi"].get<double>();
+    EXPECT_DOUBLE_EQ(p, sum["passed"].get<double>() / sum["judged"].get<double>());
+    EXPECT_LE(lo, p);
+    EXPECT_GE(hi, p);
+    EXPECT_GT(hi - lo, 0.3);  // three points cannot pin a probability down
+    params[k] = HilParams(db);
+    ASSERT_EQ(params[k].size(), 3u);
+    for (const auto& v : params[k]) {  // drawn inside the campaign's box
+      ASSERT_EQ(v.size(), 2u);
+      EXPECT_GE(v[0], 0.0);
+      EXPECT_LE(v[0], 90.0);
+      EXPECT_GE(v[1], 0.0);
+      EXPECT_LE(v[1], 3.0);
+    }
+    for (const char* ext : {"", "-wal", "-shm", ".json"}) std::filesystem::remove(db + ext);
+  }
+  EXPECT_EQ(params[0], params[1]) << "the same seed must fly the same points";
+  EXPECT_NE(params[0][0], params[0][1]);
+  std::filesystem::remove(yaml);
 }
 
 }  // namespace
