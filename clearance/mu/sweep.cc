@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 
 namespace clearance::mu {
 
@@ -162,6 +164,7 @@ MuSweepResult MuSweep(const MatrixOfFrequency& m, const BlockStructure& s, const
   // Refinement: warm start from the nearest frequency evaluated so far (grid or refinement).
   double last_w = 0.0;
   Eigen::VectorXd last_scal;
+  std::vector<std::pair<double, double>> evals;  // (certified warm value, w) of every refinement point
   auto f = [&](double w, double floor) {
     const auto it = std::lower_bound(r.w_rad_s.begin(), r.w_rad_s.end(), w);
     size_t k = std::min<size_t>(static_cast<size_t>(it - r.w_rad_s.begin()), r.w_rad_s.size() - 1);
@@ -172,6 +175,7 @@ MuSweepResult MuSweep(const MatrixOfFrequency& m, const BlockStructure& s, const
     const UpperBound ub = MuUpperBound(m(w), s, o, use_last ? &last_scal : &scal[k]);
     last_w = w;
     last_scal = ub.scalings;
+    evals.emplace_back(ub.value, w);
     return ub.value;
   };
   r.peak = RefinePeaks(f, r.w_rad_s, r.upper, opt.max_peaks, opt.refine_iterations, opt.peak_only ? &exact : nullptr,
@@ -180,9 +184,27 @@ MuSweepResult MuSweep(const MatrixOfFrequency& m, const BlockStructure& s, const
     // The refinement's warm-started value is certified but may be loose: also run the cold
     // optimisation there (keep the smaller), and keep the polished grid maximum if larger.
     const UpperBound cold = MuUpperBound(m(r.peak.w_rad_s), s, opt.mu);
+    const double peak_w = r.peak.w_rad_s;
     r.peak.value = std::min(r.peak.value, cold.value);
     const size_t g = static_cast<size_t>(std::max_element(r.upper.begin(), r.upper.end()) - r.upper.begin());
     if (r.upper[g] >= r.peak.value) r.peak = {r.upper[g], r.w_rad_s[g]};
+    // Sup certificate over the evaluated frequencies: the cold re-check may lower the peak below
+    // another refinement point's (loose, warm) certified value, and mu there, so any lower bound
+    // there, may exceed the new peak (random LFT seed 1: 15.7 reported, lower bound 16.3 at
+    // 1.024 rad/s). Re-check those points cold, largest warm value first (max of min(warm, cold)),
+    // each stopping once certified below the current peak; a point whose warm value is <= the
+    // peak has mu <= the peak. Afterwards peak >= mu(w), so >= every lower bound, at every grid
+    // and refinement frequency.
+    std::sort(evals.begin(), evals.end(), std::greater<>());
+    for (const auto& [warm_value, w] : evals) {
+      if (!(warm_value > r.peak.value)) break;
+      if (w == peak_w) continue;
+      MuOptions o = opt.mu;
+      o.stop_below = r.peak.value;
+      const double v = std::min(warm_value, MuUpperBound(m(w), s, o).value);
+      ++r.peak_rechecks;
+      if (v > r.peak.value) r.peak = {v, w};
+    }
   }
   MuOptions o = opt.mu;
   o.compute_lower = opt.lower_at_peak;

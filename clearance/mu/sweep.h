@@ -42,6 +42,8 @@ struct MuSweepResult {
   Peak peak;                    ///< refined peak of the upper bound
   MuResult at_peak;             ///< both bounds at the peak frequency (lower only if requested)
   int skipped = 0;              ///< peak_only: grid points certified by a cheap bound, not optimised
+  int peak_rechecks = 0;        ///< peak_only: refinement points re-optimised cold after the peak's
+                                ///< cold re-check (so the peak is >= mu at every evaluated frequency)
 };
 
 /// A matrix-valued function of frequency (rad/s), e.g. M(j w) of an LFT.

@@ -139,16 +139,19 @@ TEST(MuSweep, PeakOnlyMatchesTheExhaustiveSweep) {
     // certified, and a warm chain can be loose) and not below the lower bound at either peak
     // frequency (it did not miss the exhaustive sweep's peak)
     const double lo_a = MuLowerBound(m(a.peak.w_rad_s), s).value, lo_b = MuLowerBound(m(b.peak.w_rad_s), s).value;
-    std::printf("seed %u: peak-only %.6g @ %.5g, exhaustive %.6g @ %.5g, lower %.6g / %.6g\n", seed, a.peak.value,
-                a.peak.w_rad_s, b.peak.value, b.peak.w_rad_s, lo_a, lo_b);
+    std::printf("seed %u: peak-only %.6g @ %.5g (%d cold re-checks), exhaustive %.6g @ %.5g, lower %.6g / %.6g\n",
+                seed, a.peak.value, a.peak.w_rad_s, a.peak_rechecks, b.peak.value, b.peak.w_rad_s, lo_a, lo_b);
     EXPECT_LE(a.peak.value, b.peak.value * (1 + 1e-2)) << seed;
     EXPECT_GE(a.peak.value, lo_a * (1 - 1e-9)) << seed;
-    // (seed 1: real mu jumps from ~18 to ~1 between two grid points near 1.05 rad/s; golden
-    // section on a discontinuous curve stops at 15.7 below the lower bound 16.3 at 1.024 rad/s,
-    // before and after this change alike; a limitation of the refinement, not of the bound)
-    if (seed != 1) {
-      EXPECT_GE(a.peak.value, lo_b * (1 - 1e-9)) << seed;
-    }
+    // (seed 1: loose warm values led the golden section to 1.013 rad/s, whose cold re-check gave
+    // 15.7, below the lower bound 16.3 at 1.024 rad/s; the other refinement points are now
+    // re-checked cold too, so the peak is >= mu at every evaluated frequency)
+    EXPECT_GE(a.peak.value, lo_b * (1 - 1e-9)) << seed;
+    // AND the peak is at least the largest lower bound on the grid (both sweeps' grids are equal)
+    double lo_grid = 0.0;
+    for (double w : a.w_rad_s) lo_grid = std::max(lo_grid, MuLowerBound(m(w), s).value);
+    EXPECT_GE(a.peak.value, lo_grid * (1 - 1e-9)) << seed;
+    EXPECT_GE(b.peak.value, lo_grid * (1 - 1e-9)) << seed;
     // AND every exact-curve value is certified: at least the lower bound at its frequency
     for (size_t k = 0; k < b.w_rad_s.size(); k += 7) {
       EXPECT_GE(b.upper[k], MuLowerBound(m(b.w_rad_s[k]), s).value * (1 - 1e-9)) << seed << " " << k;
