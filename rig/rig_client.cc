@@ -205,6 +205,14 @@ bool LocalRig::EnsurePlantRunning() {
   return true;
 }
 
+void LocalRig::Restart() {
+  scas_.Stop();
+  plant_.Stop();
+  CleanStaleShm();
+  plant_ = Start(opt_.plant_exe, "rig-plant");
+  scas_ = Start(opt_.scas_exe, "rig-scas");
+}
+
 std::string DefaultNodeExe(const std::string& name) {
   char buf[4096];
   const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);

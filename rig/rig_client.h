@@ -81,6 +81,9 @@ class LocalRig {
   bool EnsureScasRunning();
   /// Restarts rig-plant when it is not running. Returns true if restarted.
   bool EnsurePlantRunning();
+  /// Stops both nodes and starts both afresh (stale shared-memory segments cleaned first), so
+  /// no survivor keeps matches or state from a dead or wedged peer.
+  void Restart();
   ChildProcess& plant() { return plant_; }  ///< the plant process
   ChildProcess& scas() { return scas_; }    ///< the SCAS process
 

@@ -219,12 +219,13 @@ clearance::ResponseTrace RigFlier::JudgedTrace(const Recording& rec, double star
 }
 
 void RigFlier::Heal() {
-  if (local_ == nullptr) return;
-  const bool restarted = local_->EnsureScasRunning() | local_->EnsurePlantRunning();
-  if (restarted) {
-    clearance::log::Warn("rig: restarted a rig node that had exited");
-    client_.WaitForNodes(std::chrono::milliseconds(static_cast<long long>(settings_.node_timeout_s * 1000)));
-  }
+  if (local_ == nullptr) return;  // an attached rig is the lab's to restart
+  // After a rig fault both local nodes restart: a surviving plant would still count a dead
+  // SCAS's reader as matched (until its participant lease expires) and start runs the new SCAS
+  // never sees; a wedged node would fault the retry as well.
+  clearance::log::Warn("rig: restarting rig-plant and rig-scas after a rig fault");
+  local_->Restart();
+  client_.WaitForNodes(std::chrono::milliseconds(static_cast<long long>(settings_.node_timeout_s * 1000)));
 }
 
 clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u) {
