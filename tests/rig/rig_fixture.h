@@ -40,10 +40,10 @@ class RigEnv {
   }
   rig::RigClient& client() { return *client_; }
   rig::LocalRig& local() { return *local_; }
-  /// Restarts a crashed node and waits for both on the domain.
+  /// After a node crashed, restarts both (as the campaign rig does: a surviving plant keeps
+  /// the dead SCAS's shared-memory port mapped and its DDS matches) and waits for both.
   void Heal() {
-    local_->EnsureScasRunning();
-    local_->EnsurePlantRunning();
+    if (!local_->plant().running() || !local_->scas().running()) local_->Restart();
     ASSERT_TRUE(client_->WaitForNodes(std::chrono::seconds(15)));
   }
 
