@@ -46,6 +46,7 @@ TEST(RigFaultInjection, sensor_freeze_holds_the_channel) {
 
 TEST(RigFaultInjection, sensor_dropout_reads_zero_and_clears_valid) {
   const auto r = FlyWith({rig::FaultKind::kSensorDropout, Theta(), kStart, kEnd, 0.0});
+  ASSERT_EQ(r.sensors.size(), kSteps);  // a faulted run has fewer frames: stop before indexing
   const auto th = static_cast<size_t>(Theta());
   for (uint64_t k = kStart; k < kEnd; ++k) {
     EXPECT_EQ(r.sensors[k].y[th], 0.0);
@@ -56,6 +57,7 @@ TEST(RigFaultInjection, sensor_dropout_reads_zero_and_clears_valid) {
 
 TEST(RigFaultInjection, sensor_bias_step_offsets_the_measurement) {
   const auto r = FlyWith({rig::FaultKind::kSensorBiasStep, Theta(), kStart, 0, 0.01});
+  ASSERT_EQ(r.sensors.size(), kSteps);  // a faulted run has fewer frames: stop before indexing
   const auto th = static_cast<size_t>(Theta());
   for (uint64_t k = 0; k < kSteps; ++k) {
     const double bias = r.sensors[k].y[th] - r.sensors[k].x[th];
@@ -65,6 +67,7 @@ TEST(RigFaultInjection, sensor_bias_step_offsets_the_measurement) {
 
 TEST(RigFaultInjection, actuator_stuck_holds_the_position) {
   const auto r = FlyWith({rig::FaultKind::kActuatorStuck, Effector(), kStart, 0, 0.0});
+  ASSERT_EQ(r.sensors.size(), kSteps);  // a faulted run has fewer frames: stop before indexing
   const auto e = static_cast<size_t>(Effector());
   // u_applied of frame k is the position over step k-1.
   const double held = r.sensors[kStart].u_applied[e];
@@ -74,6 +77,7 @@ TEST(RigFaultInjection, actuator_stuck_holds_the_position) {
 
 TEST(RigFaultInjection, loss_of_effectiveness_changes_the_response_only_after_onset) {
   const auto r = FlyWith({rig::FaultKind::kActuatorLoss, Effector(), kStart, 0, 0.3});
+  ASSERT_EQ(r.sensors.size(), kSteps);  // a faulted run has fewer frames: stop before indexing
   const auto nominal = rig::SimulateOffline(test::QtwPoint("15", kSteps));
   const auto th = static_cast<size_t>(Theta());
   for (uint64_t k = 0; k <= kStart; ++k) EXPECT_EQ(r.sensors[k].x[th], nominal.sensors[k].x[th]) << k;
@@ -90,6 +94,7 @@ TEST(RigFaultInjection, dropped_frames_are_not_published_and_the_run_continues) 
 
 TEST(RigFaultInjection, delayed_frames_apply_commands_late) {
   const auto r = FlyWith({rig::FaultKind::kFrameDelay, 0, 0, 0, 5.0});
+  ASSERT_EQ(r.sensors.size(), kSteps);  // a faulted run has fewer frames: stop before indexing
   const auto e = static_cast<size_t>(Effector());
   // Position over step k (reported in frame k+1) is the command answering frame k-5.
   for (uint64_t k = 10; k + 1 < kSteps; ++k) {
