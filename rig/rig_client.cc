@@ -191,20 +191,6 @@ void CleanStaleShm() {
 }
 }  // namespace
 
-bool LocalRig::EnsureScasRunning() {
-  if (scas_.running()) return false;
-  CleanStaleShm();
-  scas_ = Start(opt_.scas_exe, "rig-scas");
-  return true;
-}
-
-bool LocalRig::EnsurePlantRunning() {
-  if (plant_.running()) return false;
-  CleanStaleShm();
-  plant_ = Start(opt_.plant_exe, "rig-plant");
-  return true;
-}
-
 void LocalRig::Restart() {
   scas_.Stop();
   plant_.Stop();

@@ -77,10 +77,6 @@ class LocalRig {
   LocalRig(const LocalRig&) = delete;
   LocalRig& operator=(const LocalRig&) = delete;
 
-  /// Restarts rig-scas when it is not running (e.g. after a crash). Returns true if restarted.
-  bool EnsureScasRunning();
-  /// Restarts rig-plant when it is not running. Returns true if restarted.
-  bool EnsurePlantRunning();
   /// Stops both nodes and starts both afresh (stale shared-memory segments cleaned first), so
   /// no survivor keeps matches or state from a dead or wedged peer.
   void Restart();
