@@ -291,6 +291,25 @@ bool ToIdl(const ActuatorSample& s, idl::ActuatorFrame& m) noexcept {
   return true;
 }
 
+bool FromIdl(const idl::TraceBlock& m, TraceChunk& o) {
+  if (m.num_sensors() > idl::kTraceBlockFrames || m.num_actuators() > idl::kTraceBlockFrames) return false;
+  o.run_id = m.run_id();
+  o.seq = m.seq();
+  o.last = m.last();
+  o.sensors.clear();
+  o.actuators.clear();
+  o.invalid_frames = 0;
+  for (uint32_t i = 0; i < m.num_sensors(); ++i) {
+    SensorSample s;
+    if (FromIdl(m.sensors()[i], s)) o.sensors.push_back(s); else ++o.invalid_frames;
+  }
+  for (uint32_t i = 0; i < m.num_actuators(); ++i) {
+    ActuatorSample a;
+    if (FromIdl(m.actuators()[i], a)) o.actuators.push_back(a); else ++o.invalid_frames;
+  }
+  return true;
+}
+
 bool FromIdl(const idl::PilotCommand& m, PilotSample& o) noexcept {
   if (!std::isfinite(m.theta_cmd_rad()) || !std::isfinite(m.throttle_pct())) return false;
   o.run_id = m.run_id();

@@ -22,6 +22,9 @@ bool FromIdl(const idl::PilotCommand& msg, PilotSample& out) noexcept;
 bool FromIdl(const idl::RunControl& msg, ControlMsg& out) noexcept;
 bool FromIdl(const idl::NodeStatus& msg, StatusSample& out) noexcept;
 bool FromIdl(const idl::CampaignProgress& msg, ProgressSample& out) noexcept;
+/// A trace block; false when its counts exceed the bounds (invalid frames are dropped and counted
+/// in out.invalid_frames). Allocates (the driver side).
+bool FromIdl(const idl::TraceBlock& msg, TraceChunk& out);
 /// Fill `out` from a rig sample; return false when a value is non-finite or a count is out of
 /// bounds (nothing should then be published). Never allocate, never throw.
 bool ToIdl(const SensorSample& s, idl::SensorFrame& out) noexcept;

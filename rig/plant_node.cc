@@ -49,7 +49,7 @@ class PlantNode {
           status_.run_id = c.run_id;
           // READY only once the frame topics are matched both ways (bounded wait): frames
           // written before a volatile reader matched would be lost.
-          bus_.WaitMatched(2, opt_.step_timeout);
+          bus_.WaitMatched(opt_.step_timeout);
           SetState(NodeState::kReady, kFaultNone, "configured");
         }
       } catch (const std::exception& e) {
@@ -96,7 +96,7 @@ class PlantNode {
     stats_.Reset();
     SetState(NodeState::kRunning, kFaultNone, "running");
     // Frames written before discovery matched SCAS and driver would be lost (volatile).
-    bus_.WaitMatched(2, opt_.step_timeout);
+    bus_.WaitMatched(opt_.step_timeout);
     const bool lockstep = plant_.config().mode == StepMode::kLockstep;
     uint32_t code = kFaultNone;
     std::string msg = "done";
@@ -107,8 +107,9 @@ class PlantNode {
     if (slack_before >= 0) prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
     timespec next{};
     clock_gettime(CLOCK_MONOTONIC, &next);
-    std::array<double, kMaxInputs> cmd{};
     const uint64_t run = plant_.config().run_id;
+    bus_.BeginTrace(run);
+    uint64_t last_frame_step = 0, last_answer_step = 0;  // real time: the tail of the trace
     while (!plant_.done()) {
       if (!lockstep) {  // absolute-deadline loop
         next.tv_nsec += period_ns;
@@ -129,19 +130,26 @@ class PlantNode {
       const bool frame = plant_.PublishesFrame();
       if (frame) {
         s.timestamp_ns = MonotonicNs();
-        bus_.Publish(s);
+        if (bus_.Publish(s)) bus_.Trace(s);
+        last_frame_step = s.step;
       }
       if (frame && lockstep) {
-        if (!AwaitAnswer(run, s.step, cmd)) {
+        ActuatorSample a;
+        if (!AwaitAnswer(run, s.step, a)) {
           code = kFaultScasSilent;
           msg = "rig fault: no actuator frame for step " + std::to_string(s.step);
           break;
         }
-        plant_.Command(cmd);
+        bus_.Trace(a);
+        plant_.Command(a.u_cmd);
       } else if (!lockstep) {
         ActuatorSample a;
         while (bus_.Take(a)) {
-          if (a.run_id == run) plant_.Command(a.u_cmd);
+          if (a.run_id == run) {
+            bus_.Trace(a);
+            plant_.Command(a.u_cmd);
+            last_answer_step = a.step;
+          }
         }
         if (bus_.AliveActuatorWriters() == 0 && plant_.step() > 0) {
           code = kFaultScasSilent;
@@ -163,6 +171,23 @@ class PlantNode {
       MaybeStatus();
     }
     if (slack_before >= 0) prctl(PR_SET_TIMERSLACK, static_cast<unsigned long>(slack_before), 0, 0, 0);
+    if (!lockstep && code == kFaultNone) {
+      // Real time: the answer to the last frame comes after the last step; record it too
+      // (bounded wait of 20 ms), so that replay covers every frame of the run.
+      const auto end = Clock::now() + std::chrono::milliseconds(20);
+      while (last_answer_step < last_frame_step && Clock::now() < end) {
+        bus_.WaitActuators(std::chrono::milliseconds(2));
+        ActuatorSample a;
+        while (bus_.Take(a)) {
+          if (a.run_id == run) {
+            bus_.Trace(a);
+            last_answer_step = a.step;
+          }
+        }
+      }
+    }
+    // The last block before the final status: the driver takes the end of the run from status.
+    bus_.EndTrace();
     status_.step = plant_.step();
     // A finished, diverged or aborted run returns to ready; a rig fault is reported as fault
     // (the driver's ABORT returns the node to ready).
@@ -170,14 +195,14 @@ class PlantNode {
   }
 
   // Lockstep: waits for the actuator frame answering `step`. False on timeout / SCAS lost.
-  bool AwaitAnswer(uint64_t run, uint64_t step, std::array<double, kMaxInputs>& cmd) {
+  bool AwaitAnswer(uint64_t run, uint64_t step, ActuatorSample& answer) {
     const auto t0 = Clock::now();
     const auto deadline = t0 + opt_.step_timeout;
     for (;;) {
       ActuatorSample a;
       while (bus_.Take(a)) {
         if (a.run_id == run && a.step == step) {
-          cmd = a.u_cmd;
+          answer = a;
           return true;
         }
       }

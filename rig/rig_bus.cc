@@ -20,6 +20,8 @@ RigBus::RigBus(const DdsNodeOptions& options, BusRole role)
       actuators_r_ = n.MakeReader<idl::ActuatorFrame>();
       sensors_w_ = n.MakeWriter<idl::SensorFrame>();
       pilot_w_ = n.MakeWriter<idl::PilotCommand>();
+      trace_w_ = n.MakeWriter<idl::TraceBlock>();
+      trace_msg_ = std::make_unique<idl::TraceBlock>();
       status_w_ = n.MakeWriter<idl::NodeStatus>();
       break;
     case BusRole::kScas:
@@ -33,8 +35,10 @@ RigBus::RigBus(const DdsNodeOptions& options, BusRole role)
     case BusRole::kDriver:
       config_w_ = n.MakeWriter<idl::PlantConfig>();
       control_w_ = n.MakeWriter<idl::RunControl>();
-      sensors_r_ = n.MakeReader<idl::SensorFrame>();
-      actuators_r_ = n.MakeReader<idl::ActuatorFrame>();
+      // No reader on the frame topics: the plant's trace blocks carry the run's frames (a third
+      // reader of every frame cost ~25 % of the lockstep rate on 2 cores, docs/benchmarks.md).
+      trace_r_ = n.MakeReader<idl::TraceBlock>();
+      trace_msg_ = std::make_unique<idl::TraceBlock>();
       pilot_r_ = n.MakeReader<idl::PilotCommand>();
       status_r_ = n.MakeReader<idl::NodeStatus>();
       break;
@@ -47,12 +51,14 @@ RigBus::~RigBus() {
   sensors_w_.reset();
   actuators_w_.reset();
   pilot_w_.reset();
+  trace_w_.reset();
   status_w_.reset();
   config_r_.reset();
   control_r_.reset();
   sensors_r_.reset();
   actuators_r_.reset();
   pilot_r_.reset();
+  trace_r_.reset();
   status_r_.reset();
   node_.reset();
 }
@@ -82,6 +88,55 @@ bool RigBus::Publish(const PilotSample& p) {
 bool RigBus::Publish(const StatusSample& s) {
   if (!status_w_ || !ToIdl(s, status_msg_)) return false;
   return status_w_->Write(status_msg_);
+}
+
+void RigBus::BeginTrace(uint64_t run_id) {
+  if (!trace_msg_) return;
+  trace_msg_->run_id(run_id);
+  trace_msg_->seq(0);
+  trace_msg_->num_sensors(0);
+  trace_msg_->num_actuators(0);
+  trace_msg_->last(false);
+  trace_ok_ = true;
+}
+
+bool RigBus::Trace(const SensorSample& s) {
+  if (!trace_w_) return false;
+  const uint32_t n = trace_msg_->num_sensors();
+  if (!ToIdl(s, trace_msg_->sensors()[n])) return false;
+  trace_msg_->num_sensors(n + 1);
+  if (n + 1 == idl::kTraceBlockFrames) return WriteTrace(false);
+  return true;
+}
+
+bool RigBus::Trace(const ActuatorSample& a) {
+  if (!trace_w_) return false;
+  const uint32_t n = trace_msg_->num_actuators();
+  if (!ToIdl(a, trace_msg_->actuators()[n])) return false;
+  trace_msg_->num_actuators(n + 1);
+  if (n + 1 == idl::kTraceBlockFrames) return WriteTrace(false);
+  return true;
+}
+
+bool RigBus::EndTrace() { return trace_w_ ? WriteTrace(true) && trace_ok_ : false; }
+
+bool RigBus::WriteTrace(bool last) {
+  auto& b = *trace_msg_;
+  b.last(last);
+  b.timestamp_ns(MonotonicNs());
+  const bool ok = trace_w_->Write(b);
+  trace_ok_ = trace_ok_ && ok;
+  b.seq(b.seq() + 1);
+  b.num_sensors(0);
+  b.num_actuators(0);
+  return ok;
+}
+
+bool RigBus::Take(TraceChunk& t) {
+  while (trace_r_ && trace_r_->Take(*trace_msg_)) {
+    if (FromIdl(*trace_msg_, t)) return true;
+  }
+  return false;
 }
 
 bool RigBus::Take(RunConfig& c) {
@@ -130,14 +185,19 @@ bool RigBus::WaitCommands(std::chrono::nanoseconds t) {
   return control_r_ && control_r_->Wait(t / 2);
 }
 
-bool RigBus::WaitMatched(int readers, std::chrono::milliseconds timeout) {
+bool RigBus::WaitMatched(std::chrono::milliseconds timeout) {
   bool ok = true;
-  if (sensors_w_) ok = ok && sensors_w_->WaitForMatched(readers, timeout);
-  if (pilot_w_) ok = ok && pilot_w_->WaitForMatched(readers, timeout);
-  if (actuators_r_ && !actuators_w_) ok = ok && actuators_r_->WaitForMatched(1, timeout);
-  if (actuators_w_) ok = ok && actuators_w_->WaitForMatched(readers, timeout);
-  if (actuators_w_ && sensors_r_) ok = ok && sensors_r_->WaitForMatched(1, timeout);
-  if (actuators_w_ && pilot_r_) ok = ok && pilot_r_->WaitForMatched(1, timeout);
+  if (sensors_w_) {  // plant: SCAS on sensors, SCAS + driver on pilot, driver on trace, a SCAS writer
+    ok = ok && sensors_w_->WaitForMatched(1, timeout);
+    ok = ok && pilot_w_->WaitForMatched(2, timeout);
+    ok = ok && trace_w_->WaitForMatched(1, timeout);
+    ok = ok && actuators_r_->WaitForMatched(1, timeout);
+  }
+  if (actuators_w_) {  // SCAS: the plant on actuators, a plant writer on sensors and pilot
+    ok = ok && actuators_w_->WaitForMatched(1, timeout);
+    ok = ok && sensors_r_->WaitForMatched(1, timeout);
+    ok = ok && pilot_r_->WaitForMatched(1, timeout);
+  }
   return ok;
 }
 

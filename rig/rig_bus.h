@@ -37,6 +37,18 @@ class RigBus {
   bool Take(ActuatorSample& a);  ///< plant, driver
   bool Take(PilotSample& p);     ///< scas, driver
   bool Take(StatusSample& s);    ///< driver
+  bool Take(TraceChunk& t);      ///< driver: the next trace block (invalid frames are skipped)
+
+  /// Plant: starts the trace of run `run_id` (block seq 0, empty). Real-time safe.
+  void BeginTrace(uint64_t run_id);
+  /// Plant: appends a published sensor frame / a taken actuator frame to the trace and writes
+  /// the block when it is full (kTraceBlockFrames). False when the frame is non-finite or the
+  /// middleware refused the block. Real-time safe (no allocation).
+  bool Trace(const SensorSample& s);
+  bool Trace(const ActuatorSample& a);
+  /// Plant: writes the run's final block (`last` set). False when it or any earlier block of
+  /// the run was refused.
+  bool EndTrace();
 
   /// Waits up to `timeout` for an unread sensor / actuator / pilot / config-or-control sample.
   bool WaitSensors(std::chrono::nanoseconds timeout);
@@ -51,29 +63,36 @@ class RigBus {
   int AliveActuatorWriters() const;
   /// Plant: requested-deadline misses on the actuator reader so far.
   int ActuatorDeadlineMisses() const;
-  /// Waits until the sensor writer matched `readers` readers and the actuator reader matched a
-  /// writer (plant, before a run), or the actuator writer matched a reader (SCAS, before its
-  /// first answer). Returns false on timeout.
-  bool WaitMatched(int readers, std::chrono::milliseconds timeout);
+  /// Waits until the role's peers are matched (frames written before a volatile reader matched
+  /// are lost). Plant: the SCAS on sensors, SCAS and driver on pilot, the driver on trace, a SCAS
+  /// writer on actuators. SCAS: the plant on actuators, plant writers on sensors and pilot.
+  /// Returns false on timeout.
+  bool WaitMatched(std::chrono::milliseconds timeout);
   /// The participant node.
   DdsNode& node() { return *node_; }
 
  private:
+  bool WriteTrace(bool last);  // writes the block being filled, starts the next
+
   std::unique_ptr<DdsNode> node_;
   std::unique_ptr<Writer<idl::PlantConfig>> config_w_;
   std::unique_ptr<Writer<idl::RunControl>> control_w_;
   std::unique_ptr<Writer<idl::SensorFrame>> sensors_w_;
   std::unique_ptr<Writer<idl::ActuatorFrame>> actuators_w_;
   std::unique_ptr<Writer<idl::PilotCommand>> pilot_w_;
+  std::unique_ptr<Writer<idl::TraceBlock>> trace_w_;
   std::unique_ptr<Writer<idl::NodeStatus>> status_w_;
   std::unique_ptr<Reader<idl::PlantConfig>> config_r_;
   std::unique_ptr<Reader<idl::RunControl>> control_r_;
   std::unique_ptr<Reader<idl::SensorFrame>> sensors_r_;
   std::unique_ptr<Reader<idl::ActuatorFrame>> actuators_r_;
   std::unique_ptr<Reader<idl::PilotCommand>> pilot_r_;
+  std::unique_ptr<Reader<idl::TraceBlock>> trace_r_;
   std::unique_ptr<Reader<idl::NodeStatus>> status_r_;
   // Reused message buffers (PlantConfig is ~12 kB; frames are small).
   std::unique_ptr<idl::PlantConfig> config_msg_;
+  std::unique_ptr<idl::TraceBlock> trace_msg_;  // ~16 kB: the block being filled / taken
+  bool trace_ok_ = true;                        // every block of the run was written
   idl::SensorFrame sensor_msg_;
   idl::ActuatorFrame actuator_msg_;
   idl::PilotCommand pilot_msg_;

@@ -67,7 +67,7 @@ Recording RigClient::Fly(RunConfig config) {
     return rec;
   };
   // Drain frames of earlier runs.
-  { SensorSample s; ActuatorSample a; PilotSample p; while (bus_->Take(s)) {} while (bus_->Take(a)) {} while (bus_->Take(p)) {} }
+  { TraceChunk t; PilotSample p; while (bus_->Take(t)) {} while (bus_->Take(p)) {} }
   bus_->Publish(config);
   // Wait for both nodes READY with this run. The configuration is re-sent every second: a node
   // that (re)joined while discovery was incomplete may have missed it.
@@ -103,19 +103,26 @@ Recording RigClient::Fly(RunConfig config) {
   rec.sensors.reserve(frames);
   rec.actuators.reserve(frames);
   auto last_progress = Clock::now();
+  TraceChunk chunk;
+  uint64_t next_block = 0;
+  bool trace_complete = false;  // the plant's final trace block arrived
+  uint64_t plant_step = 0;      // last step the plant's status reported
   bool plant_done = false;
   uint32_t plant_code = 0;
   std::string plant_msg;
   Clock::time_point done_at{};
   for (;;) {
     bool progressed = false;
-    SensorSample s;
-    while (bus_->Take(s)) {
-      if (s.run_id == run) { rec.sensors.push_back(s); progressed = true; }
-    }
-    ActuatorSample a;
-    while (bus_->Take(a)) {
-      if (a.run_id == run) { rec.actuators.push_back(a); progressed = true; }
+    while (bus_->Take(chunk)) {
+      if (chunk.run_id != run) continue;
+      if (chunk.seq != next_block) {
+        return fault("trace block " + std::to_string(next_block) + " missing (got " + std::to_string(chunk.seq) + ")");
+      }
+      ++next_block;
+      rec.sensors.insert(rec.sensors.end(), chunk.sensors.begin(), chunk.sensors.end());
+      rec.actuators.insert(rec.actuators.end(), chunk.actuators.begin(), chunk.actuators.end());
+      trace_complete = chunk.last;
+      progressed = true;
     }
     PilotSample p;
     while (bus_->Take(p)) {
@@ -124,6 +131,12 @@ Recording RigClient::Fly(RunConfig config) {
     StatusSample st;
     while (bus_->Take(st)) {
       nodes_[st.node_id] = NodeView{st, Clock::now()};
+      // A plant stepping on counts as progress between trace blocks (32 frames can take seconds
+      // at low real-time rates).
+      if (st.kind == NodeKind::kPlant && st.run_id == run && st.step > plant_step) {
+        plant_step = st.step;
+        progressed = true;
+      }
       if (st.kind == NodeKind::kPlant && st.run_id == run && st.state != NodeState::kRunning &&
           NameOf(st.message) != "configured" && NameOf(st.message) != "ready" && !plant_done) {
         plant_done = true;
@@ -134,18 +147,15 @@ Recording RigClient::Fly(RunConfig config) {
     }
     if (progressed) last_progress = Clock::now();
     if (plant_done) {
-      // Frames travel on other topics than status: collect the tail (bounded wait).
-      const uint64_t div = static_cast<uint64_t>(config.frame_divider);
-      const bool complete = !rec.sensors.empty() && rec.actuators.size() >= rec.sensors.size() &&
-                            rec.sensors.back().step + div >= config.num_steps;
-      if (plant_code != 0 || complete || Clock::now() - done_at > std::chrono::milliseconds(500)) break;
+      // The trace travels on another topic than status: collect its tail (bounded wait).
+      if (trace_complete || Clock::now() - done_at > std::chrono::milliseconds(500)) break;
     }
     if (Clock::now() - last_progress > opt_.progress_timeout) {
       return fault("no frames for " + std::to_string(opt_.progress_timeout.count()) + " ms");
     }
-    // Poll, do not wake per frame: a reader wait returns at every frame, and on 2 cores the
-    // driver's wake-ups slowed the lockstep loop it only records (bench_rig, docs/benchmarks.md).
-    // Frames queue meanwhile (keep-last 4096 = 0.4 s at 10 000 steps/s).
+    // Poll, do not wake per block: on 2 cores every wake-up of this process takes time from the
+    // lockstep loop it only records (bench_rig, docs/benchmarks.md). Blocks queue meanwhile
+    // (keep-last 256 blocks = 8192 frames = 0.8 s at 10 000 steps/s).
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   if (plant_code == 1 || plant_code == 5) return fault(plant_msg);

@@ -17,7 +17,7 @@ namespace clearrig::rig {
 struct RigClientOptions {
   DdsNodeOptions dds;                                   ///< domain, profile
   std::chrono::milliseconds node_timeout{10000};        ///< wait for both nodes READY
-  std::chrono::milliseconds progress_timeout{5000};     ///< longest time without a new frame
+  std::chrono::milliseconds progress_timeout{5000};     ///< longest time without a new trace block or plant step
 };
 
 /// Last status seen from one node.

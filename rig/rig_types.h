@@ -179,6 +179,18 @@ struct PilotSample {
   double throttle_pct = 0.0;   ///< throttle stick (%)
 };
 
+/// One trace block of a run as the driver receives it (clearrig/trace): the frames the plant
+/// published and took since the previous block. Frames that failed validation are dropped and
+/// counted.
+struct TraceChunk {
+  uint64_t run_id = 0;
+  uint64_t seq = 0;                      ///< block index in the run, from 0
+  bool last = false;                     ///< the run's final block
+  std::vector<SensorSample> sensors;     ///< sensor frames as published, increasing step
+  std::vector<ActuatorSample> actuators; ///< actuator frames as taken by the plant
+  int invalid_frames = 0;                ///< frames dropped (non-finite or out of bounds)
+};
+
 /// Node lifecycle (values equal the IDL NODE_* constants).
 enum class NodeState : uint32_t { kUnconfigured = 0, kReady = 1, kRunning = 2, kFault = 3 };
 /// Node kinds (values equal the IDL NODE_KIND_* constants).

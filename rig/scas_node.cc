@@ -41,7 +41,7 @@ class ScasNode {
           status_.run_id = c.run_id;
           // READY only once the frame topics are matched both ways (bounded wait): frames
           // written before a volatile reader matched would be lost.
-          bus_.WaitMatched(2, opt_.step_timeout);
+          bus_.WaitMatched(opt_.step_timeout);
           SetState(NodeState::kReady, kFaultNone, "configured");
         }
       } catch (const std::exception& e) {
@@ -98,8 +98,8 @@ class ScasNode {
         SetState(NodeState::kFault, kFaultPilotMissing, "pilot command missing");
         continue;
       }
-      if (!answer_matched_) {  // once per process: plant and driver readers (bounded wait)
-        bus_.WaitMatched(2, opt_.step_timeout);
+      if (!answer_matched_) {  // once per process: the plant's actuator reader (bounded wait)
+        bus_.WaitMatched(opt_.step_timeout);
         answer_matched_ = true;
       }
       ActuatorSample a = scas_.Step(s, *pilot);

@@ -10,6 +10,7 @@ inline constexpr const char* kTopicControl = "clearrig/control";      ///< RunCo
 inline constexpr const char* kTopicSensors = "clearrig/sensors";      ///< SensorFrame
 inline constexpr const char* kTopicActuators = "clearrig/actuators";  ///< ActuatorFrame
 inline constexpr const char* kTopicPilot = "clearrig/pilot";          ///< PilotCommand
+inline constexpr const char* kTopicTrace = "clearrig/trace";          ///< TraceBlock
 inline constexpr const char* kTopicStatus = "clearrig/status";        ///< NodeStatus
 inline constexpr const char* kTopicProgress = "clearrig/progress";    ///< CampaignProgress
 /// Loopback self-check topic (carries PilotCommand); used only by DdsSelfCheck.
@@ -32,6 +33,7 @@ CLEARRIG_TOPIC_TRAITS(RunControl, kTopicControl)
 CLEARRIG_TOPIC_TRAITS(SensorFrame, kTopicSensors)
 CLEARRIG_TOPIC_TRAITS(ActuatorFrame, kTopicActuators)
 CLEARRIG_TOPIC_TRAITS(PilotCommand, kTopicPilot)
+CLEARRIG_TOPIC_TRAITS(TraceBlock, kTopicTrace)
 CLEARRIG_TOPIC_TRAITS(NodeStatus, kTopicStatus)
 CLEARRIG_TOPIC_TRAITS(CampaignProgress, kTopicProgress)
 #undef CLEARRIG_TOPIC_TRAITS

@@ -172,6 +172,25 @@
       <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>1</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
     </data_reader>
 
+    <!-- Trace blocks (plant -> driver): 32 sensor + 32 actuator frames each, ~16 kB; 256 blocks
+         = 8192 frames = 0.8 s of lockstep at 10 000 steps/s queue while the driver polls. -->
+    <data_writer profile_name="clearrig/trace">
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos><resourceLimitsQos><max_samples>256</max_samples><max_instances>1</max_instances><max_samples_per_instance>256</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos></topic>
+    </data_writer>
+    <data_reader profile_name="clearrig/trace">
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos><resourceLimitsQos><max_samples>256</max_samples><max_instances>1</max_instances><max_samples_per_instance>256</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos></topic>
+    </data_reader>
+
     <!-- Configuration: the last one is kept for late joiners (a restarted node gets it). -->
     <data_writer profile_name="clearrig/config">
       <qos>

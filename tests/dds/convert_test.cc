@@ -1,6 +1,8 @@
 // The IDL <-> rig-type conversion layer: exact round trips, non-finite values rejected.
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include <cmath>
 #include <limits>
 
@@ -134,6 +136,37 @@ TEST(Convert, nan_in_a_sensor_frame_is_rejected_without_throwing) {
   EXPECT_FALSE(rig::FromIdl(m, back));
   s.x[2] = -std::numeric_limits<double>::infinity();
   EXPECT_FALSE(rig::ToIdl(s, m));
+}
+
+TEST(Convert, a_trace_block_drops_invalid_frames_and_refuses_counts_beyond_its_bounds) {
+  auto b = std::make_unique<idl::TraceBlock>();
+  b->run_id(7);
+  b->seq(2);
+  b->last(true);
+  b->num_sensors(3);
+  b->num_actuators(2);
+  for (uint32_t i = 0; i < 3; ++i) {
+    b->sensors()[i].step(10 + i);
+    b->sensors()[i].num_outputs(1);
+  }
+  b->sensors()[1].y()[0] = std::nan("");  // dropped and counted
+  b->actuators()[0].step(10);
+  b->actuators()[1].step(11);
+  b->actuators()[1].u_cmd()[2] = 4.5;
+  b->actuators()[2].step(99);  // beyond num_actuators: not read
+  rig::TraceChunk t;
+  ASSERT_TRUE(rig::FromIdl(*b, t));
+  EXPECT_EQ(t.run_id, 7u);
+  EXPECT_EQ(t.seq, 2u);
+  EXPECT_TRUE(t.last);
+  ASSERT_EQ(t.sensors.size(), 2u);
+  EXPECT_EQ(t.sensors[0].step, 10u);
+  EXPECT_EQ(t.sensors[1].step, 12u);
+  ASSERT_EQ(t.actuators.size(), 2u);
+  EXPECT_EQ(t.actuators[1].u_cmd[2], 4.5);
+  EXPECT_EQ(t.invalid_frames, 1);
+  b->num_sensors(idl::kTraceBlockFrames + 1);
+  EXPECT_FALSE(rig::FromIdl(*b, t));
 }
 
 TEST(Convert, frames_round_trip_every_field) {

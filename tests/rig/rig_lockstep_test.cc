@@ -114,6 +114,54 @@ TEST(RigLockstep, recorded_run_replays_through_the_law_exactly) {
   }
 }
 
+TEST(RigLockstep, every_frame_of_a_divided_run_arrives_once_in_order_across_trace_blocks) {
+  auto& env = test::RigEnv::Get();
+  env.Heal();
+  // 1001 plant steps, a frame every 3: 334 frames = 10 full trace blocks of 32 and a part.
+  rig::RunConfig c = test::QtwPoint("15", 1001);
+  c.frame_divider = 3;
+  const rig::Recording rec = env.client().Fly(c);
+  ASSERT_EQ(rec.outcome, rig::RunOutcome::kCompleted) << rec.message;
+  ASSERT_EQ(rec.sensors.size(), 334u);
+  ASSERT_EQ(rec.actuators.size(), 334u);
+  for (size_t i = 0; i < rec.sensors.size(); ++i) {
+    ASSERT_EQ(rec.sensors[i].step, 3 * i);
+    ASSERT_EQ(rec.actuators[i].step, 3 * i);
+  }
+  EXPECT_LE(rig::MaxTraceDifference(rec, rig::SimulateOffline(rec.config)), 1e-9);
+}
+
+TEST(RigRealTime, a_500_hz_run_records_every_frame_and_replays_through_the_law_exactly) {
+  auto& env = test::RigEnv::Get();
+  env.Heal();
+  // GIVEN a real-time run at 500 Hz for 0.7 s (350 frames: not a multiple of the 32-frame block)
+  rig::RunConfig c = test::QtwPoint("15", 350);
+  c.mode = rig::StepMode::kRealtime;
+  c.plant_rate_hz = 500.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const rig::Recording rec = env.client().Fly(c);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(rec.outcome, rig::RunOutcome::kCompleted) << rec.message;
+  // THEN it took real time (0.7 s of simulated time, not lockstep speed)
+  EXPECT_GT(s, 0.65);
+  // AND every sensor frame is recorded once, in order, paced at the period on the plant's clock
+  ASSERT_EQ(rec.sensors.size(), 350u);
+  for (size_t i = 0; i < rec.sensors.size(); ++i) ASSERT_EQ(rec.sensors[i].step, i);
+  const double span_s = static_cast<double>(rec.sensors.back().timestamp_ns - rec.sensors.front().timestamp_ns) * 1e-9;
+  EXPECT_NEAR(span_s, 349.0 / 500.0, 0.05);
+  // AND the SCAS answered every frame (the answer to the last one is recorded too)
+  ASSERT_EQ(rec.actuators.size(), 350u);
+  for (size_t i = 0; i < rec.actuators.size(); ++i) ASSERT_EQ(rec.actuators[i].step, i);
+  // AND replaying the recorded frames through the law reproduces the SCAS's answers exactly
+  const auto replayed = rig::ReplayScas(rec);
+  ASSERT_EQ(replayed.size(), rec.actuators.size());
+  for (size_t k = 0; k < replayed.size(); ++k) {
+    for (int i = 0; i < rig::kMaxInputs; ++i) {
+      ASSERT_EQ(replayed[k].u_cmd[static_cast<size_t>(i)], rec.actuators[k].u_cmd[static_cast<size_t>(i)]) << "step " << k;
+    }
+  }
+}
+
 TEST(RigFault, killing_rig_scas_mid_run_gives_a_rig_fault_and_a_restarted_scas_is_picked_up) {
   auto& env = test::RigEnv::Get();
   env.Heal();

@@ -462,7 +462,7 @@ int main(int argc, char** argv) {
   if (!no_rt) {
     std::printf("\nReal time (%.1f s each; lateness = wake-up - absolute deadline)\n", rt_seconds);
     std::printf("| rate | bare clock_nanosleep (1 ns slack) p50 / p99 (us) | rig-plant p50 / p99 (us) | ratio p50 / p99 | "
-                "plant late / overruns | driver-seen frame period deviation p50 / p99 (us) |\n|---|---|---|---|---|---|\n");
+                "plant late / overruns | sensor-frame write period deviation p50 / p99 (us) |\n|---|---|---|---|---|---|\n");
     for (int i = 0; i < 2; ++i) {
       std::printf("| %.0f Hz | %.1f / %.1f | %.1f / %.1f | %.2f / %.2f | %llu / %llu of %llu | %.1f / %.1f |%s\n", rates[i],
                   bare[i].p50_us, bare[i].p99_us, rt[i].plant.p50_us, rt[i].plant.p99_us,
