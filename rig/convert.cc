@@ -364,6 +364,7 @@ bool FromIdl(const idl::NodeStatus& m, StatusSample& o) noexcept {
   o.lateness_hist = m.lateness_hist();
   o.jitter_p50_ns = m.jitter_p50_ns();
   o.jitter_p99_ns = m.jitter_p99_ns();
+  o.deadline_misses = m.deadline_misses();
   o.fault_code = m.fault_code();
   o.message = m.message();
   o.name.back() = '\0';
@@ -386,6 +387,7 @@ bool ToIdl(const StatusSample& s, idl::NodeStatus& m) noexcept {
   m.lateness_hist(s.lateness_hist);
   m.jitter_p50_ns(s.jitter_p50_ns);
   m.jitter_p99_ns(s.jitter_p99_ns);
+  m.deadline_misses(s.deadline_misses);
   m.fault_code(s.fault_code);
   m.message(s.message);
   return true;

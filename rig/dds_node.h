@@ -26,6 +26,13 @@
 
 namespace clearrig::rig {
 
+/// A deadline period as a DDS duration (`period` <= 0: infinite).
+inline eprosima::fastrtps::Duration_t DeadlineDuration(std::chrono::nanoseconds period) {
+  if (period.count() <= 0) return eprosima::fastrtps::c_TimeInfinite;
+  const auto ns = period.count();
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000));
+}
+
 /// Options of a DdsNode. Plain struct.
 struct DdsNodeOptions {
   int domain = 0;                               ///< DDS domain id (one per rig)
@@ -96,6 +103,12 @@ class Writer {
   bool AssertLiveliness() {
     return writer_->assert_liveliness() == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
+  /// Sets the offered deadline period (`period` <= 0: infinite). Returns false when refused.
+  bool SetDeadline(std::chrono::nanoseconds period) {
+    auto q = writer_->get_qos();
+    q.deadline().period = DeadlineDuration(period);
+    return writer_->set_qos(q) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
   /// Number of matched readers now.
   int matched() const {
     eprosima::fastdds::dds::PublicationMatchedStatus st;
@@ -144,6 +157,12 @@ class Reader {
     eprosima::fastrtps::Duration_t d(static_cast<int32_t>(ns / 1000000000),
                                      static_cast<uint32_t>(ns % 1000000000));
     return reader_->wait_for_unread_message(d);
+  }
+  /// Sets the requested deadline period (`period` <= 0: infinite). Returns false when refused.
+  bool SetDeadline(std::chrono::nanoseconds period) {
+    auto q = reader_->get_qos();
+    q.deadline().period = DeadlineDuration(period);
+    return reader_->set_qos(q) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
   /// Number of matched writers now.
   int matched() const {

@@ -4,6 +4,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <thread>
@@ -110,6 +112,15 @@ class PlantNode {
     const uint64_t run = plant_.config().run_id;
     bus_.BeginTrace(run);
     uint64_t last_frame_step = 0, last_answer_step = 0;  // real time: the tail of the trace
+    // Real time: request the actuator deadline at kDeadlinePeriods frame periods (the SCAS offers
+    // one period since its configuration); kSilentDeadlines consecutive misses while frames go
+    // out make a silent SCAS a rig fault. Counted from the last answer (or injected frame drop).
+    const uint64_t divider = static_cast<uint64_t>(plant_.config().frame_divider);
+    if (!lockstep) bus_.SetActuatorDeadline(std::chrono::nanoseconds(kDeadlinePeriods * plant_.config().frame_period_ns()));
+    const int misses_at_start = bus_.ActuatorDeadlineMisses();
+    status_.deadline_misses = 0;
+    int misses_base = misses_at_start;
+    const int silent_deadlines = SilentDeadlines();
     while (!plant_.done()) {
       if (!lockstep) {  // absolute-deadline loop
         next.tv_nsec += period_ns;
@@ -144,12 +155,21 @@ class PlantNode {
         plant_.Command(a.u_cmd);
       } else if (!lockstep) {
         ActuatorSample a;
+        const int misses = bus_.ActuatorDeadlineMisses();
         while (bus_.Take(a)) {
           if (a.run_id == run) {
             bus_.Trace(a);
             plant_.Command(a.u_cmd);
             last_answer_step = a.step;
+            misses_base = misses;
           }
+        }
+        if (!frame && plant_.step() % divider == 0) misses_base = misses;  // injected frame drop
+        status_.deadline_misses = static_cast<uint64_t>(misses - misses_at_start);
+        if (misses - misses_base >= silent_deadlines) {
+          code = kFaultScasSilent;
+          msg = "rig fault: SCAS silent for " + std::to_string(silent_deadlines) + " frame deadlines";
+          break;
         }
         if (bus_.AliveActuatorWriters() == 0 && plant_.step() > 0) {
           code = kFaultScasSilent;
@@ -185,6 +205,10 @@ class PlantNode {
           }
         }
       }
+    }
+    if (!lockstep) {
+      status_.deadline_misses = static_cast<uint64_t>(bus_.ActuatorDeadlineMisses() - misses_at_start);
+      bus_.SetActuatorDeadline(std::chrono::nanoseconds(0));  // infinite again (between runs)
     }
     // The last block before the final status: the driver takes the end of the run from status.
     bus_.EndTrace();
@@ -256,6 +280,21 @@ class PlantNode {
   RigBus bus_;
   PlantEmulator plant_;
   LoopStats stats_;
+  /// Real time: the requested actuator deadline in frame periods. At exactly one period every
+  /// answer that comes a microsecond late is a miss (measured: 351 misses in a healthy 350-frame
+  /// run at 500 Hz); two periods leave a period of jitter.
+  static constexpr int64_t kDeadlinePeriods = 2;
+  /// Real time: a SCAS silent for kSilentDeadlines consecutive missed deadlines, and at least
+  /// kSilentMinS, is a rig fault: 100 ms at 500 Hz and 1 kHz, 200 ms at 100 Hz; well inside the
+  /// 0.5 s liveliness lease, and not tripped by a 40 ms preemption on a loaded 2-core machine
+  /// (seen with a bound of 40 ms while a build ran).
+  static constexpr int kSilentDeadlines = 10;
+  static constexpr double kSilentMinS = 0.1;
+  /// The silence bound of the configured run, in missed deadlines.
+  int SilentDeadlines() const {
+    const double deadline_s = static_cast<double>(kDeadlinePeriods * plant_.config().frame_period_ns()) * 1e-9;
+    return std::max(kSilentDeadlines, static_cast<int>(std::ceil(kSilentMinS / deadline_s)));
+  }
   StatusSample status_;
   bool configured_ = false;
   bool shutdown_ = false;

@@ -205,6 +205,11 @@ void RigBus::AssertLiveliness() {
   if (actuators_w_) actuators_w_->AssertLiveliness();
 }
 int RigBus::AliveActuatorWriters() const { return actuators_r_ ? actuators_r_->alive_writers() : 0; }
+bool RigBus::SetActuatorDeadline(std::chrono::nanoseconds period) {
+  if (actuators_w_) return actuators_w_->SetDeadline(period);
+  if (actuators_r_) return actuators_r_->SetDeadline(period);
+  return false;
+}
 int RigBus::ActuatorDeadlineMisses() const { return actuators_r_ ? actuators_r_->deadline_misses() : 0; }
 
 }  // namespace clearrig::rig

@@ -63,6 +63,12 @@ class RigBus {
   int AliveActuatorWriters() const;
   /// Plant: requested-deadline misses on the actuator reader so far.
   int ActuatorDeadlineMisses() const;
+  /// Deadline of the actuator topic (`period` <= 0: infinite): the SCAS's offered deadline on
+  /// its writer, the plant's requested deadline on its reader. DDS matches a writer to a reader
+  /// only while offered <= requested, so the SCAS sets its offer when a run is configured
+  /// (before READY) and the plant requests it only from START to the end of the run.
+  /// Not real-time safe (a QoS change); false when refused.
+  bool SetActuatorDeadline(std::chrono::nanoseconds period);
   /// Waits until the role's peers are matched (frames written before a volatile reader matched
   /// are lost). Plant: the SCAS on sensors, SCAS and driver on pilot, the driver on trace, a SCAS
   /// writer on actuators. SCAS: the plant on actuators, plant writers on sensors and pilot.

@@ -127,6 +127,11 @@ struct RunConfig {
 
   /// Plant step (s).
   double dt_s() const { return 1.0 / plant_rate_hz; }
+  /// Sensor-frame period (ns): the deadline of the frame topics in a real-time run. Plant and
+  /// SCAS compute it with this one function so that offered and requested deadlines are equal.
+  int64_t frame_period_ns() const {
+    return static_cast<int64_t>(1e9 * static_cast<double>(frame_divider) / plant_rate_hz);
+  }
 };
 
 /// Throws std::invalid_argument naming the field when the configuration is out of the IDL
@@ -214,6 +219,7 @@ struct StatusSample {
   std::array<uint64_t, kHistBins> lateness_hist{};  ///< bins (us): <1,<2,<5,<10,<20,<50,<100,>=100
   double jitter_p50_ns = 0.0;
   double jitter_p99_ns = 0.0;
+  uint64_t deadline_misses = 0;  ///< real-time runs: missed frame deadlines this run
   uint32_t fault_code = 0;
   std::array<char, 64> message{};
 };

@@ -39,6 +39,10 @@ class ScasNode {
           pilots_.fill(PilotSample{});
           pilot_valid_.fill(false);
           status_.run_id = c.run_id;
+          // Real time: offer the actuator deadline at the frame period before READY (the plant
+          // requests it from START on; DDS matches only while offered <= requested). Lockstep
+          // has no period: infinite, so no deadline timer runs per frame.
+          bus_.SetActuatorDeadline(std::chrono::nanoseconds(c.mode == StepMode::kRealtime ? c.frame_period_ns() : 0));
           // READY only once the frame topics are matched both ways (bounded wait): frames
           // written before a volatile reader matched would be lost.
           bus_.WaitMatched(opt_.step_timeout);

@@ -1,4 +1,5 @@
-// Every fault injection changes the rig trace the way it should (real processes, lockstep).
+// Every fault injection changes the rig trace the way it should (real processes, lockstep
+// unless stated).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -89,6 +90,23 @@ TEST(RigFaultInjection, dropped_frames_are_not_published_and_the_run_continues) 
   EXPECT_EQ(r.sensors.size(), kSteps - (kEnd - kStart));
   EXPECT_EQ(At(r, kStart + 10), nullptr);
   EXPECT_NE(At(r, kEnd), nullptr);
+  EXPECT_NE(At(r, kSteps - 1), nullptr);
+}
+
+TEST(RigFaultInjection, a_real_time_frame_dropout_longer_than_the_silence_bound_is_not_a_rig_fault) {
+  // GIVEN a 500 Hz real-time run whose frames 400..599 are dropped (0.4 s without a sensor
+  // frame, and so without an answer: ten times the 40 ms silent-SCAS bound)
+  auto& env = test::RigEnv::Get();
+  env.Heal();
+  rig::RunConfig c = test::QtwPoint("15", kSteps);
+  c.mode = rig::StepMode::kRealtime;
+  c.plant_rate_hz = 500.0;
+  c.faults = {{rig::FaultKind::kFrameDrop, 0, kStart, kEnd, 0.0}};
+  const rig::Recording r = env.client().Fly(c);
+  // THEN the plant does not blame the SCAS for the frames it dropped itself
+  EXPECT_EQ(r.outcome, rig::RunOutcome::kCompleted) << r.message;
+  EXPECT_EQ(r.sensors.size(), kSteps - (kEnd - kStart));
+  EXPECT_EQ(At(r, kStart + 10), nullptr);
   EXPECT_NE(At(r, kSteps - 1), nullptr);
 }
 

@@ -152,6 +152,16 @@ TEST(RigRealTime, a_500_hz_run_records_every_frame_and_replays_through_the_law_e
   // AND the SCAS answered every frame (the answer to the last one is recorded too)
   ASSERT_EQ(rec.actuators.size(), 350u);
   for (size_t i = 0; i < rec.actuators.size(); ++i) ASSERT_EQ(rec.actuators[i].step, i);
+  // AND the plant reports its loop and deadline statistics: a healthy SCAS misses (almost) no
+  // actuator deadline (requested at 2 frame periods; 0 of 350 on a quiet machine)
+  bool plant_seen = false;
+  for (const auto& [id, v] : env.client().nodes()) {
+    if (v.status.kind != rig::NodeKind::kPlant || v.status.run_id != rec.config.run_id) continue;
+    plant_seen = true;
+    EXPECT_EQ(v.status.loops, 350u);
+    EXPECT_LT(v.status.deadline_misses, 35u);
+  }
+  EXPECT_TRUE(plant_seen);
   // AND replaying the recorded frames through the law reproduces the SCAS's answers exactly
   const auto replayed = rig::ReplayScas(rec);
   ASSERT_EQ(replayed.size(), rec.actuators.size());
@@ -160,6 +170,41 @@ TEST(RigRealTime, a_500_hz_run_records_every_frame_and_replays_through_the_law_e
       ASSERT_EQ(replayed[k].u_cmd[static_cast<size_t>(i)], rec.actuators[k].u_cmd[static_cast<size_t>(i)]) << "step " << k;
     }
   }
+}
+
+TEST(RigFault, a_scas_killed_mid_real_time_run_is_caught_by_the_frame_deadline_before_its_lease) {
+  auto& env = test::RigEnv::Get();
+  env.Heal();
+  // GIVEN a healthy real-time run at 500 Hz: deadline requested at the 2 ms frame period
+  rig::RunConfig c = test::QtwPoint("15", 5000);  // 10 s if nothing happens
+  c.mode = rig::StepMode::kRealtime;
+  c.plant_rate_hz = 500.0;
+  std::atomic<int64_t> killed_ns{0};
+  std::thread killer([&env, &killed_ns] {
+    std::this_thread::sleep_for(600ms);
+    env.local().scas().Signal(SIGKILL);
+    killed_ns = std::chrono::steady_clock::now().time_since_epoch().count();
+  });
+  // WHEN rig-scas is killed 0.6 s into it
+  const rig::Recording rec = env.client().Fly(c);
+  const int64_t back_ns = std::chrono::steady_clock::now().time_since_epoch().count();
+  killer.join();
+  // THEN the run is a rig fault found by the deadline (25 missed 4 ms deadlines = 100 ms), not
+  // by the 0.5 s liveliness lease, and the driver has it well within the lease
+  EXPECT_EQ(rec.outcome, rig::RunOutcome::kRigFault) << rec.message;
+  EXPECT_NE(rec.message.find("frame deadlines"), std::string::npos) << rec.message;
+  EXPECT_LT(static_cast<double>(back_ns - killed_ns.load()) * 1e-9, 0.45);
+  EXPECT_GT(rec.sensors.size(), 200u);  // it ran in real time until the kill
+  ASSERT_FALSE(rec.actuators.empty());
+  // On the plant's clock: from the last answer to the fault (nominal 100 ms; Fast DDS 2.9 counts
+  // the misses a little faster than one per period: 10 x 4 ms took 31-32 ms in 5 runs)
+  const double silence = static_cast<double>(rec.sensors.back().timestamp_ns - rec.actuators.back().timestamp_ns) * 1e-9;
+  EXPECT_GT(silence, 0.05);
+  EXPECT_LT(silence, 0.3);
+  std::printf("detected %.3f s after the kill, %.3f s after the last answer (plant clock): %s (%zu frames, %zu answers)\n",
+              static_cast<double>(back_ns - killed_ns.load()) * 1e-9, silence, rec.message.c_str(), rec.sensors.size(),
+              rec.actuators.size());
+  env.Heal();
 }
 
 TEST(RigFault, killing_rig_scas_mid_run_gives_a_rig_fault_and_a_restarted_scas_is_picked_up) {
