@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -214,6 +215,83 @@ TEST(RigCampaignCli, random_hil_points_are_reproducible_and_give_a_clopper_pears
   EXPECT_EQ(params[0], params[1]) << "the same seed must fly the same points";
   EXPECT_NE(params[0][0], params[0][1]);
   std::filesystem::remove(yaml);
+}
+
+struct JudgedRun {
+  std::string verdict;
+  double margin, model_margin;
+  int model_pass;
+};
+
+std::vector<JudgedRun> Judged(const std::string& db) {
+  sqlite3* h = nullptr;
+  sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(h, "SELECT verdict, margin, model_margin, model_pass FROM hil_runs ORDER BY point_index", -1, &s, nullptr);
+  std::vector<JudgedRun> out;
+  while (sqlite3_step(s) == SQLITE_ROW) {
+    out.push_back({reinterpret_cast<const char*>(sqlite3_column_text(s, 0)), sqlite3_column_double(s, 1),
+                   sqlite3_column_double(s, 2), sqlite3_column_int(s, 3)});
+  }
+  sqlite3_finalize(s);
+  sqlite3_close(h);
+  return out;
+}
+
+TEST(RigCampaignCli, a_real_time_hil_stage_flies_at_the_plant_rate_and_agrees_with_lockstep) {
+  // GIVEN two points with a 2 s pitch-step criterion, flown once in lockstep and once in real
+  // time at 200 Hz (noise-free)
+  const std::string base = R"(campaign: rig-rt-test
+model: {builtin: qtw}
+scas: baseline
+parameters:
+  - {name: tilt_deg, range: [0, 90], nominal: 15}
+criteria:
+  - name: pitch_step
+    type: step_response
+    amplitude_rad: 0.05
+    duration_s: 2
+    dt_s: 0.02
+    overshoot_pct: 95
+stages:
+  - name: fly
+    method: hil
+    points: named
+    named: [{tilt_deg: 10}, {tilt_deg: 60}]
+rig:
+  plant_rate_hz: 200
+  start_s: 0.5
+)";
+  std::vector<JudgedRun> runs[2];
+  double wall_s[2] = {0, 0};
+  const char* modes[2] = {"lockstep", "realtime"};
+  for (int k = 0; k < 2; ++k) {
+    const std::string yaml = TempPath(std::string("rt-") + modes[k] + ".yaml"), db = TempPath(std::string("rt-") + modes[k] + ".db");
+    std::ofstream(yaml) << base << "  step: " << modes[k] << "\n";
+    std::filesystem::remove(db);
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string cmd = std::string(CLEARANCE_EXE) + " run " + yaml + " --db " + db + " --quiet";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << modes[k];
+    wall_s[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    runs[k] = Judged(db);
+    std::filesystem::remove(yaml);
+    for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(db + ext);
+  }
+  // THEN the real-time stage took real time: 2 points x 2.5 s of flight
+  EXPECT_GT(wall_s[1], 2 * 2.5);
+  // AND both judged every point, with the same verdicts and nearly the same margins (real time
+  // applies the latest answer at the next step instead of the same step: a small extra delay)
+  ASSERT_EQ(runs[0].size(), 2u);
+  ASSERT_EQ(runs[1].size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_NE(runs[1][i].verdict, "rig_fault") << "point " << i;
+    EXPECT_EQ(runs[1][i].verdict, runs[0][i].verdict) << "point " << i;
+    EXPECT_NEAR(runs[1][i].margin, runs[0][i].margin, 0.01) << "point " << i;
+    EXPECT_EQ(runs[1][i].model_pass, runs[0][i].model_pass);
+    std::printf("point %zu: lockstep %s margin %.4f, real time %s margin %.4f, model margin %.4f\n", i,
+                runs[0][i].verdict.c_str(), runs[0][i].margin, runs[1][i].verdict.c_str(), runs[1][i].margin,
+                runs[0][i].model_margin);
+  }
 }
 
 }  // namespace
