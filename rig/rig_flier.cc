@@ -129,18 +129,7 @@ RigFlier::RigFlier(const clearance::CampaignSpec& spec, RigSettings settings, Ri
   law_ = dynamic_cast<const clearance::models::PiRateScas*>(spec_.scas.get());
   if (law_ == nullptr)
     throw InputError(spec_.file, 0, 0, "scas", "the rig flies PI+rate laws (rig-scas); '" + spec_.scas_name + "' is not one");
-  for (const auto& c : spec_.criteria) {
-    if (!c->time_domain()) continue;
-    const std::size_t idx = criteria_.size();
-    criteria_.push_back(c);
-    auto g = std::find_if(groups_.begin(), groups_.end(), [&](const Group& x) { return x.amplitude == c->step_amplitude_rad(); });
-    if (g == groups_.end()) {
-      groups_.push_back(Group{c->step_amplitude_rad(), 0.0, {}});
-      g = groups_.end() - 1;
-    }
-    g->duration = std::max(g->duration, settings_.duration_s > 0 ? settings_.duration_s : c->duration_s());
-    g->criteria.push_back(idx);
-  }
+  default_plan_ = clearance::DefaultHilPlan(spec_);
   // Every channel the settings name must exist on the plant (checked at the nominal point).
   const clearance::StateSpace plant = spec_.model->Linearize(spec_.base);
   auto has = [](const std::vector<std::string>& names, const std::string& n) {
@@ -164,23 +153,40 @@ RigFlier::RigFlier(const clearance::CampaignSpec& spec, RigSettings settings, Ri
       throw f.channel_node->Error("'" + f.channel + "' is not a plant input (inputs: " + known(plant.input_names) + ")");
   }
   try {
-    if (!groups_.empty()) (void)ConfigFor(spec_.space.Nominal(), groups_[0].amplitude, groups_[0].duration);
+    clearance::ManoeuvreSpec step;  // the pitch step of the rig's defaults
+    step.tail_s = 1.0;
+    (void)ConfigFor(spec_.space.Nominal(), step);
   } catch (const std::invalid_argument& e) {
     throw InputError(spec_.file, settings_.node ? settings_.node->line() : 0, 0, "rig", std::string("the nominal point cannot be flown: ") + e.what());
   }
 }
 
 RunConfig RigFlier::ConfigFor(const Eigen::VectorXd& u, double amplitude_rad, double duration_s) const {
+  clearance::ManoeuvreSpec m;
+  m.amplitude_rad = amplitude_rad;
+  m.tail_s = duration_s;
+  RunConfig c = ConfigFor(u, m);
+  c.num_steps = ToStep(settings_.start_s + duration_s, settings_.plant_rate_hz) + 1;
+  return c;
+}
+
+RunConfig RigFlier::ConfigFor(const Eigen::VectorXd& u, const clearance::ManoeuvreSpec& man) const {
   const Eigen::VectorXd p = spec_.ToModel(u);
   RunConfig c = PointConfig(*spec_.model, *law_, p, "hil");
   c.mode = settings_.step;
   c.plant_rate_hz = settings_.plant_rate_hz;
   c.frame_divider = settings_.frame_divider;
-  c.num_steps = ToStep(settings_.start_s + duration_s, settings_.plant_rate_hz) + 1;
+  const bool step = man.kind == clearance::ManoeuvreKind::kPitchStep;
+  const double record_s = step && settings_.duration_s > 0 ? settings_.duration_s : man.record_s();
+  c.num_steps = ToStep(settings_.start_s + record_s, settings_.plant_rate_hz) + 1;
   c.noise_seed = settings_.noise_seed;
-  c.manoeuvre.kind = ManoeuvreKind::kPitchStep;
-  c.manoeuvre.amplitude_rad = amplitude_rad;
+  c.manoeuvre.kind = step ? ManoeuvreKind::kPitchStep : man.kind == clearance::ManoeuvreKind::kDoublet ? ManoeuvreKind::kDoublet
+                                                                                                   : ManoeuvreKind::kSweep;
+  c.manoeuvre.amplitude_rad = man.amplitude_rad;
   c.manoeuvre.start_s = settings_.start_s;
+  c.manoeuvre.duration_s = man.kind == clearance::ManoeuvreKind::kDoublet ? man.half_period_s : man.duration_s;
+  c.manoeuvre.f0_hz = man.f0_hz;
+  c.manoeuvre.f1_hz = man.f1_hz;
   c.sensors.assign(static_cast<std::size_t>(c.model.num_outputs()), SensorModel{});
   for (const auto& [name, m] : settings_.sensors) c.sensors[static_cast<std::size_t>(c.model.OutputIndex(name))] = m;
   c.actuators.assign(static_cast<std::size_t>(c.model.num_inputs()), ActuatorModel{});
@@ -228,79 +234,94 @@ void RigFlier::Heal() {
   client_.WaitForNodes(std::chrono::milliseconds(static_cast<long long>(settings_.node_timeout_s * 1000)));
 }
 
-clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u) {
+clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance::HilPlan& plan) {
   using clearance::HilVerdict;
   clearance::HilRunRecord out;
-  out.verdicts.assign(criteria_.size(), clearance::CriterionVerdict{false, -1.0});
+  out.verdicts.assign(plan.criteria.size(), clearance::CriterionVerdict{false, -1.0});
+  std::vector<bool> judged(plan.criteria.size(), false);
   out.margin = std::numeric_limits<double>::infinity();
+  const clearance::StateSpace model = clearance::ModelCommandResponse(spec_, u);  // the sweep criteria compare with it
   clearance::JsonWriter runs;
   runs.BeginArray();
   bool failed = false, faulted = false;
-  Recording first;
-  for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
-    const Group& g = groups_[gi];
-    RunConfig c = ConfigFor(u, g.amplitude, g.duration);
+  std::vector<Recording> flown;  // for the stored trace
+  for (std::size_t ri = 0; ri < plan.runs.size(); ++ri) {
+    const clearance::HilPlanRun& r = plan.runs[ri];
+    RunConfig c = ConfigFor(u, r.manoeuvre);
     const auto t0 = std::chrono::steady_clock::now();
     Recording rec = client_.Fly(std::move(c));
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    runs.BeginObject().Key("amplitude_rad").Number(g.amplitude).Key("steps").Int(static_cast<long long>(rec.config.num_steps));
+    runs.BeginObject().Key("manoeuvre").Raw(clearance::ManoeuvreJson(r.manoeuvre));
+    runs.Key("amplitude_rad").Number(r.manoeuvre.amplitude_rad).Key("steps").Int(static_cast<long long>(rec.config.num_steps));
     runs.Key("run_id").Int(static_cast<long long>(rec.config.run_id)).Key("outcome").String(RunOutcomeName(rec.outcome));
     runs.Key("frames").Int(static_cast<long long>(rec.sensors.size())).Key("wall_s").Number(wall);
     runs.Key("steps_per_s").Number(wall > 0 ? static_cast<double>(rec.sensors.size() * static_cast<std::size_t>(rec.config.frame_divider)) / wall : 0.0);
     if (!rec.message.empty()) runs.Key("message").String(rec.message);
-    runs.EndObject();
     if (rec.outcome == RunOutcome::kRigFault) {
+      runs.EndObject();
       faulted = true;
       out.verdict = HilVerdict::kRigFault;
       out.fault = rec.message;
       out.margin = std::numeric_limits<double>::quiet_NaN();
       out.verdicts.clear();
       Heal();
-      first = std::move(rec);
+      flown.push_back(std::move(rec));
       break;
     }
-    if (rec.outcome == RunOutcome::kDiverged) {
-      for (std::size_t ci : g.criteria) out.verdicts[ci] = {false, -1.0};
-      failed = true;
-    } else {
-      const clearance::ResponseTrace trace = JudgedTrace(rec, settings_.start_s);
-      for (std::size_t ci : g.criteria) {
-        out.verdicts[ci] = criteria_[ci]->EvaluateTrace(trace);
-        failed = failed || !out.verdicts[ci].pass;
-      }
+    std::vector<clearance::CriterionVerdict> v(r.criteria.size(), clearance::CriterionVerdict{false, -1.0});
+    std::string metrics = "{}";
+    if (rec.outcome != RunOutcome::kDiverged)  // a diverged plant fails every criterion of the run with margin -1
+      v = clearance::JudgeFlownRun(plan, ri, JudgedTrace(rec, settings_.start_s), model, &metrics);
+    runs.Key("verdicts").BeginObject();
+    for (std::size_t k = 0; k < r.criteria.size(); ++k) {
+      const std::size_t ci = r.criteria[k];
+      runs.Key(plan.criteria[ci]->name()).BeginObject().Key("pass").Bool(v[k].pass).Key("margin").Number(v[k].margin).EndObject();
+      clearance::CriterionVerdict& worst = out.verdicts[ci];  // the worst over the runs judging the criterion
+      worst = judged[ci] ? clearance::CriterionVerdict{worst.pass && v[k].pass, std::min(worst.margin, v[k].margin)} : v[k];
+      judged[ci] = true;
+      failed = failed || !v[k].pass;
     }
-    if (gi == 0) first = std::move(rec);
+    runs.EndObject().Key("metrics").Raw(metrics).EndObject();
+    flown.push_back(std::move(rec));
   }
   runs.EndArray();
   if (!faulted) {
     out.verdict = failed ? HilVerdict::kFail : HilVerdict::kPass;
     for (const auto& v : out.verdicts) out.margin = std::min(out.margin, v.margin);
   }
-  // Downsampled trace of the first run (commanded and true attitude, measured attitude, rate, commands).
-  const RunConfig& c = first.config;
-  if (!first.sensors.empty()) {
-    out.channel_names = {"theta_cmd_rad", "theta_rad", "theta_meas_rad", "q_meas_rad_s"};
-    for (int e : c.law.effector_inputs) out.channel_names.push_back(c.model.input_names[static_cast<std::size_t>(e)] + "_cmd_pct");
-    const std::size_t n = first.sensors.size();
+  // Downsampled trace of every run, one after the other (step and time continue across runs):
+  // commanded and true attitude, measured attitude, rate, commands.
+  std::vector<double> trace_from_s;
+  uint64_t step0 = 0;
+  for (const Recording& rec : flown) {
+    const RunConfig& c = rec.config;
+    trace_from_s.push_back(static_cast<double>(step0) / c.plant_rate_hz);
+    if (rec.sensors.empty()) continue;
+    if (out.channel_names.empty()) {
+      out.channel_names = {"theta_cmd_rad", "theta_rad", "theta_meas_rad", "q_meas_rad_s"};
+      for (int e : c.law.effector_inputs) out.channel_names.push_back(c.model.input_names[static_cast<std::size_t>(e)] + "_cmd_pct");
+    }
+    const std::size_t n = rec.sensors.size();
     const std::size_t stride = std::max<std::size_t>(1, (n + static_cast<std::size_t>(settings_.trace_samples) - 1) /
                                                             static_cast<std::size_t>(settings_.trace_samples));
-    const clearance::ResponseTrace judged = JudgedTrace(first, 0.0);  // true attitude over the whole run
+    const clearance::ResponseTrace judged_all = JudgedTrace(rec, 0.0);  // true attitude over the whole run
     for (std::size_t k = 0; k < n; k += stride) {
-      const SensorSample& s = first.sensors[k];
+      const SensorSample& s = rec.sensors[k];
       clearance::HilTraceSample ts;
-      ts.step = static_cast<std::int64_t>(s.step);
-      ts.time_s = static_cast<double>(s.step) / c.plant_rate_hz;
-      ts.values = {judged.command[k], judged.response[k], s.y[static_cast<std::size_t>(c.theta_output)],
+      ts.step = static_cast<std::int64_t>(step0 + s.step);
+      ts.time_s = static_cast<double>(step0 + s.step) / c.plant_rate_hz;
+      ts.values = {judged_all.command[k], judged_all.response[k], s.y[static_cast<std::size_t>(c.theta_output)],
                    s.y[static_cast<std::size_t>(c.q_output)]};
-      const ActuatorSample* a = k < first.actuators.size() && first.actuators[k].step == s.step ? &first.actuators[k] : nullptr;
+      const ActuatorSample* a = k < rec.actuators.size() && rec.actuators[k].step == s.step ? &rec.actuators[k] : nullptr;
       for (int e : c.law.effector_inputs) ts.values.push_back(a ? a->u_cmd[static_cast<std::size_t>(e)] : std::numeric_limits<double>::quiet_NaN());
       out.trace.push_back(std::move(ts));
     }
+    step0 += c.num_steps;
   }
   clearance::JsonWriter d;
   d.BeginObject().Key("mode").String(settings_.step == StepMode::kLockstep ? "lockstep" : "realtime");
   d.Key("plant_rate_hz").Number(settings_.plant_rate_hz).Key("frame_divider").Int(settings_.frame_divider);
-  d.Key("manoeuvre").BeginObject().Key("kind").String("pitch_step").Key("start_s").Number(settings_.start_s).EndObject();
+  d.Key("start_s").Number(settings_.start_s).Key("trace_from_s").Numbers(trace_from_s);
   d.Key("faults").BeginArray();
   for (const auto& f : settings_.faults) {
     d.BeginObject().Key("kind").String(FaultKindName(f.kind)).Key("channel").String(f.channel);

@@ -56,33 +56,37 @@ RigSettings ParseRigSettings(const clearance::YamlView& rig);
 /// actuator_stuck, actuator_loss, frame_drop, frame_delay.
 const char* FaultKindName(FaultKind k);
 
-/// Flies campaign points on a rig: the point's plant and gains (PointConfig), the pilot step of
-/// each distinct time-domain criterion amplitude, the campaign's sensors/actuators/faults. The
-/// trace is judged on the true attitude (C x + D u of the plant), the stored trace is
-/// downsampled. Not thread-safe (one point at a time, as PointFlier).
+/// Flies campaign points on a rig: the point's plant and gains (PointConfig), each manoeuvre of
+/// the stage's plan (pitch steps, doublets, sweeps; clearance::HilPlan), the campaign's
+/// sensors/actuators/faults. Each trace is judged on the true attitude (C x + D u of the plant)
+/// by the core (clearance::JudgeFlownRun); the stored trace is every run's, downsampled, one
+/// after the other. Not thread-safe (one point at a time, as PointFlier).
 class RigFlier final : public clearance::PointFlier {
  public:
   /// Throws clearance::InputError when the law is not a PI+rate law, a channel named in the
   /// settings does not exist, or the test point cannot be flown (IDL bounds).
   RigFlier(const clearance::CampaignSpec& spec, RigSettings settings, RigClient& client, LocalRig* local);
 
-  clearance::HilRunRecord Fly(const Eigen::VectorXd& u) override;
+  clearance::HilRunRecord Fly(const Eigen::VectorXd& u, const clearance::HilPlan& plan) override;
+  /// Fly(u, plan) with the plan of a stage without `manoeuvres` (pitch steps, DefaultHilPlan).
+  clearance::HilRunRecord Fly(const Eigen::VectorXd& u) { return Fly(u, default_plan_); }
   /// The local nodes to restart after a rig fault (null: attached rig, nothing restarted).
   void set_local(LocalRig* local) { local_ = local; }
 
   /// The run configuration of uncertain point u for a step of `amplitude_rad` flown for
   /// `duration_s` after the start. Throws std::invalid_argument.
   RunConfig ConfigFor(const Eigen::VectorXd& u, double amplitude_rad, double duration_s) const;
-  /// The step-response trace the criteria judge, from a recording flown with ConfigFor: times
-  /// from the step onset, command = pilot command, response = true attitude.
+  /// The run configuration of uncertain point u flying manoeuvre `m` from start_s on: a pitch
+  /// step for the rig's duration_s (when > 0) or m.record_s(), a doublet or sweep for
+  /// m.record_s(). Throws std::invalid_argument.
+  RunConfig ConfigFor(const Eigen::VectorXd& u, const clearance::ManoeuvreSpec& m) const;
+  /// The settings in use.
+  const RigSettings& settings() const { return settings_; }
+  /// The trace the criteria judge, from a recording flown with ConfigFor: times from the
+  /// manoeuvre onset, command = pilot command, response = true attitude.
   static clearance::ResponseTrace JudgedTrace(const Recording& rec, double start_s);
 
  private:
-  struct Group {  // time-domain criteria sharing one step amplitude
-    double amplitude = 0.0;
-    double duration = 0.0;
-    std::vector<std::size_t> criteria;  // indices into criteria_
-  };
   void Heal();
 
   const clearance::CampaignSpec& spec_;
@@ -90,8 +94,7 @@ class RigFlier final : public clearance::PointFlier {
   RigClient& client_;
   LocalRig* local_;
   const clearance::models::PiRateScas* law_ = nullptr;
-  std::vector<clearance::CriterionPtr> criteria_;
-  std::vector<Group> groups_;
+  clearance::HilPlan default_plan_;
 };
 
 /// Where the rig nodes and the profile come from.

@@ -228,6 +228,19 @@ std::vector<std::string> CampaignSpec::CriterionNames() const {
   return out;
 }
 
+std::vector<CriterionPtr> CampaignSpec::ModelCriteria() const {
+  std::vector<CriterionPtr> out;
+  for (const auto& c : criteria)
+    if (!c->manoeuvre_only()) out.push_back(c);
+  return out;
+}
+
+std::vector<std::string> CampaignSpec::ModelCriterionNames() const {
+  std::vector<std::string> out;
+  for (const auto& c : ModelCriteria()) out.push_back(c->name());
+  return out;
+}
+
 int CampaignSpec::CriterionIndex(const std::string& criterion) const {
   for (std::size_t i = 0; i < criteria.size(); ++i)
     if (criteria[i]->name() == criterion) return static_cast<int>(i);

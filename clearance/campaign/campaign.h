@@ -55,6 +55,11 @@ struct CampaignSpec {
   std::vector<std::string> ParameterNames() const;
   /// Names of the criteria.
   std::vector<std::string> CriterionNames() const;
+  /// The criteria judged on the linear model by every stage: all but those judged only on a
+  /// hil stage's manoeuvres (doublet_response, frequency_response).
+  std::vector<CriterionPtr> ModelCriteria() const;
+  /// Names of ModelCriteria().
+  std::vector<std::string> ModelCriterionNames() const;
   /// Index of a criterion by name; throws std::out_of_range.
   int CriterionIndex(const std::string& criterion) const;
 };

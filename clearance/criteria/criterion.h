@@ -9,6 +9,7 @@
 
 #include <Eigen/Dense>
 
+#include "clearance/criteria/manoeuvre.h"
 #include "clearance/lti/state_space.h"
 #include "clearance/models/scas.h"
 #include "clearance/poly/d_region.h"
@@ -65,6 +66,26 @@ class Criterion {
   virtual double step_amplitude_rad() const { return 0.0; }
   /// Duration of the simulated/flown manoeuvre (s).
   virtual double duration_s() const { return 0.0; }
+
+  /// True when the criterion judges flown manoeuvres of kind `k` in a hil stage (step_response:
+  /// pitch_step; doublet_response: doublet; frequency_response: sweep).
+  virtual bool judges(ManoeuvreKind /*k*/) const { return false; }
+  /// True when the criterion is judged only on a hil stage's manoeuvres (doublet, sweep): the
+  /// model-only stages (nominal, grid, probabilistic, ...) skip it.
+  virtual bool manoeuvre_only() const { return false; }
+  /// Why this criterion cannot judge manoeuvre `m` (e.g. a return time longer than the record, a
+  /// frequency outside the sweep band), or "" when it can. Checked when a hil stage is built.
+  virtual std::string CheckManoeuvre(const ManoeuvreSpec& /*m*/) const { return ""; }
+  /// Verdict on a trace of manoeuvre `m` (times from the onset). `model` is the linear model's
+  /// command -> response at the same point (criteria comparing with it need it; may be null
+  /// otherwise). When `metrics_json` is given it receives the metrics as a JSON object text.
+  /// Default: EvaluateTrace(trace). Throws std::logic_error when the criterion does not judge m.
+  virtual CriterionVerdict EvaluateManoeuvre(const ResponseTrace& trace, const ManoeuvreSpec& m,
+                                             const StateSpace* model, std::string* metrics_json) const;
+  /// Verdict of the linear closed loop flying manoeuvre `m` (simulated exactly at the criterion's
+  /// dt_s). Default: Evaluate(point). An unstable loop fails with margin -1.
+  virtual CriterionVerdict EvaluateManoeuvreOnModel(const LoopPoint& point, const ManoeuvreSpec& m,
+                                                    std::string* metrics_json) const;
 };
 
 using CriterionPtr = std::shared_ptr<const Criterion>;
@@ -75,5 +96,16 @@ using CriterionPtr = std::shared_ptr<const Criterion>;
 ResponseTrace SimulateStep(const models::ClosedLoop& loop, const std::string& command_input,
                            const std::string& response_output, double amplitude, double duration_s,
                            double dt_s);
+
+/// The SISO command -> response channel of the loop, signed so that its steady-state gain is
+/// positive (a nose-up command gives a nose-up response whatever the effector sign convention).
+/// Throws std::invalid_argument when a channel is missing.
+StateSpace CommandResponse(const models::ClosedLoop& loop, const std::string& command_input,
+                           const std::string& response_output);
+
+/// Simulates the SISO system `siso` (zero initial state) flying manoeuvre `m` for record_s
+/// seconds, command sampled every dt_s and held between samples (exact ZOH). Times from the
+/// onset. Throws std::invalid_argument for a non-SISO system or dt_s <= 0.
+ResponseTrace SimulateManoeuvre(const StateSpace& siso, const ManoeuvreSpec& m, double record_s, double dt_s);
 
 }  // namespace clearance

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "clearance/criteria/manoeuvre_criteria.h"
 #include "clearance/lti/freq_response.h"
 #include "clearance/lti/hinf.h"
 #include "clearance/lti/interconnect.h"
@@ -118,17 +119,8 @@ class MarginsCriterion final : public Base {
 // The attitude response to the pilot command, signed so that its steady-state gain is
 // positive (a nose-up command gives a nose-up response whatever the effector sign convention,
 // e.g. MH1000 elevon-down-positive).
-StateSpace CommandResponse(const LoopPoint& point, const std::string& who) {
-  const models::ClosedLoop& loop = RequireLoop(point, who);
-  const int in = loop.system.InputIndex(point.command_input);
-  const int out = loop.system.OutputIndex(point.response_output);
-  StateSpace g = SelectChannels(loop.system, std::vector<int>{in}, std::vector<int>{out});
-  const Eigen::MatrixXcd g0 = FreqResponse(g, std::complex<double>(0.0, 1e-6));
-  if (g0(0, 0).real() < 0) {
-    g.c = -g.c;
-    g.d = -g.d;
-  }
-  return g;
+StateSpace LoopCommandResponse(const LoopPoint& point, const std::string& who) {
+  return clearance::CommandResponse(RequireLoop(point, who), point.command_input, point.response_output);
 }
 
 class BandwidthCriterion final : public Base {
@@ -139,7 +131,7 @@ class BandwidthCriterion final : public Base {
   std::string margin_unit() const override { return "-"; }
   bool needs_loop() const override { return true; }
   CriterionVerdict Evaluate(const LoopPoint& point) const override {
-    const StateSpace g = CommandResponse(point, name());
+    const StateSpace g = LoopCommandResponse(point, name());
     if (!IsStable(g.a)) return {false, -1.0};
     const PitchBandwidth bw = ComputePitchBandwidth(g, CriterionGrid());
     double margin = WindowMargin(bw.bandwidth_rad_s, bw_lo_, bw_hi_);
@@ -189,6 +181,7 @@ class StepResponseCriterion final : public Base {
   std::string margin_unit() const override { return "-"; }
   bool needs_loop() const override { return true; }
   bool time_domain() const override { return true; }
+  bool judges(ManoeuvreKind k) const override { return k == ManoeuvreKind::kPitchStep; }
   double step_amplitude_rad() const override { return spec_.amplitude_rad; }
   double duration_s() const override { return spec_.duration_s; }
   CriterionVerdict Evaluate(const LoopPoint& point) const override {
@@ -230,7 +223,8 @@ std::string RequireName(const YamlView& entry) {
 
 const std::vector<std::string>& CriterionTypes() {
   static const std::vector<std::string> kTypes = {"d_region", "modal", "margins", "bandwidth",
-                                                  "weighted_sensitivity", "step_response"};
+                                                  "weighted_sensitivity", "step_response",
+                                                  "doublet_response", "frequency_response"};
   return kTypes;
 }
 
@@ -398,6 +392,8 @@ CriterionPtr ParseCriterion(const YamlView& entry) {
       wv.Finish();
     }
     c = MakeWeightedSensitivityCriterion(name, set, w);
+  } else if (type == "doublet_response" || type == "frequency_response") {
+    c = ParseManoeuvreCriterion(name, type, entry);
   } else {  // step_response
     StepSpec s;
     s.amplitude_rad = entry.Double("amplitude_rad", s.amplitude_rad);

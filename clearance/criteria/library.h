@@ -9,6 +9,9 @@
 //   type: weighted_sensitivity weights: WP0  |  weight: {k_hf: 0.3, z: 1.2, p: 0.005}
 //   type: step_response        amplitude_rad, duration_s, dt_s, overshoot_pct, rise_time_s,
 //                              settling_time_s, settling_band_pct, steady_state_error, envelope
+//   type: doublet_response     return_band_pct, return_time_s, peak_pct, dt_s  (hil doublets)
+//   type: frequency_response   frequencies_hz | points, gain_error_db, phase_error_deg, peak_db,
+//                              dt_s  (hil sweeps; clearance/criteria/manoeuvre_criteria.h)
 
 #include <array>
 #include <cmath>

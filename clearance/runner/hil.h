@@ -1,8 +1,9 @@
 #pragma once
-// The rig side of the `hil` method: something that flies one parameter point on a HIL rig and
-// returns the judged run with its trace. Implemented by clearrig::rig::RigFlier (rig/), which
-// configures rig-plant, waits for both nodes, flies the manoeuvre over DDS and judges the
-// time-domain criteria on the recorded trace. The core never sees DDS.
+// The rig side of the `hil` method: the plan of manoeuvres a stage flies at each point, the
+// judging of a flown run, and something that flies one parameter point on a HIL rig and
+// returns the judged run with its trace. The flier is implemented by clearrig::rig::RigFlier
+// (rig/), which configures rig-plant, waits for both nodes, flies each manoeuvre over DDS and
+// judges the recorded trace with JudgeFlownRun. The core never sees DDS.
 
 #include <cstdint>
 #include <string>
@@ -11,9 +12,50 @@
 #include <Eigen/Dense>
 
 #include "clearance/campaign/campaign.h"
+#include "clearance/criteria/criterion.h"
+#include "clearance/runner/evaluator.h"
 #include "clearance/runner/records.h"
 
 namespace clearance {
+
+/// One run of a plan: the manoeuvre flown and the plan's criteria that judge it. Plain struct.
+struct HilPlanRun {
+  ManoeuvreSpec manoeuvre;             ///< pitch_step: amplitude and record (tail_s) of its step criteria
+  std::vector<std::size_t> criteria;   ///< indices into HilPlan::criteria
+};
+
+/// What a hil stage flies at each point. Plain struct.
+struct HilPlan {
+  std::vector<CriterionPtr> criteria;  ///< the stage's criteria (HilRunRecord::verdicts order)
+  std::vector<HilPlanRun> runs;        ///< in flying order
+};
+
+/// Builds the plan of `manoeuvres` (in order; `nodes` the matching YAML entries for errors):
+/// pitch_step gives one run per distinct step_response amplitude (recorded for the longest
+/// duration_s of those criteria); a doublet or sweep one run judged by every criterion that
+/// judges its kind. Throws InputError at the entry when no criterion judges a manoeuvre, a
+/// criterion cannot judge it (Criterion::CheckManoeuvre) or the list is empty.
+HilPlan MakeHilPlan(const CampaignSpec& campaign, const std::vector<ManoeuvreSpec>& manoeuvres,
+                    const std::vector<YamlView>& nodes);
+/// The plan of a stage without `manoeuvres`: pitch steps for the step_response criteria
+/// (empty runs when the campaign has none).
+HilPlan DefaultHilPlan(const CampaignSpec& campaign);
+
+/// The linear model's command -> response channel at uncertain point u (campaign parameter
+/// order), signed for a positive steady-state gain (CommandResponse).
+StateSpace ModelCommandResponse(const CampaignSpec& campaign, const Eigen::VectorXd& u);
+
+/// Verdicts of plan run `run`'s criteria (same order as HilPlanRun::criteria) on a flown trace
+/// (times from the onset, response = true attitude); `model` = ModelCommandResponse at the
+/// point. `metrics_json` (optional) receives {"criterion": {metrics...}, ...}.
+std::vector<CriterionVerdict> JudgeFlownRun(const HilPlan& plan, std::size_t run, const ResponseTrace& trace,
+                                            const StateSpace& model, std::string* metrics_json);
+
+/// The plan flown on the linear model at u: one verdict per plan criterion (the worst over the
+/// runs judging it; pitch steps as Criterion::Evaluate, doublets and sweeps simulated at the
+/// criterion's dt_s). `runs_json` (optional) receives the per-run verdicts as a JSON array.
+Evaluation EvaluatePlanOnModel(const HilPlan& plan, const CampaignSpec& campaign, const Eigen::VectorXd& u,
+                               std::string* runs_json);
 
 /// Flies points on a rig. Not thread-safe: the runner flies one point at a time.
 class PointFlier {
@@ -23,12 +65,13 @@ class PointFlier {
   PointFlier& operator=(const PointFlier&) = delete;
   virtual ~PointFlier() = default;
 
-  /// Flies uncertain point `u` (campaign parameter order) with the campaign's time-domain
-  /// criteria and returns the run: verdict pass/fail/rig_fault, margin, per-criterion verdicts,
-  /// fault text, details_json, channel names and the downsampled trace. model_* fields are
-  /// filled by the method, not here. Never throws for a rig fault (returns kRigFault); throws
+  /// Flies uncertain point `u` (campaign parameter order), every run of `plan`, and returns the
+  /// point's record: verdict pass/fail/rig_fault, margin, one verdict per plan criterion (the
+  /// worst over its runs), fault text, details_json (each run's manoeuvre and verdicts),
+  /// channel names and the downsampled trace of every run in turn. model_* fields are filled
+  /// by the method, not here. Never throws for a rig fault (returns kRigFault); throws
   /// std::invalid_argument for a point the rig cannot fly.
-  virtual HilRunRecord Fly(const Eigen::VectorXd& u) = 0;
+  virtual HilRunRecord Fly(const Eigen::VectorXd& u, const HilPlan& plan) = 0;
 };
 
 }  // namespace clearance

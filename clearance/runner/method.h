@@ -75,9 +75,9 @@ class Method {
   virtual std::int64_t PlannedEvaluations() const = 0;
   /// The settings as a JSON object text (stored with the stage).
   virtual std::string SettingsJson() const = 0;
-  /// The criteria the stage's samples carry verdicts for (default: all of the campaign's).
+  /// The criteria the stage's samples carry verdicts for (default: the campaign's model criteria).
   virtual std::vector<std::string> StageCriteria(const CampaignSpec& campaign) const {
-    return campaign.CriterionNames();
+    return campaign.ModelCriterionNames();
   }
   /// True when the stage flies points on the rig.
   virtual bool needs_rig() const { return false; }

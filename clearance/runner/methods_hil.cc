@@ -1,6 +1,7 @@
 // The `hil` method stage: fly named points, the worst cases of an earlier stage, or N random
-// samples on the rig; judge the time-domain criteria on each trace; evaluate the same point on
-// the linear model and report model-rig agreement. A rig fault is retried once, then stored.
+// samples on the rig; at each point fly the stage's manoeuvres (pitch steps, doublets, sweeps),
+// judge their criteria on each trace; fly the same plan on the linear model and report
+// model-rig agreement. A rig fault is retried once, then stored.
 #include <algorithm>
 #include <cmath>
 
@@ -19,9 +20,22 @@ class HilStage final : public Method {
  public:
   HilStage(const StageSpec& s, const CampaignSpec& c) {
     const YamlView& n = s.node;
-    for (const auto& cr : c.criteria)
-      if (cr->time_domain()) criteria_.push_back(cr);
-    if (criteria_.empty()) throw n.Error("a hil stage needs at least one time-domain criterion (type step_response)");
+    if (auto list = n.Find("manoeuvres")) {
+      if (!list->IsSequence() || list->Size() == 0)
+        throw list->Error("expected a non-empty list of manoeuvres: pitch_step, {doublet: {...}}, {sweep: {...}}");
+      std::vector<ManoeuvreSpec> ms;
+      std::vector<YamlView> nodes;
+      for (std::size_t i = 0; i < list->Size(); ++i) {
+        ms.push_back(ParseManoeuvre(list->At(i)));
+        nodes.push_back(list->At(i));
+      }
+      plan_ = MakeHilPlan(c, ms, nodes);
+    } else {
+      plan_ = DefaultHilPlan(c);
+      if (plan_.runs.empty())
+        throw n.Error("a hil stage needs a time-domain criterion (type step_response), or 'manoeuvres' with criteria judging them");
+    }
+    criteria_ = plan_.criteria;
     source_ = n.Get("points").AsEnum({"worst", "random", "named"});
     count_ = n.Int("count", 3, 1, 100000);
     if (source_ == "worst") {
@@ -55,7 +69,13 @@ class HilStage final : public Method {
     }
     n.Finish();
     JsonWriter w;
-    w.BeginObject().Key("points").String(source_).Key("from").String(from_).Key("count").Int(count_).EndObject();
+    w.BeginObject().Key("points").String(source_).Key("from").String(from_).Key("count").Int(count_);
+    if (n.Has("manoeuvres")) {  // absent: the settings stay as before manoeuvres existed
+      w.Key("manoeuvres").BeginArray();
+      for (const auto& r : plan_.runs) w.Raw(ManoeuvreJson(r.manoeuvre));
+      w.EndArray();
+    }
+    w.EndObject();
     settings_ = w.str();
   }
   std::int64_t PlannedEvaluations() const override { return source_ == "named" ? static_cast<std::int64_t>(named_.size()) : count_; }
@@ -89,7 +109,6 @@ class HilStage final : public Method {
         points.emplace_back("random#" + std::to_string(i), u);
       }
     }
-    const ModelEvaluator model(ctx.campaign, criteria_);
     const auto stored = ctx.sink.StoredHilPointIndices(ctx.stage_id);
     std::int64_t pass = 0, fail = 0, faults = 0, agree = 0, judged = 0;
     JsonWriter runs;
@@ -98,15 +117,18 @@ class HilStage final : public Method {
       if (ctx.stop.load()) break;
       if (std::find(stored.begin(), stored.end(), static_cast<std::int64_t>(i)) != stored.end()) continue;
       const Eigen::VectorXd& u = points[i].second;
-      HilRunRecord run = ctx.flier->Fly(u);
+      HilRunRecord run = ctx.flier->Fly(u, plan_);
       if (run.verdict == HilVerdict::kRigFault) {
         log::Warn("hil: rig fault at " + points[i].first + " (" + run.fault + "), retrying once");
-        run = ctx.flier->Fly(u);
+        run = ctx.flier->Fly(u, plan_);
       }
       run.point_index = static_cast<std::int64_t>(i);
       run.point_label = points[i].first;
       run.params.assign(u.data(), u.data() + u.size());
-      const Evaluation m = model.Evaluate(u);
+      std::string model_runs;
+      const Evaluation m = EvaluatePlanOnModel(plan_, ctx.campaign, u, &model_runs);
+      if (!run.details_json.empty() && run.details_json.back() == '}')  // the model's verdict of each run, next to the rig's
+        run.details_json.insert(run.details_json.size() - 1, std::string(run.details_json.size() > 2 ? "," : "") + "\"model_runs\":" + model_runs);
       run.model_pass = m.pass;
       run.model_margin = m.min_margin;
       ctx.sink.WriteHilRun(ctx.stage_id, run);
@@ -141,7 +163,8 @@ class HilStage final : public Method {
   }
 
  private:
-  std::vector<CriterionPtr> criteria_;
+  HilPlan plan_;
+  std::vector<CriterionPtr> criteria_;  // plan_.criteria
   std::string source_, from_;
   std::int64_t count_ = 3;
   std::vector<Eigen::VectorXd> named_;

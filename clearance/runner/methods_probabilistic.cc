@@ -79,7 +79,7 @@ class ProbabilisticStage final : public Method {
   std::int64_t PlannedEvaluations() const override { return workflow_ == "rsra" ? n_ * static_cast<std::int64_t>(1 + rhos_.size()) : 0; }
   std::string SettingsJson() const override { return settings_; }
   std::vector<std::string> StageCriteria(const CampaignSpec& c) const override {
-    return workflow_ == "mh1000" ? prob::Mh1000CriterionNames() : c.CriterionNames();
+    return workflow_ == "mh1000" ? prob::Mh1000CriterionNames() : c.ModelCriterionNames();
   }
 
   StageOutcome Run(StageContext& ctx) override {

@@ -36,7 +36,7 @@ std::function<StateSpace(const std::string&, const Eigen::VectorXd&)> ModelWeigh
 ModelEvaluator::ModelEvaluator(const CampaignSpec& campaign, std::vector<CriterionPtr> criteria,
                                models::ScasPtr scas)
     : campaign_(&campaign),
-      criteria_(criteria.empty() ? campaign.criteria : std::move(criteria)),
+      criteria_(criteria.empty() ? campaign.ModelCriteria() : std::move(criteria)),
       scas_(scas ? std::move(scas) : campaign.scas),
       weights_(ModelWeights(*campaign.model)) {
   for (const auto& c : criteria_) {

@@ -20,7 +20,8 @@ std::function<StateSpace(const std::string&, const Eigen::VectorXd&)> ModelWeigh
 /// Judges points on the linear closed loop.
 class ModelEvaluator final : public Evaluator {
  public:
-  /// Evaluates `criteria` (default: the campaign's) on the campaign's model and law.
+  /// Evaluates `criteria` (default: the campaign's model criteria, CampaignSpec::ModelCriteria)
+  /// on the campaign's model and law.
   explicit ModelEvaluator(const CampaignSpec& campaign, std::vector<CriterionPtr> criteria = {},
                           models::ScasPtr scas = nullptr);
 

@@ -1,0 +1,133 @@
+#include "clearance/runner/hil.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "clearance/lti/modal.h"
+#include "clearance/util/json_writer.h"
+
+namespace clearance {
+
+HilPlan MakeHilPlan(const CampaignSpec& campaign, const std::vector<ManoeuvreSpec>& manoeuvres,
+                    const std::vector<YamlView>& nodes) {
+  HilPlan plan;
+  auto index_of = [&](const CriterionPtr& c) {
+    auto it = std::find(plan.criteria.begin(), plan.criteria.end(), c);
+    if (it != plan.criteria.end()) return static_cast<std::size_t>(it - plan.criteria.begin());
+    plan.criteria.push_back(c);
+    return plan.criteria.size() - 1;
+  };
+  for (std::size_t i = 0; i < manoeuvres.size(); ++i) {
+    const ManoeuvreSpec& m = manoeuvres[i];
+    const YamlView& node = nodes.at(i);
+    std::vector<CriterionPtr> judging;
+    for (const auto& c : campaign.criteria)
+      if (c->judges(m.kind)) judging.push_back(c);
+    if (judging.empty()) {
+      const char* type = m.kind == ManoeuvreKind::kPitchStep ? "step_response"
+                         : m.kind == ManoeuvreKind::kDoublet ? "doublet_response" : "frequency_response";
+      throw node.Error(std::string("no criterion judges a ") + ToString(m.kind) + " (add a criterion of type " + type + ")");
+    }
+    if (m.kind == ManoeuvreKind::kPitchStep) {
+      const std::size_t first_run = plan.runs.size();
+      for (const auto& c : judging) {
+        auto run = std::find_if(plan.runs.begin() + static_cast<std::ptrdiff_t>(first_run), plan.runs.end(), [&](const HilPlanRun& r) {
+          return r.manoeuvre.amplitude_rad == c->step_amplitude_rad();
+        });
+        if (run == plan.runs.end()) {
+          HilPlanRun r;
+          r.manoeuvre.kind = ManoeuvreKind::kPitchStep;
+          r.manoeuvre.amplitude_rad = c->step_amplitude_rad();
+          plan.runs.push_back(r);
+          run = plan.runs.end() - 1;
+        }
+        run->manoeuvre.tail_s = std::max(run->manoeuvre.tail_s, c->duration_s());
+        run->criteria.push_back(index_of(c));
+      }
+      continue;
+    }
+    HilPlanRun r;
+    r.manoeuvre = m;
+    for (const auto& c : judging) {
+      const std::string why = c->CheckManoeuvre(m);
+      if (!why.empty()) throw node.Error(why);
+      r.criteria.push_back(index_of(c));
+    }
+    plan.runs.push_back(r);
+  }
+  return plan;
+}
+
+HilPlan DefaultHilPlan(const CampaignSpec& campaign) {
+  HilPlan plan;
+  bool any = false;
+  for (const auto& c : campaign.criteria) any = any || c->judges(ManoeuvreKind::kPitchStep);
+  if (!any) return plan;
+  const YamlView none(YAML::Node(), campaign.file, "manoeuvres");
+  return MakeHilPlan(campaign, {ManoeuvreSpec{}}, {none});
+}
+
+StateSpace ModelCommandResponse(const CampaignSpec& campaign, const Eigen::VectorXd& u) {
+  const Eigen::VectorXd p = campaign.ToModel(u);
+  const models::ClosedLoop loop = models::Close(*campaign.model, *campaign.scas, p);
+  return CommandResponse(loop, campaign.command_input, campaign.response_output);
+}
+
+std::vector<CriterionVerdict> JudgeFlownRun(const HilPlan& plan, std::size_t run, const ResponseTrace& trace,
+                                            const StateSpace& model, std::string* metrics_json) {
+  const HilPlanRun& r = plan.runs.at(run);
+  std::vector<CriterionVerdict> out;
+  JsonWriter w;
+  w.BeginObject();
+  for (std::size_t ci : r.criteria) {
+    const Criterion& c = *plan.criteria.at(ci);
+    std::string metrics;
+    CriterionVerdict v = c.EvaluateManoeuvre(trace, r.manoeuvre, &model, &metrics);
+    if (std::isnan(v.margin)) v = {false, -1.0};
+    out.push_back(v);
+    w.Key(c.name()).Raw(metrics);
+  }
+  w.EndObject();
+  if (metrics_json != nullptr) *metrics_json = w.str();
+  return out;
+}
+
+Evaluation EvaluatePlanOnModel(const HilPlan& plan, const CampaignSpec& campaign, const Eigen::VectorXd& u,
+                               std::string* runs_json) {
+  const Eigen::VectorXd p = campaign.ToModel(u);
+  const models::ClosedLoop loop = models::Close(*campaign.model, *campaign.scas, p);
+  LoopPoint point;
+  point.poles = Eigenvalues(loop.system.a);
+  point.loop = &loop;
+  point.params = &p;
+  point.command_input = campaign.command_input;
+  point.response_output = campaign.response_output;
+  point.error_output = campaign.error_output;
+  Evaluation e;
+  e.verdicts.assign(plan.criteria.size(), CriterionVerdict{false, -1.0});
+  std::vector<bool> first(plan.criteria.size(), true);
+  JsonWriter w;
+  w.BeginArray();
+  for (const HilPlanRun& r : plan.runs) {
+    w.BeginObject().Key("manoeuvre").Raw(ManoeuvreJson(r.manoeuvre)).Key("verdicts").BeginObject();
+    for (std::size_t ci : r.criteria) {
+      const Criterion& c = *plan.criteria[ci];
+      std::string metrics;
+      CriterionVerdict v = c.EvaluateManoeuvreOnModel(point, r.manoeuvre, &metrics);
+      if (std::isnan(v.margin)) v = {false, -1e300};
+      CriterionVerdict& worst = e.verdicts[ci];  // the worst over the runs judging this criterion
+      worst = first[ci] ? v : CriterionVerdict{worst.pass && v.pass, std::min(worst.margin, v.margin)};
+      first[ci] = false;
+      w.Key(c.name()).BeginObject().Key("pass").Bool(v.pass).Key("margin").Number(v.margin);
+      w.Key("metrics").Raw(metrics).EndObject();
+    }
+    w.EndObject().EndObject();
+  }
+  w.EndArray();
+  if (runs_json != nullptr) *runs_json = w.str();
+  Summarize(&e);
+  return e;
+}
+
+}  // namespace clearance

@@ -1,0 +1,1 @@
+clearrig_add_gtest(test_criteria unit SOURCES manoeuvre_criteria_test.cc LIBS clearance_criteria)
