@@ -1,6 +1,8 @@
 #include "clearance/criteria/manoeuvre.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "clearance/util/json_writer.h"
 
@@ -59,6 +61,14 @@ ManoeuvreSpec ParseManoeuvre(const YamlView& entry) {
     throw entry.Error("unknown manoeuvre '" + kind + "'" + (close.empty() ? "" : " (did you mean '" + close + "'?)") + "; " + kForms);
   }
   if (!v.IsMap()) throw v.Error(kForms);
+  // Unknown keys first, so a misspelt required key is named as such (not as missing).
+  const std::vector<std::string> allowed = kind == "doublet" ? std::vector<std::string>{"amplitude_deg", "half_period_s", "tail_s"}
+                                                             : std::vector<std::string>{"amplitude_deg", "f0_hz", "f1_hz", "duration_s", "tail_s"};
+  for (const std::string& key : v.Keys()) {
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    const std::string close = ClosestMatch(key, allowed);
+    throw v.Get(key).Error("unknown key '" + key + "' in a " + kind + (close.empty() ? "" : " (did you mean '" + close + "'?)"));
+  }
   const double amp_deg = v.Double("amplitude_deg");
   if (!(amp_deg != 0.0 && std::abs(amp_deg) <= 30.0)) throw v.Get("amplitude_deg").Error("expected 0 < |amplitude_deg| <= 30");
   m.amplitude_rad = amp_deg * kRadPerDeg;

@@ -138,13 +138,19 @@ TEST_F(RigFlierTest, verdicts_equal_the_criteria_on_the_offline_sampled_data_sim
     EXPECT_NEAR(run.verdicts[static_cast<std::size_t>(idx)].margin, ref.margin, 1e-9);
   }
   EXPECT_EQ(run.verdict, run.verdicts[0].pass && run.verdicts[1].pass ? clearance::HilVerdict::kPass : clearance::HilVerdict::kFail);
-  // The stored trace is downsampled to at most trace_samples rows, starts at step 0 and the
-  // commanded attitude steps at 0.5 s.
+  // The stored trace holds both runs one after the other, each downsampled to at most
+  // trace_samples rows; it starts at step 0 and the commanded attitude steps at 0.5 s in the
+  // first run (35.5 s + one step long), at 0.5 s after the second run starts.
   ASSERT_FALSE(run.trace.empty());
-  EXPECT_LE(run.trace.size(), 400u);
+  EXPECT_LE(run.trace.size(), 800u);
   EXPECT_EQ(run.trace.front().step, 0);
   ASSERT_EQ(run.channel_names.at(0), "theta_cmd_rad");
-  for (const auto& s : run.trace) EXPECT_DOUBLE_EQ(s.values[0], s.time_s >= 0.5 ? 0.05 : 0.0) << s.time_s;
+  const double second = 35.5 + 1.0 / 200.0;
+  for (const auto& s : run.trace) {
+    const double t = s.time_s < second ? s.time_s : s.time_s - second;
+    EXPECT_DOUBLE_EQ(s.values[0], t >= 0.5 - 1e-9 ? (s.time_s < second ? 0.05 : 0.01) : 0.0) << s.time_s;
+  }
+  EXPECT_NE(run.details_json.find("\"trace_from_s\":[0,35.505]"), std::string::npos) << run.details_json;
   EXPECT_NE(run.details_json.find("\"mode\":\"lockstep\""), std::string::npos) << run.details_json;
 }
 
