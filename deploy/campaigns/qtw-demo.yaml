@@ -4,7 +4,8 @@ description: >
   D-stability map over wing tilt x pitching-moment derivative, and the mu robustness study
   (J_RS, J_NP, J_RP, S_WC) for the gain schedules baseline, A, B, C with weights WP0 and WP1;
   then the grid's worst cases and three transition points flown on the DDS rig (rig-plant +
-  rig-scas, lockstep at 200 Hz, sensor noise, an elevator rate limit) and judged on the pitch step.
+  rig-scas, lockstep at 200 Hz, sensor noise, an elevator rate limit) and judged on the pitch step;
+  the transition points also fly a pitch doublet and a frequency sweep (docs/hil.md).
 seed: 2026
 model: {builtin: qtw}
 scas: baseline
@@ -25,6 +26,17 @@ criteria:
     dt_s: 0.02
     overshoot_pct: 70       # the baseline law overshoots ~64 % at tilt 15 (a demo requirement, not the seed's)
     settling_time_s: 30
+  - name: pitch_doublet     # judged on the hil doublets only
+    type: doublet_response
+    return_band_pct: 10
+    return_time_s: 8
+    peak_pct: 150
+  - name: pitch_sweep       # judged on the hil sweeps only: rig vs linear model, and the resonance peak
+    type: frequency_response
+    frequencies_hz: [0.08, 0.1, 0.125, 0.16, 0.25, 0.4, 0.63]
+    gain_error_db: 1.5
+    phase_error_deg: 15
+    peak_db: 6              # a demo requirement (|theta/theta_cmd| peaks at 3.8 dB at tilt 0, 8.7 dB at 45)
 stages:
   - {name: nominal, method: nominal}
   - {name: grid, method: grid, axes: [tilt_deg, M_w_scale], points: 65}
@@ -46,6 +58,10 @@ stages:
       - {tilt_deg: 0}
       - {tilt_deg: 45}
       - {tilt_deg: 90}
+    manoeuvres:
+      - pitch_step
+      - {doublet: {amplitude_deg: 3, half_period_s: 1.0, tail_s: 10}}
+      - {sweep: {amplitude_deg: 2, f0_hz: 0.04, f1_hz: 1.0, duration_s: 30, tail_s: 10}}
 rig:
   mode: local
   step: lockstep
