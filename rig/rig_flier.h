@@ -80,8 +80,6 @@ class RigFlier final : public clearance::PointFlier {
   /// step for the rig's duration_s (when > 0) or m.record_s(), a doublet or sweep for
   /// m.record_s(). Throws std::invalid_argument.
   RunConfig ConfigFor(const Eigen::VectorXd& u, const clearance::ManoeuvreSpec& m) const;
-  /// The settings in use.
-  const RigSettings& settings() const { return settings_; }
   /// The trace the criteria judge, from a recording flown with ConfigFor: times from the
   /// manoeuvre onset, command = pilot command, response = true attitude.
   static clearance::ResponseTrace JudgedTrace(const Recording& rec, double start_s);

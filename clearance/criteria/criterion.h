@@ -56,9 +56,9 @@ class Criterion {
   /// Verdict on the linear closed loop. Throws std::invalid_argument when the loop lacks a
   /// channel the criterion needs (a setup error, reported before a campaign runs).
   virtual CriterionVerdict Evaluate(const LoopPoint& point) const = 0;
-  /// True when the criterion can judge a flown trace (time-domain criteria).
+  /// True when the criterion judges a step-response trace (step_response); see also judges().
   virtual bool time_domain() const { return false; }
-  /// Verdict on a flown/simulated trace; only for time_domain() criteria (throws otherwise).
+  /// Verdict on a flown/simulated step trace; only for time_domain() criteria (throws otherwise).
   virtual CriterionVerdict EvaluateTrace(const ResponseTrace& trace) const;
   /// The D region of a d_region criterion (for the polynomial method), else nullptr.
   virtual const poly::DRegion* d_region() const { return nullptr; }

@@ -30,6 +30,8 @@ HilPlan MakeHilPlan(const CampaignSpec& campaign, const std::vector<ManoeuvreSpe
       throw node.Error(std::string("no criterion judges a ") + ToString(m.kind) + " (add a criterion of type " + type + ")");
     }
     if (m.kind == ManoeuvreKind::kPitchStep) {
+      for (std::size_t j = 0; j < i; ++j)
+        if (manoeuvres[j].kind == ManoeuvreKind::kPitchStep) throw node.Error("pitch_step is listed twice");
       const std::size_t first_run = plan.runs.size();
       for (const auto& c : judging) {
         auto run = std::find_if(plan.runs.begin() + static_cast<std::ptrdiff_t>(first_run), plan.runs.end(), [&](const HilPlanRun& r) {

@@ -127,7 +127,9 @@ class HilStage final : public Method {
       run.params.assign(u.data(), u.data() + u.size());
       std::string model_runs;
       const Evaluation m = EvaluatePlanOnModel(plan_, ctx.campaign, u, &model_runs);
-      if (!run.details_json.empty() && run.details_json.back() == '}')  // the model's verdict of each run, next to the rig's
+      // The model's verdict of each run, next to the rig's: a key appended to the flier's
+      // details object (the flier knows nothing of the model evaluation).
+      if (!run.details_json.empty() && run.details_json.back() == '}')
         run.details_json.insert(run.details_json.size() - 1, std::string(run.details_json.size() > 2 ? "," : "") + "\"model_runs\":" + model_runs);
       run.model_pass = m.pass;
       run.model_margin = m.min_margin;
