@@ -1,7 +1,8 @@
 #pragma once
 // The rig behind the runner's `hil` stages: the campaign's `rig:` section, RigFlier (flies one
-// uncertain point on rig-plant + rig-scas over DDS and judges the time-domain criteria on the
-// recorded trace) and CampaignRig (a local rig started for the campaign, or an attached one).
+// uncertain point on rig-plant + rig-scas over DDS and judges each run's criteria on the
+// recorded traces through the core's hil plan) and CampaignRig (a local rig started for the
+// campaign, or an attached one).
 
 #include <map>
 #include <memory>

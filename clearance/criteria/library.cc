@@ -12,6 +12,7 @@
 #include "clearance/lti/interconnect.h"
 #include "clearance/lti/margins.h"
 #include "clearance/lti/modal.h"
+#include "clearance/util/json_writer.h"
 
 namespace clearance {
 namespace {
@@ -189,6 +190,20 @@ class StepResponseCriterion final : public Base {
     if (!IsStable(loop.system.a)) return {false, -1.0};
     return EvaluateTrace(SimulateStep(loop, point.command_input, point.response_output,
                                       spec_.amplitude_rad, spec_.duration_s, spec_.dt_s));
+  }
+  CriterionVerdict EvaluateManoeuvre(const ResponseTrace& trace, const ManoeuvreSpec& m, const StateSpace* model,
+                                     std::string* metrics_json) const override {
+    const CriterionVerdict v = Criterion::EvaluateManoeuvre(trace, m, model, nullptr);
+    if (metrics_json != nullptr) {
+      const StepMetrics s = ComputeStepMetrics(trace, spec_);
+      JsonWriter w;
+      w.BeginObject().Key("overshoot_pct").Number(s.overshoot_pct).Key("rise_time_s").Number(s.rise_time_s);
+      w.Key("settling_time_s").Number(s.settling_time_s).Key("steady_state_error").Number(s.steady_state_error);
+      if (!spec_.envelope.empty()) w.Key("envelope_margin").Number(s.envelope_margin);
+      w.EndObject();
+      *metrics_json = w.str();
+    }
+    return v;
   }
   CriterionVerdict EvaluateTrace(const ResponseTrace& trace) const override {
     const StepMetrics m = ComputeStepMetrics(trace, spec_);

@@ -296,6 +296,7 @@ TEST(RigManoeuvreCli, a_campaign_stores_each_manoeuvre_with_verdicts_model_verdi
   const auto& details = (*run)["details"];
   ASSERT_EQ(details["runs"].size(), 3u) << details.dump();
   EXPECT_EQ(details["runs"][0]["manoeuvre"]["kind"], "pitch_step");
+  EXPECT_TRUE(details["runs"][0]["metrics"]["pitch_step"]["overshoot_pct"].is_number()) << details.dump();
   EXPECT_EQ(details["runs"][1]["manoeuvre"]["kind"], "doublet");
   EXPECT_EQ(details["runs"][2]["manoeuvre"]["kind"], "sweep");
   ASSERT_EQ(details["model_runs"].size(), 3u);
