@@ -2,6 +2,8 @@
 
 #include <time.h>
 
+#include <thread>
+
 namespace clearrig::rig {
 
 uint64_t MonotonicNs() {
@@ -206,9 +208,23 @@ void RigBus::AssertLiveliness() {
 }
 int RigBus::AliveActuatorWriters() const { return actuators_r_ ? actuators_r_->alive_writers() : 0; }
 bool RigBus::SetActuatorDeadline(std::chrono::nanoseconds period) {
-  if (actuators_w_) return actuators_w_->SetDeadline(period);
-  if (actuators_r_) return actuators_r_->SetDeadline(period);
-  return false;
+  if (!actuators_w_ && !actuators_r_) return false;
+  auto set = [this](std::chrono::nanoseconds p) {
+    return actuators_w_ ? actuators_w_->SetDeadline(p) : actuators_r_->SetDeadline(p);
+  };
+  if (period.count() <= 0 && actuator_deadline_.count() > 0) {
+    // Fast DDS 2.9 aborts (assert in DataWriterImpl/DataReaderImpl::deadline_missed: period !=
+    // infinite) when a finite deadline is set back to infinite while its timer is due: set_qos
+    // stores the new QoS before it cancels the timer (seen in a fresh-clone CI run: rig-scas
+    // died when a lockstep configuration followed a real-time run). So park the deadline far
+    // away first (finite to finite is safe), let the old timer fire once and reschedule itself
+    // at the parked value, then cancel it.
+    set(std::chrono::seconds(1000000));
+    std::this_thread::sleep_for(2 * actuator_deadline_ + std::chrono::milliseconds(20));
+  }
+  const bool ok = set(period);
+  if (ok) actuator_deadline_ = period;
+  return ok;
 }
 int RigBus::ActuatorDeadlineMisses() const { return actuators_r_ ? actuators_r_->deadline_misses() : 0; }
 

@@ -67,7 +67,8 @@ class RigBus {
   /// its writer, the plant's requested deadline on its reader. DDS matches a writer to a reader
   /// only while offered <= requested, so the SCAS sets its offer when a run is configured
   /// (before READY) and the plant requests it only from START to the end of the run.
-  /// Not real-time safe (a QoS change); false when refused.
+  /// Not real-time safe (a QoS change; going from finite back to infinite sleeps two old
+  /// periods + 20 ms to work around a Fast DDS 2.9 timer race); false when refused.
   bool SetActuatorDeadline(std::chrono::nanoseconds period);
   /// Waits until the role's peers are matched (frames written before a volatile reader matched
   /// are lost). Plant: the SCAS on sensors, SCAS and driver on pilot, the driver on trace, a SCAS
@@ -99,6 +100,7 @@ class RigBus {
   std::unique_ptr<idl::PlantConfig> config_msg_;
   std::unique_ptr<idl::TraceBlock> trace_msg_;  // ~16 kB: the block being filled / taken
   bool trace_ok_ = true;                        // every block of the run was written
+  std::chrono::nanoseconds actuator_deadline_{0};  // current actuator deadline (0 = infinite)
   idl::SensorFrame sensor_msg_;
   idl::ActuatorFrame actuator_msg_;
   idl::PilotCommand pilot_msg_;

@@ -52,6 +52,20 @@ bool RigClient::WaitForNodes(std::chrono::milliseconds timeout) {
   }
 }
 
+bool RigClient::WaitForNodes(std::chrono::milliseconds timeout, uint32_t plant_id, uint32_t scas_id) {
+  const auto end = Clock::now() + timeout;
+  for (;;) {
+    PollStatus();
+    auto up = [this](uint32_t id, NodeKind kind) {
+      const auto it = nodes_.find(id);
+      return it != nodes_.end() && it->second.status.kind == kind && NameOf(it->second.status.message) != "exiting";
+    };
+    if (up(plant_id, NodeKind::kPlant) && up(scas_id, NodeKind::kScas)) return true;
+    if (Clock::now() > end) return false;
+    bus_->WaitStatus(std::chrono::milliseconds(50));
+  }
+}
+
 void RigClient::ShutdownNodes() { SendControl(RunCommand::kShutdown, 0); }
 
 Recording RigClient::Fly(RunConfig config) {
@@ -71,7 +85,8 @@ Recording RigClient::Fly(RunConfig config) {
   bus_->Publish(config);
   // Wait for both nodes READY with this run. The configuration is re-sent every second: a node
   // that (re)joined while discovery was incomplete may have missed it.
-  const auto ready_end = Clock::now() + opt_.node_timeout;
+  const auto ready_start = Clock::now();
+  const auto ready_end = ready_start + opt_.node_timeout;
   auto last_sent = Clock::now();
   for (;;) {
     if (Clock::now() - last_sent > std::chrono::seconds(1)) {
@@ -91,6 +106,18 @@ Recording RigClient::Fly(RunConfig config) {
       if (st.kind == NodeKind::kScas) scas = true;
     }
     if (plant && scas) break;
+    // A node whose kind has published no status for 2 s (nodes publish every 200 ms) is gone:
+    // fail now rather than after the whole node timeout (a SCAS killed between two points).
+    const auto now = Clock::now();
+    bool plant_alive = false, scas_alive = false;
+    for (const auto& [id, v] : nodes_) {
+      if (now - v.seen > std::chrono::seconds(2) || NameOf(v.status.message) == "exiting") continue;
+      plant_alive = plant_alive || v.status.kind == NodeKind::kPlant;
+      scas_alive = scas_alive || v.status.kind == NodeKind::kScas;
+    }
+    if (now - ready_start > std::chrono::seconds(2) && (!plant_alive || !scas_alive)) {
+      return fault(std::string(plant_alive ? "" : "plant ") + (scas_alive ? "" : "scas ") + "silent (no status for 2 s)");
+    }
     if (Clock::now() > ready_end) {
       return fault(std::string(plant ? "" : "plant ") + (scas ? "" : "scas ") + "not ready" +
                    (refused.empty() ? "" : " (" + refused + ")"));

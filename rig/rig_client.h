@@ -38,6 +38,9 @@ class RigClient {
   /// Waits until a plant and a SCAS node are on the domain (status seen, not faulted), up to
   /// `timeout`. Returns false on timeout.
   bool WaitForNodes(std::chrono::milliseconds timeout);
+  /// As above, but for these node ids (the pids of a plant and a SCAS just started): after a
+  /// restart the dead nodes' last statuses are still fresh and would satisfy the plain wait.
+  bool WaitForNodes(std::chrono::milliseconds timeout, uint32_t plant_id, uint32_t scas_id);
   /// Flies one run: publishes `config` (run_id replaced by a fresh one), waits for both nodes
   /// READY, starts, records every frame until the plant reports the end. A silent node, a
   /// refused configuration or a stalled run gives outcome kRigFault (never throws for those);

@@ -231,7 +231,8 @@ void RigFlier::Heal() {
   // never sees; a wedged node would fault the retry as well.
   clearance::log::Warn("rig: restarting rig-plant and rig-scas after a rig fault");
   local_->Restart();
-  client_.WaitForNodes(std::chrono::milliseconds(static_cast<long long>(settings_.node_timeout_s * 1000)));
+  client_.WaitForNodes(std::chrono::milliseconds(static_cast<long long>(settings_.node_timeout_s * 1000)),
+                       static_cast<uint32_t>(local_->plant().pid()), static_cast<uint32_t>(local_->scas().pid()));
 }
 
 clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance::HilPlan& plan) {

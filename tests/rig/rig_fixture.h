@@ -44,7 +44,9 @@ class RigEnv {
   /// the dead SCAS's shared-memory port mapped and its DDS matches) and waits for both.
   void Heal() {
     if (!local_->plant().running() || !local_->scas().running()) local_->Restart();
-    ASSERT_TRUE(client_->WaitForNodes(std::chrono::seconds(15)));
+    // By pid: right after a restart the dead nodes' last statuses are still fresh.
+    ASSERT_TRUE(client_->WaitForNodes(std::chrono::seconds(15), static_cast<uint32_t>(local_->plant().pid()),
+                                      static_cast<uint32_t>(local_->scas().pid())));
   }
 
  private:

@@ -172,6 +172,30 @@ TEST(RigRealTime, a_500_hz_run_records_every_frame_and_replays_through_the_law_e
   }
 }
 
+TEST(RigRealTime, real_time_and_lockstep_runs_alternate_on_the_same_nodes) {
+  // A real-time run leaves finite deadlines on the actuator topic; the next lockstep
+  // configuration takes them back to infinite. Fast DDS 2.9 aborts a node whose deadline goes
+  // back to infinite while its timer is due (seen: rig-scas died on the lockstep run after a
+  // real-time one), so alternate a few times on the same processes.
+  auto& env = test::RigEnv::Get();
+  env.Heal();
+  const pid_t plant = env.local().plant().pid(), scas = env.local().scas().pid();
+  for (int i = 0; i < 4; ++i) {
+    rig::RunConfig rt = test::QtwPoint("15", 100);
+    rt.mode = rig::StepMode::kRealtime;
+    rt.plant_rate_hz = 500.0;
+    const rig::Recording a = env.client().Fly(rt);
+    ASSERT_EQ(a.outcome, rig::RunOutcome::kCompleted) << "real-time run " << i << ": " << a.message;
+    const rig::Recording b = env.client().Fly(test::QtwPoint("15", 200));
+    ASSERT_EQ(b.outcome, rig::RunOutcome::kCompleted) << "lockstep run " << i << ": " << b.message;
+    ASSERT_EQ(b.actuators.size(), 200u);
+  }
+  EXPECT_TRUE(env.local().plant().running());
+  EXPECT_TRUE(env.local().scas().running());
+  EXPECT_EQ(env.local().plant().pid(), plant);  // the same processes throughout
+  EXPECT_EQ(env.local().scas().pid(), scas);
+}
+
 TEST(RigFault, a_scas_killed_mid_real_time_run_is_caught_by_the_frame_deadline_before_its_lease) {
   auto& env = test::RigEnv::Get();
   env.Heal();
