@@ -17,7 +17,7 @@ add_library(clearrig_rig_sim
   domain_lease.cc)
 clearrig_set_warnings(clearrig_rig_sim)
 target_include_directories(clearrig_rig_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(clearrig_rig_sim PUBLIC clearance_models clearance_lti Eigen3::Eigen Threads::Threads)
+target_link_libraries(clearrig_rig_sim PUBLIC clearance_criteria clearance_models clearance_lti Eigen3::Eigen Threads::Threads)
 
 add_library(clearrig_rig
   convert.cc

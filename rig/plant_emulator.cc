@@ -1,30 +1,35 @@
 #include "rig/plant_emulator.h"
 
+#include "clearance/criteria/manoeuvre.h"
+
 #include <algorithm>
 #include <cmath>
 
 namespace clearrig::rig {
 
 double ManoeuvreCommand(const Manoeuvre& m, double t_s) noexcept {
-  const double tau = t_s - m.start_s;
+  // The core's profiles (clearance/criteria/manoeuvre.h): the model side of a hil stage judges
+  // the same command the rig's pilot flies.
+  clearance::ManoeuvreSpec spec;
   switch (m.kind) {
     case ManoeuvreKind::kNone:
       return 0.0;
     case ManoeuvreKind::kPitchStep:
-      return tau >= 0.0 ? m.amplitude_rad : 0.0;
+      spec.kind = clearance::ManoeuvreKind::kPitchStep;
+      break;
     case ManoeuvreKind::kDoublet:
-      if (tau < 0.0) return 0.0;
-      if (tau < m.duration_s) return m.amplitude_rad;
-      if (tau < 2.0 * m.duration_s) return -m.amplitude_rad;
-      return 0.0;
-    case ManoeuvreKind::kSweep: {
-      if (tau < 0.0 || tau > m.duration_s) return 0.0;
-      constexpr double kTwoPi = 6.283185307179586;
-      const double phase = kTwoPi * (m.f0_hz * tau + (m.f1_hz - m.f0_hz) * tau * tau / (2.0 * m.duration_s));
-      return m.amplitude_rad * std::sin(phase);
-    }
+      spec.kind = clearance::ManoeuvreKind::kDoublet;
+      spec.half_period_s = m.duration_s;
+      break;
+    case ManoeuvreKind::kSweep:
+      spec.kind = clearance::ManoeuvreKind::kSweep;
+      spec.duration_s = m.duration_s;
+      spec.f0_hz = m.f0_hz;
+      spec.f1_hz = m.f1_hz;
+      break;
   }
-  return 0.0;
+  spec.amplitude_rad = m.amplitude_rad;
+  return clearance::ManoeuvreCommand(spec, t_s - m.start_s);
 }
 
 namespace {

@@ -1,7 +1,7 @@
 #pragma once
 // Pilot manoeuvres of a hil stage (docs/hil.md): the pitch-attitude command profile flown from
 // the onset on, throttle held. The rig's pilot emulation (rig/plant_emulator.h
-// ManoeuvreCommand) flies the same profiles; tests/rig checks that they agree sample by sample.
+// ManoeuvreCommand) calls this code; tests/rig checks the flown command sample by sample.
 //
 //   manoeuvres:
 //     - pitch_step                                   # one run per step_response amplitude
