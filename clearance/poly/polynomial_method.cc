@@ -245,7 +245,8 @@ class Runner {
       std::vector<size_t> axes;
       if (!coarse.empty() && fit < 0) {
         axes = coarse;
-      } else if (!coarse.empty() && fits_[static_cast<size_t>(fit)].error > opt_.d_eps) {
+      } else if (!coarse.empty() && fits_[static_cast<size_t>(fit)].error > opt_.d_eps &&
+                 !(opt_.rouche_ratio > 0.0 && FitRouche(b, fit) <= opt_.rouche_ratio)) {
         axes = opt_.anisotropic ? CurvedAxes(b, coarse) : coarse;
       }
       if (axes.empty()) {
@@ -353,6 +354,27 @@ class Runner {
                         static_cast<double>(kGridMax);
     fits_.push_back(FitAffine(xs, values, ToUnit(Centre(b)), half));
     return static_cast<int>(fits_.size()) - 1;
+  }
+
+  // Rouche check of the fit (beyond seed): the largest, over the box's evaluated fit points, of
+  // max over the D boundary of |fit - true| / |true| (zero_exclusion.h RoucheRatio). Below 1 the
+  // fitted polynomial has the true number of roots in every primitive at each of those points.
+  double FitRouche(const IntBox& b, int fit) const {
+    double worst = 0.0;
+    auto check = [&](const GridPoint& g) {
+      const EvaluatedPoint* p = eval_.Lookup(g);
+      if (p == nullptr || !p->defined) return;
+      const Eigen::VectorXd dp = FittedPoly(fit, g) - p->coefficients;
+      worst = std::max(worst, RoucheRatio(p->coefficients, dp, region_));
+    };
+    for (size_t v = 0; v < (size_t{1} << k_); ++v) check(Vertex(b, v));
+    check(Centre(b));
+    for (size_t i = 0; i < k_; ++i) {
+      for (size_t v = 0; v < (size_t{1} << k_); ++v) {
+        if (!(v & (size_t{1} << i))) check(EdgeMidpoint(b, v, i));
+      }
+    }
+    return worst;
   }
 
   // Split-axis choice for Procedure 1 (beyond seed): the relative second difference of the
@@ -728,6 +750,9 @@ PolynomialResult RunPolynomialMethod(const CoefficientFunction& coefficients, Pa
     throw std::invalid_argument("polynomial method: eps2 must be in (0, 1]");
   }
   if (!(options.d_eps > 0.0)) throw std::invalid_argument("polynomial method: d_eps must be > 0");
+  if (!(options.rouche_ratio >= 0.0 && options.rouche_ratio < 1.0)) {
+    throw std::invalid_argument("polynomial method: rouche_ratio must be in [0, 1)");
+  }
   if (!(options.boundary_d_eps > 0.0)) {
     throw std::invalid_argument("polynomial method: boundary_d_eps must be > 0");
   }

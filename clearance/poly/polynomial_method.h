@@ -48,6 +48,11 @@ struct PolynomialOptions {
                                   ///< levels on the affine fit alone (no evaluations), so the
                                   ///< centre margins give a finer map verdict; they stay
                                   ///< undetermined. Applied for k <= 2; at most 1 for k = 3; 0 above
+  double rouche_ratio = 0.25;     ///< beyond seed: Procedure 1 also keeps a box whose fit error
+                                  ///< exceeds d_eps when, at each of its evaluated fit points,
+                                  ///< |fit - true| <= this times |true| on the D boundary
+                                  ///< (Rouche: the fit cannot move a root across it there);
+                                  ///< 0: off (the seed's d_eps test alone)
   bool anisotropic = true;        ///< beyond seed: Procedure 1 splits only the axes along which
                                   ///< the coefficients' second difference at the edge midpoints
                                   ///< exceeds d_eps / 2 (all axes when none does); false: the

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "clearance/poly/polynomial_roots.h"
@@ -248,6 +249,69 @@ std::vector<bool> BoxZeroExclusion(const std::vector<Eigen::VectorXd>& vertex_po
     clear.push_back(ok);
   }
   return clear;
+}
+
+namespace {
+
+Complex EvalDescending(const Eigen::VectorXd& p, Complex s) {
+  Complex v(0.0, 0.0);
+  for (Eigen::Index i = 0; i < p.size(); ++i) v = v * s + p[i];
+  return v;
+}
+
+}  // namespace
+
+double RoucheRatio(const Eigen::VectorXd& p, const Eigen::VectorXd& dp, const DRegion& region) {
+  if (p.size() != dp.size() || p.size() < 2) {
+    throw std::invalid_argument("RoucheRatio: p and dp must have the same length >= 2");
+  }
+  const Eigen::VectorXcd roots = PolynomialRoots(p);
+  const double rmax = std::max(MaxAbs(roots), 1e-6);
+  double worst = 0.0;
+  auto at = [&](Complex s) {
+    const double den = std::abs(EvalDescending(p, s));
+    const double num = std::abs(EvalDescending(dp, s));
+    worst = std::max(worst, den > 0.0 ? num / den : std::numeric_limits<double>::infinity());
+  };
+  constexpr int kLogSamples = 48;   // per decade sign, from 1e-4 rmax to 1e2 rmax
+  constexpr int kArcSamples = 96;   // over the upper half circle
+  constexpr double kPi = 3.14159265358979323846;
+  for (const auto& prim : region.primitives()) {
+    for (const BoundaryPiece& piece : prim.Boundary()) {
+      switch (piece.kind) {
+        case BoundaryPiece::Kind::kPoint:
+          at(Complex(piece.centre, 0.0));
+          break;
+        case BoundaryPiece::Kind::kCircle:
+          for (int i = 0; i <= kArcSamples; ++i) {
+            at(piece.centre + piece.radius * std::polar(1.0, kPi * i / kArcSamples));
+          }
+          for (Eigen::Index r = 0; r < roots.size(); ++r) {  // nearest boundary point to each root
+            const Complex d = roots[r] - piece.centre;
+            at(piece.centre + piece.radius * (std::abs(d) > 0.0 ? d / std::abs(d) : Complex(1.0, 0.0)));
+          }
+          break;
+        case BoundaryPiece::Kind::kLine: {
+          auto line = [&](double w) {
+            if (w >= piece.w_min) at(piece.origin + piece.direction * w);
+          };
+          line(std::isfinite(piece.w_min) ? piece.w_min : 0.0);
+          line(0.0);
+          for (int i = 0; i <= 6 * kLogSamples; ++i) {
+            const double w = rmax * std::pow(10.0, -4.0 + static_cast<double>(i) / kLogSamples);
+            line(w);
+            line(-w);
+          }
+          const double dir2 = std::norm(piece.direction);
+          for (Eigen::Index r = 0; r < roots.size(); ++r) {
+            line(std::real((roots[r] - piece.origin) * std::conj(piece.direction)) / dir2);
+          }
+          break;
+        }
+      }
+    }
+  }
+  return worst;
 }
 
 }  // namespace clearance::poly

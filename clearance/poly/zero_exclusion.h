@@ -47,4 +47,12 @@ SegmentCrossing SegmentCrossesBoundary(const Eigen::VectorXd& p_a, const Eigen::
 std::vector<bool> BoxZeroExclusion(const std::vector<Eigen::VectorXd>& vertex_polys, int k,
                                    const DRegion& region);
 
+/// Largest sampled ratio |dp(s)| / |p(s)| over the boundary of every primitive of region
+/// (Rouche's theorem: below 1 everywhere on the boundary of a primitive, p and p + dp have the
+/// same number of roots inside it). p: monic, descending, length n + 1; dp: same length with
+/// dp[0] = 0. The boundary is sampled (log-spaced along lines, uniform along circles, plus the
+/// points nearest each root of p), so the result is a measurement, not a bound. +inf when p
+/// vanishes at a sample. Throws std::invalid_argument when the sizes differ.
+double RoucheRatio(const Eigen::VectorXd& p, const Eigen::VectorXd& dp, const DRegion& region);
+
 }  // namespace clearance::poly

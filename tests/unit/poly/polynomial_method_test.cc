@@ -198,6 +198,7 @@ TEST(PolynomialMethod, AnisotropicPartitionSplitsOnlyTheCurvedAxis) {
   PolynomialOptions opt;
   opt.merge_cleared = false;
   opt.validate_cleared = false;
+  opt.rouche_ratio = 0.0;  // no D boundary: only the seed's d_eps test drives the partition
   const PolynomialResult aniso = RunPolynomialMethod(coeffs, box, DRegion(), opt);
   opt.anisotropic = false;
   const PolynomialResult iso = RunPolynomialMethod(coeffs, box, DRegion(), opt);

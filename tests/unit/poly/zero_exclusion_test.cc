@@ -189,5 +189,38 @@ TEST(ZeroExclusion, BoxFamilyAgreesWithDenseSampling) {
   EXPECT_GT(passed, 20);
 }
 
+TEST(RoucheRatio, SmallRatioMeansTheSameRootCountInEveryPrimitive) {
+  // GIVEN random polynomials and random perturbations of the lower coefficients WHEN the sampled
+  // Rouche ratio on the boundary of D is below 1 THEN the perturbed polynomial has the same number
+  // of roots in the primitive; and a perturbation that changes the count has a ratio >= 1.
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int small = 0, changed = 0;
+  for (int c = 0; c < 300; ++c) {
+    const int degree = 2 + static_cast<int>(rng() % 4);
+    const Eigen::VectorXd p = RandomPoly(degree, &rng);
+    Eigen::VectorXd dp = Eigen::VectorXd::Zero(degree + 1);
+    const double size = std::pow(10.0, -3.0 + 3.0 * (u(rng) + 1.0) / 2.0);
+    for (int i = 1; i <= degree; ++i) dp[i] = size * u(rng) * (1.0 + std::abs(p[i]));
+    const DPrimitive d = RandomPrimitive(&rng);
+    const double ratio = RoucheRatio(p, dp, DRegion(d));
+    const bool same = CountInside(p, d) == CountInside(p + dp, d);
+    SCOPED_TRACE(testing::Message() << "case " << c << " " << d.Describe() << " ratio " << ratio);
+    if (ratio < 1.0) {
+      ++small;
+      EXPECT_TRUE(same);
+    }
+    if (!same) {
+      ++changed;
+      EXPECT_GE(ratio, 1.0);
+    }
+  }
+  EXPECT_GT(small, 50);
+  EXPECT_GT(changed, 20);
+  EXPECT_EQ(RoucheRatio(FromRoots({C(-1.0, 0.0), C(-2.0, 0.0)}), Eigen::VectorXd::Zero(3),
+                        DRegion::HalfPlane(0.0)),
+            0.0);
+}
+
 }  // namespace
 }  // namespace clearance::poly
