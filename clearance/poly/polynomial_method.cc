@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <tuple>
 
 #include "clearance/poly/affine_fit.h"
 #include "clearance/poly/polynomial_roots.h"
@@ -14,35 +15,44 @@
 namespace clearance::poly {
 namespace {
 
-// Normalised coordinates live on a dyadic grid of 2^kGridLevels cells per axis, so every box
+// Normalised coordinates live on an integer grid of 2^kGridLevels cells per axis, so every box
 // vertex, centre, edge midpoint and quarter point has exact integer coordinates (the evaluation
-// cache key). Boxes are dyadic per axis: axis i has side 2^-level[i] (anisotropic splitting).
+// cache key). Procedure 1 boxes are dyadic per axis (anisotropic splitting); Procedure 2 may cut a
+// box at any multiple of its slicing grain (boundary slicing), so sides are multiples of 8 cells.
 constexpr int kGridLevels = 30;
 constexpr int64_t kGridMax = int64_t{1} << kGridLevels;
-constexpr int kMaxLevel = kGridLevels - 2;  // quarter points must stay on the grid
-constexpr double kResolutionSlack = 1.01;   // seed's 0.0313 / 0.0156 are 1/32, 1/64 rounded
+constexpr int64_t kMinSide = 8;            // a side can be halved and keep quarter points on the grid
+constexpr double kResolutionSlack = 1.01;  // seed's 0.0313 / 0.0156 are 1/32, 1/64 rounded
 
 using GridPoint = std::vector<int64_t>;
 
 struct IntBox {
   GridPoint lower;
-  std::vector<int> level;  // per axis
-  int64_t Side(size_t i) const { return kGridMax >> level[i]; }
-  int MinLevel() const { return *std::min_element(level.begin(), level.end()); }
-  int MaxLevel() const { return *std::max_element(level.begin(), level.end()); }
+  std::vector<int64_t> side;  // per axis, grid cells
+  int64_t Side(size_t i) const { return side[i]; }
+  int64_t MaxSide() const { return *std::max_element(side.begin(), side.end()); }
 };
 
-bool AxisAtResolution(int level, double eps) {
-  return level >= kMaxLevel || std::ldexp(1.0, -level) <= eps * kResolutionSlack;
+// -log2 of a side as a fraction of the range, rounded down (exact for dyadic sides).
+int LevelOf(int64_t side) {
+  int l = 0;
+  while (l < kGridLevels && (kGridMax >> (l + 1)) >= side) ++l;
+  return l;
+}
+
+double Fraction(int64_t side) { return static_cast<double>(side) / static_cast<double>(kGridMax); }
+
+bool AxisAtResolution(int64_t side, double eps) {
+  return side < 2 * kMinSide || Fraction(side) <= eps * kResolutionSlack;
 }
 
 bool AtResolution(const IntBox& b, double eps) {
-  return std::all_of(b.level.begin(), b.level.end(), [&](int l) { return AxisAtResolution(l, eps); });
+  return std::all_of(b.side.begin(), b.side.end(), [&](int64_t l) { return AxisAtResolution(l, eps); });
 }
 
 // The longest side is not smaller than eps (with the seed's rounding slack).
 bool LongestSideAtLeast(const IntBox& b, double eps) {
-  return std::ldexp(1.0, -b.MinLevel()) * kResolutionSlack >= eps;
+  return Fraction(b.MaxSide()) * kResolutionSlack >= eps;
 }
 
 Eigen::VectorXd ToUnit(const GridPoint& g) {
@@ -97,8 +107,8 @@ std::vector<IntBox> Split(const IntBox& b, const std::vector<size_t>& axes) {
     IntBox child = b;
     for (size_t a = 0; a < axes.size(); ++a) {
       const size_t i = axes[a];
-      child.level[i] = b.level[i] + 1;
-      if (c & (size_t{1} << a)) child.lower[i] += b.Side(i) / 2;
+      child.side[i] = b.side[i] / 2;
+      if (c & (size_t{1} << a)) child.lower[i] += b.side[i] / 2;
     }
     out.push_back(child);
   }
@@ -232,7 +242,7 @@ class Runner {
       int fit;
     };
     std::vector<Leaf> leaves;
-    std::vector<IntBox> queue{IntBox{GridPoint(k_, 0), std::vector<int>(k_, 0)}};
+    std::vector<IntBox> queue{IntBox{GridPoint(k_, 0), std::vector<int64_t>(k_, kGridMax)}};
     // Procedure 1: adaptive partition (seed 001), splitting only the axes that need it.
     while (!queue.empty()) {
       IntBox b = queue.back();
@@ -240,7 +250,7 @@ class Runner {
       const int fit = FitOwn(b, Purpose::kPartition);
       std::vector<size_t> coarse;  // axes still above eps1
       for (size_t i = 0; i < k_; ++i) {
-        if (!AxisAtResolution(b.level[i], opt_.eps1)) coarse.push_back(i);
+        if (!AxisAtResolution(b.side[i], opt_.eps1)) coarse.push_back(i);
       }
       std::vector<size_t> axes;
       if (!coarse.empty() && fit < 0) {
@@ -349,9 +359,7 @@ class Runner {
       }
     }
     // Local coordinate z = (x - centre) / h with h the half of the longest side.
-    const double half = 0.5 * static_cast<double>(b.Side(static_cast<size_t>(
-                                  std::min_element(b.level.begin(), b.level.end()) - b.level.begin()))) /
-                        static_cast<double>(kGridMax);
+    const double half = 0.5 * Fraction(b.MaxSide());
     fits_.push_back(FitAffine(xs, values, ToUnit(Centre(b)), half));
     return static_cast<int>(fits_.size()) - 1;
   }
@@ -428,15 +436,15 @@ class Runner {
   // Procedure 2 split: the longest sides among the axes still above eps2.
   std::vector<size_t> LongestAxes(const IntBox& b) const {
     std::vector<size_t> coarse;
-    int min_level = std::numeric_limits<int>::max();
+    int64_t max_side = 0;
     for (size_t i = 0; i < k_; ++i) {
-      if (AxisAtResolution(b.level[i], opt_.eps2)) continue;
+      if (AxisAtResolution(b.side[i], opt_.eps2)) continue;
       coarse.push_back(i);
-      min_level = std::min(min_level, b.level[i]);
+      max_side = std::max(max_side, b.side[i]);
     }
     std::vector<size_t> out;
     for (size_t i : coarse) {
-      if (b.level[i] == min_level) out.push_back(i);
+      if (2 * b.side[i] > max_side) out.push_back(i);  // within a factor 2 of the longest
     }
     return out;
   }
@@ -500,47 +508,51 @@ class Runner {
     }
   }
 
-  // Unites cleared candidates that are the two halves of a dyadic box (repeatedly), so one
-  // validation covers them (beyond seed). A union of boxes whose affine families are all
-  // zero-exclusion certified is certified.
+  // Unites cleared candidates that share a whole face (repeatedly: the two halves of a dyadic
+  // box, or a boundary slice and its neighbour), so one validation covers them (beyond seed). A
+  // union of boxes whose affine families are all zero-exclusion certified is certified.
   std::vector<Group> Merge(std::vector<Work> cands) const {
     std::vector<Group> groups;
     for (auto& w : cands) groups.push_back({w.box, {w}});
     if (!opt_.merge_cleared) return groups;
-    using Key = std::pair<std::vector<int>, GridPoint>;
-    std::map<Key, size_t> index;
+    // Key of the face of a box normal to `axis` at coordinate `at`: the box's extent in the
+    // other axes.
+    using Key = std::tuple<size_t, int64_t, GridPoint, std::vector<int64_t>>;
+    auto face = [&](const IntBox& b, size_t axis, int64_t at) {
+      GridPoint lo = b.lower;
+      std::vector<int64_t> side = b.side;
+      lo[axis] = 0;
+      side[axis] = 0;
+      return Key{axis, at, lo, side};
+    };
+    std::map<Key, size_t> lower_faces;  // alive group by its lower face along each axis
     std::vector<bool> alive(groups.size(), true);
-    std::vector<size_t> work;
-    for (size_t g = 0; g < groups.size(); ++g) {
-      index[{groups[g].box.level, groups[g].box.lower}] = g;
-      work.push_back(g);
-    }
-    while (!work.empty()) {
-      const size_t a = work.back();
-      work.pop_back();
-      if (!alive[a]) continue;
-      for (size_t i = 0; i < k_; ++i) {
-        const IntBox& x = groups[a].box;
-        if (x.level[i] == 0) continue;
-        const int64_t side = x.Side(i);
-        const bool low_half = x.lower[i] % (2 * side) == 0;
-        GridPoint partner = x.lower;
-        partner[i] += low_half ? side : -side;
-        auto it = index.find({x.level, partner});
-        if (it == index.end() || !alive[it->second]) continue;
-        const size_t b = it->second;
-        Group u{low_half ? x : groups[b].box, groups[a].parts};
-        u.box.level[i] -= 1;
-        u.parts.insert(u.parts.end(), groups[b].parts.begin(), groups[b].parts.end());
-        index.erase(it);
-        index.erase({x.level, x.lower});
-        alive[a] = false;
-        alive[b] = false;
-        index[{u.box.level, u.box.lower}] = groups.size();
-        work.push_back(groups.size());
-        groups.push_back(std::move(u));
-        alive.push_back(true);
-        break;
+    auto add = [&](size_t g) {
+      for (size_t i = 0; i < k_; ++i) lower_faces[face(groups[g].box, i, groups[g].box.lower[i])] = g;
+    };
+    auto drop = [&](size_t g) {
+      alive[g] = false;
+      for (size_t i = 0; i < k_; ++i) lower_faces.erase(face(groups[g].box, i, groups[g].box.lower[i]));
+    };
+    for (size_t g = 0; g < groups.size(); ++g) add(g);
+    for (bool merged = true; merged;) {  // passes until no two alive groups share a face
+      merged = false;
+      for (size_t a = 0; a < groups.size(); ++a) {
+        for (size_t i = 0; i < k_ && alive[a]; ++i) {
+          const IntBox& x = groups[a].box;
+          auto it = lower_faces.find(face(x, i, x.lower[i] + x.side[i]));
+          if (it == lower_faces.end() || it->second == a || !alive[it->second]) continue;
+          const size_t b = it->second;
+          Group u{x, groups[a].parts};
+          u.box.side[i] += groups[b].box.side[i];
+          u.parts.insert(u.parts.end(), groups[b].parts.begin(), groups[b].parts.end());
+          drop(a);
+          drop(b);
+          groups.push_back(std::move(u));
+          alive.push_back(true);
+          add(groups.size() - 1);
+          merged = true;
+        }
       }
     }
     std::vector<Group> out;
@@ -555,7 +567,7 @@ class Runner {
   // box's own least-squares fit and its residual is at most validation_affine_error (the
   // coefficients were measured to be affine over the box to that tolerance).
   bool NeedsInterior(const IntBox& box, const std::vector<Work>& parts) const {
-    if (std::ldexp(1.0, -box.MinLevel()) <= opt_.eps1 * kResolutionSlack) return false;
+    if (Fraction(box.MaxSide()) <= opt_.eps1 * kResolutionSlack) return false;
     for (const auto& p : parts) {
       if (!p.own || !(FitError(p.fit) <= opt_.validation_affine_error)) return true;
     }
@@ -645,8 +657,13 @@ class Runner {
     out.centre_margin = margin;
     out.centre_margin_true = margin_true;
     out.fit_error = fit_error;
-    out.levels = b.level;
-    out.depth = b.MaxLevel();
+    out.levels.clear();
+    out.volume_fraction = 1.0;
+    for (size_t i = 0; i < k_; ++i) {
+      out.levels.push_back(LevelOf(b.side[i]));
+      out.volume_fraction *= Fraction(b.side[i]);
+    }
+    out.depth = *std::max_element(out.levels.begin(), out.levels.end());
     out.validated = validated;
     emitted_.push_back({std::move(out), b, fit, own, false});
   }

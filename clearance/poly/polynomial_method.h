@@ -82,16 +82,15 @@ struct ResultBox {
   bool centre_margin_true = false; ///< margin from the true model (else from the affine fit)
   double fit_error = 0.0;          ///< relative error of the affine fit used for the box [-]
                                    ///< (the largest of its parts' for a united cleared box)
-  std::vector<int> levels;         ///< k, side of axis i = 2^-levels[i] of its normalised range
-  int depth = 0;                   ///< the largest of levels (the shortest side is 2^-depth)
+  std::vector<int> levels;         ///< k, side of axis i is in (2^-(levels[i]+1), 2^-levels[i]]
+                                   ///< of its normalised range (= 2^-levels[i] for a dyadic side;
+                                   ///< boundary slices and united boxes need not be dyadic)
+  int depth = 0;                   ///< the largest of levels (the shortest side <= 2^-depth)
+  double volume_fraction = 0.0;    ///< volume as a fraction of the parameter box [-]
   bool validated = false;          ///< cleared and checked on the true model
 
-  /// Volume as a fraction of the parameter box, 2^-(sum of levels).
-  double VolumeFraction() const {
-    int sum = 0;
-    for (int l : levels) sum += l;
-    return std::ldexp(1.0, -sum);
-  }
+  /// Volume as a fraction of the parameter box (the product of the normalised sides).
+  double VolumeFraction() const { return volume_fraction; }
 };
 
 /// One evaluation of the coefficient function. Plain value type.

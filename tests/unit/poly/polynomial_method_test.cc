@@ -180,7 +180,10 @@ TEST(PolynomialMethod, ThreeAndFourParametersClearOnlyStablePoints) {
     // A slice through the middle of the extra axes tiles the (p, q) plane.
     const Eigen::VectorXd at = ToParams(f.space, Eigen::VectorXd::Constant(k, 0.3));
     double area = 0.0;
-    for (const auto& b : r.Slice(0, 1, at)) area += std::ldexp(1.0, -b.levels[0] - b.levels[1]);
+    const Eigen::VectorXd range = f.space.upper - f.space.lower;
+    for (const auto& b : r.Slice(0, 1, at)) {
+      area += (b.upper[0] - b.lower[0]) / range[0] * (b.upper[1] - b.lower[1]) / range[1];
+    }
     EXPECT_NEAR(area, 1.0, 1e-12);
   }
 }
