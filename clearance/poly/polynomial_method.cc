@@ -189,6 +189,17 @@ class Evaluator {
     return std::any_of(bad_.begin(), bad_.end(), [&](const GridPoint& g) { return Contains(b, g); });
   }
 
+  /// Number of evaluated points strictly inside box b.
+  int CountStrictlyInside(const IntBox& b) const {
+    int n = 0;
+    for (const auto& [g, index] : cache_) {
+      bool in = true;
+      for (size_t i = 0; i < g.size() && in; ++i) in = g[i] > b.lower[i] && g[i] < b.lower[i] + b.side[i];
+      n += in ? 1 : 0;
+    }
+    return n;
+  }
+
   const EvaluatedPoint* Lookup(const GridPoint& g) const {
     auto it = cache_.find(g);
     return it == cache_.end() ? nullptr : &result_->points[it->second];
@@ -226,6 +237,14 @@ class Evaluator {
 
 using Purpose = Evaluator::Purpose;
 
+// Boundary slicing positions: the largest power of two of grid cells not above eps2 / 16 of the
+// range (at least 2 kMinSide, so a slice can still be halved).
+int64_t SlicingGrain(double eps2) {
+  int64_t g = kGridMax;
+  while (g > 2 * kMinSide && static_cast<double>(g) > eps2 / 1.0 * static_cast<double>(kGridMax)) g /= 2;
+  return g;
+}
+
 class Runner {
  public:
   Runner(const CoefficientFunction& f, const DRegion& region, const PolynomialOptions& o,
@@ -234,7 +253,9 @@ class Runner {
         k_(static_cast<size_t>(result->space.size())),
         // 2^(k * levels) sub-boxes per undetermined box: keep the map refinement for maps (k <= 2)
         // and one level for k = 3.
-        extra_levels_(k_ <= 2 ? o.undetermined_levels : (k_ == 3 ? std::min(1, o.undetermined_levels) : 0)) {}
+        extra_levels_(k_ <= 2 ? o.undetermined_levels : (k_ == 3 ? std::min(1, o.undetermined_levels) : 0)),
+        grain_(SlicingGrain(o.eps2)),
+        min_slab_(std::max(grain_, static_cast<int64_t>(o.eps2 * static_cast<double>(kGridMax)) / grain_ * grain_)) {}
 
   void Run() {
     struct Leaf {
@@ -255,9 +276,11 @@ class Runner {
       std::vector<size_t> axes;
       if (!coarse.empty() && fit < 0) {
         axes = coarse;
-      } else if (!coarse.empty() && fits_[static_cast<size_t>(fit)].error > opt_.d_eps &&
-                 !(opt_.rouche_ratio > 0.0 && FitRouche(b, fit) <= opt_.rouche_ratio)) {
-        axes = opt_.anisotropic ? CurvedAxes(b, coarse) : coarse;
+      } else if (!coarse.empty() && fits_[static_cast<size_t>(fit)].error > opt_.d_eps) {
+        std::vector<double> vertex_ratio;
+        if (!(opt_.rouche_ratio > 0.0 && FitRouche(b, fit, &vertex_ratio) <= opt_.rouche_ratio)) {
+          axes = opt_.anisotropic ? CurvedAxes(b, coarse) : coarse;
+        }
       }
       if (axes.empty()) {
         leaves.push_back({b, fit});
@@ -274,8 +297,8 @@ class Runner {
         continue;
       }
       stack_.push_back({leaf.box, leaf.fit, true});
-      ProcessStack();
     }
+    ProcessStack();  // all leaves at once: cleared candidates of neighbouring leaves unite
     // Points evaluated after a box was cleared (by its neighbours) may lie on its closed
     // boundary: a cleared box that contains any evaluated point outside D is examined again.
     for (bool again = opt_.validate_cleared; again;) {
@@ -335,6 +358,8 @@ class Runner {
   // already evaluated; -1 when a point is undefined. Least squares, seed 001 Procedure 1.
   int FitOwn(const IntBox& b, Purpose purpose) {
     std::vector<Eigen::VectorXd> xs, values;
+    std::vector<GridPoint> at;
+    std::vector<double> margins;
     bool all_defined = true;
     auto add = [&](const GridPoint& g) {
       const EvaluatedPoint p = eval_.Get(g, purpose);
@@ -342,6 +367,8 @@ class Runner {
         all_defined = false;
         return;
       }
+      at.push_back(g);
+      margins.push_back(p.margin);
       xs.push_back(ToUnit(g));
       values.push_back(p.coefficients.tail(p.coefficients.size() - 1));
     };
@@ -354,6 +381,8 @@ class Runner {
         const GridPoint g = EdgeMidpoint(b, v, i);
         const EvaluatedPoint* p = eval_.Lookup(g);
         if (p == nullptr || !p->defined) continue;
+        at.push_back(g);
+        margins.push_back(p->margin);
         xs.push_back(ToUnit(g));
         values.push_back(p->coefficients.tail(p->coefficients.size() - 1));
       }
@@ -361,21 +390,38 @@ class Runner {
     // Local coordinate z = (x - centre) / h with h the half of the longest side.
     const double half = 0.5 * Fraction(b.MaxSide());
     fits_.push_back(FitAffine(xs, values, ToUnit(Centre(b)), half));
-    return static_cast<int>(fits_.size()) - 1;
+    const int fit = static_cast<int>(fits_.size()) - 1;
+    // Boundary shift of the fit (beyond seed): the D margin error of the fitted polynomial at
+    // the fit points, divided by the margin's slope over the box (its range over those points
+    // per longest side), estimates how far the fitted D boundary lies from the true one
+    // [normalised units]. Infinite when the margin is flat over the box.
+    double err = 0.0, lo = margins[0], hi = margins[0];
+    for (size_t i = 0; i < at.size(); ++i) {
+      err = std::max(err, std::abs(region_.WorstMargin(PolynomialRoots(FittedPoly(fit, at[i]))) - margins[i]));
+      lo = std::min(lo, margins[i]);
+      hi = std::max(hi, margins[i]);
+    }
+    fit_shift_.push_back(hi > lo ? err / (hi - lo) * Fraction(b.MaxSide())
+                                 : (err > 0.0 ? std::numeric_limits<double>::infinity() : 0.0));
+    return fit;
   }
 
   // Rouche check of the fit (beyond seed): the largest, over the box's evaluated fit points, of
   // max over the D boundary of |fit - true| / |true| (zero_exclusion.h RoucheRatio). Below 1 the
   // fitted polynomial has the true number of roots in every primitive at each of those points.
-  double FitRouche(const IntBox& b, int fit) const {
+  // vertex_ratio: the ratio at each vertex.
+  double FitRouche(const IntBox& b, int fit, std::vector<double>* vertex_ratio) const {
     double worst = 0.0;
     auto check = [&](const GridPoint& g) {
       const EvaluatedPoint* p = eval_.Lookup(g);
-      if (p == nullptr || !p->defined) return;
+      if (p == nullptr || !p->defined) return std::numeric_limits<double>::infinity();
       const Eigen::VectorXd dp = FittedPoly(fit, g) - p->coefficients;
-      worst = std::max(worst, RoucheRatio(p->coefficients, dp, region_));
+      const double r = RoucheRatio(p->coefficients, dp, region_);
+      worst = std::max(worst, r);
+      return r;
     };
-    for (size_t v = 0; v < (size_t{1} << k_); ++v) check(Vertex(b, v));
+    vertex_ratio->clear();
+    for (size_t v = 0; v < (size_t{1} << k_); ++v) vertex_ratio->push_back(check(Vertex(b, v)));
     check(Centre(b));
     for (size_t i = 0; i < k_; ++i) {
       for (size_t v = 0; v < (size_t{1} << k_); ++v) {
@@ -457,27 +503,105 @@ class Runner {
     return p;
   }
 
+  // The fit locates the D boundary to boundary_shift eps2 (estimated, see FitOwn).
+  bool FitAccurateAtBoundary(int fit) const {
+    return fit_shift_[static_cast<size_t>(fit)] <= opt_.boundary_shift * opt_.eps2;
+  }
+
   double FitError(int fit) const { return fit >= 0 ? fits_[static_cast<size_t>(fit)].error : NaN(); }
 
-  void Examine(const Work& w) {
+  // Procedure 2's cond() on the affine fit: zero exclusion per primitive, then the centre roots.
+  struct FitVerdict {
+    bool all_clear = true;     // every primitive passes zero exclusion
+    bool not_cleared = false;  // a passing primitive misses a centre root
+    double margin = 0.0;       // D margin of the fitted centre polynomial
+    bool Decided() const { return all_clear || not_cleared; }
+  };
+  FitVerdict Classify(const IntBox& b, int fit) const {
     std::vector<Eigen::VectorXd> vertex_polys;
-    for (size_t v = 0; v < (size_t{1} << k_); ++v) vertex_polys.push_back(FittedPoly(w.fit, Vertex(w.box, v)));
+    for (size_t v = 0; v < (size_t{1} << k_); ++v) vertex_polys.push_back(FittedPoly(fit, Vertex(b, v)));
     const std::vector<bool> clear = BoxZeroExclusion(vertex_polys, static_cast<int>(k_), region_);
-    const GridPoint centre = Centre(w.box);
-    const Eigen::VectorXcd roots = PolynomialRoots(FittedPoly(w.fit, centre));
-    const double fit_margin = region_.WorstMargin(roots);
-    bool all_clear = true;
-    bool not_cleared = false;
+    const Eigen::VectorXcd roots = PolynomialRoots(FittedPoly(fit, Centre(b)));
+    FitVerdict out;
+    out.margin = region_.WorstMargin(roots);
     const auto& prims = region_.primitives();
     for (size_t i = 0; i < prims.size(); ++i) {
       if (!clear[i]) {
-        all_clear = false;
+        out.all_clear = false;
         continue;
       }
       for (Eigen::Index r = 0; r < roots.size(); ++r) {
-        if (!prims[i].Contains(roots[r])) not_cleared = true;
+        if (!prims[i].Contains(roots[r])) out.not_cleared = true;
       }
     }
+    return out;
+  }
+
+  // The widest slab of b along `axis`, from its lower (or upper) face, that cond() decides on
+  // the fit, as a multiple of the slicing grain (0 when none). Being decided is inherited by
+  // sub-boxes (zero exclusion on a box covers its sub-boxes), so a bisection search finds it.
+  int64_t DecidedSlab(const IntBox& b, int fit, size_t axis, bool from_lower) const {
+    int64_t lo = 0, hi = b.side[axis] / grain_;  // slab of lo grains decided, of hi grains not
+    while (hi - lo > 1) {
+      const int64_t mid = lo + (hi - lo) / 2;
+      IntBox slab = b;
+      slab.side[axis] = mid * grain_;
+      if (!from_lower) slab.lower[axis] += b.side[axis] - slab.side[axis];
+      (Classify(slab, fit).Decided() ? lo : hi) = mid;
+    }
+    return lo * grain_;
+  }
+
+  // Boundary slicing (beyond seed): where a box straddles the boundary of D and its fit is
+  // accurate, locate the fitted boundary with cond() itself and cut the box at it along the axis
+  // that separates best (the largest decided fraction), into decided slabs at least eps2 wide and
+  // the undecided rest, instead of bisecting. Empty when no axis gives such a slab.
+  std::vector<IntBox> SliceAtBoundary(const IntBox& b, int fit) const {
+    size_t best = k_;
+    double best_score = 0.0;
+    int64_t best_lo = 0, best_hi = 0;
+    for (size_t i = 0; i < k_; ++i) {
+      const int64_t side = b.side[i];
+      if (AxisAtResolution(side, opt_.eps2) || side % grain_ != 0 || side < 2 * min_slab_) continue;
+      int64_t lo = DecidedSlab(b, fit, i, true);
+      int64_t hi = DecidedSlab(b, fit, i, false);
+      if (lo < min_slab_) lo = 0;
+      if (hi < min_slab_) hi = 0;
+      if (lo + hi > side) hi = side - lo;  // both ends decided: one cut between them
+      const double score = static_cast<double>(lo + hi) / static_cast<double>(side);
+      if (score > best_score) {
+        best = i;
+        best_score = score;
+        best_lo = lo;
+        best_hi = hi;
+      }
+    }
+    if (best == k_) return {};
+    std::vector<IntBox> out;
+    IntBox rest = b;
+    if (best_lo > 0) {
+      IntBox slab = b;
+      slab.side[best] = best_lo;
+      out.push_back(slab);
+      rest.lower[best] += best_lo;
+      rest.side[best] -= best_lo;
+    }
+    if (best_hi > 0) {
+      IntBox slab = rest;
+      slab.side[best] = best_hi;
+      slab.lower[best] = rest.lower[best] + rest.side[best] - best_hi;
+      out.push_back(slab);
+      rest.side[best] -= best_hi;
+    }
+    if (rest.side[best] > 0) out.push_back(rest);
+    return out;
+  }
+
+  void Examine(const Work& w) {
+    const FitVerdict verdict = Classify(w.box, w.fit);
+    const bool all_clear = verdict.all_clear;
+    const bool not_cleared = verdict.not_cleared;
+    const double fit_margin = verdict.margin;
     if (w.extra > 0) {  // below eps2: the affine fit only refines the map verdict
       if (all_clear || not_cleared || w.extra >= extra_levels_) {
         Emit(w.box, BoxLabel::kUndetermined, FitError(w.fit), fit_margin, false, false, w.fit, w.own);
@@ -492,7 +616,7 @@ class Runner {
       }
     } else if (not_cleared) {
       EmitWithCentre(w, BoxLabel::kNotCleared, fit_margin);
-    } else if (!w.own && FitError(w.fit) > opt_.boundary_d_eps && LongestSideAtLeast(w.box, opt_.eps1)) {
+    } else if (!w.own && !FitAccurateAtBoundary(w.fit) && LongestSideAtLeast(w.box, opt_.eps1)) {
       const int refit = FitOwn(w.box, Purpose::kRefit);  // the box straddles the boundary: refine its fit
       if (refit >= 0) {
         stack_.push_back({w.box, refit, true});
@@ -500,7 +624,15 @@ class Runner {
         for (auto& c : Split(w.box, LongestAxes(w.box))) stack_.push_back({c, w.fit, false});
       }
     } else if (!AtResolution(w.box, opt_.eps2)) {
-      for (auto& c : Split(w.box, LongestAxes(w.box))) stack_.push_back({c, w.fit, false});
+      // Slice only on an accurate fit (a box that would be refitted is bisected: dyadic children
+      // share their refit points).
+      std::vector<IntBox> pieces;
+      if (opt_.boundary_slicing &&
+          (FitAccurateAtBoundary(w.fit) || !LongestSideAtLeast(w.box, opt_.eps1))) {
+        pieces = SliceAtBoundary(w.box, w.fit);
+      }
+      if (pieces.empty()) pieces = Split(w.box, LongestAxes(w.box));
+      for (auto& c : pieces) stack_.push_back({c, w.fit, false});
     } else if (extra_levels_ > 0) {
       for (auto& c : Split(w.box, AllAxes(k_))) stack_.push_back({c, w.fit, false, 1});
     } else {
@@ -582,14 +714,28 @@ class Runner {
     *centre = eval_.Get(Centre(box), Purpose::kValidation);
     ok = centre->in_d && ok;
     if (interior) {
-      for (size_t pattern : InteriorPatterns(k_, opt_.validation_interior_points)) {
-        ok = eval_.Get(Quarter(box, pattern), Purpose::kValidationInterior).in_d && ok;
+      // Points of the run already strictly inside the box (e.g. the vertices and centres of the
+      // partition boxes a union covers) count as interior points: validation shares them.
+      int have = eval_.CountStrictlyInside(box) - 1;  // less the centre
+      const int all = 1 << k_;
+      for (size_t pattern : InteriorPatterns(k_, all)) {
+        if (have >= opt_.validation_interior_points) break;
+        const GridPoint g = Quarter(box, pattern);
+        if (eval_.Lookup(g) != nullptr) continue;  // counted in have
+        ok = eval_.Get(g, Purpose::kValidationInterior).in_d && ok;
+        ++have;
       }
     }
     return ok && !eval_.BadPointIn(box);
   }
 
   void ValidateGroup(const Group& g) {
+    if (opt_.min_cleared_side > 0.0 && Fraction(g.box.MaxSide()) <= opt_.min_cleared_side * kResolutionSlack) {
+      for (const auto& p : g.parts) {
+        Emit(p.box, BoxLabel::kUndetermined, FitError(p.fit), Classify(p.box, p.fit).margin, false, false, p.fit, p.own);
+      }
+      return;
+    }
     if (g.parts.size() == 1) {
       Cleared(g.parts[0]);
       return;
@@ -674,7 +820,10 @@ class Runner {
   Evaluator eval_;
   size_t k_;
   int extra_levels_;
+  int64_t grain_;     // boundary slicing cuts at multiples of this many grid cells
+  int64_t min_slab_;  // and only cuts off decided slabs at least this wide (eps2)
   std::vector<AffineFit> fits_;
+  std::vector<double> fit_shift_;  // per fit, estimated boundary shift (normalised units)
   std::vector<Work> stack_;
   std::vector<Work> candidates_;
   std::vector<Emitted> emitted_;
@@ -770,8 +919,8 @@ PolynomialResult RunPolynomialMethod(const CoefficientFunction& coefficients, Pa
   if (!(options.rouche_ratio >= 0.0 && options.rouche_ratio < 1.0)) {
     throw std::invalid_argument("polynomial method: rouche_ratio must be in [0, 1)");
   }
-  if (!(options.boundary_d_eps > 0.0)) {
-    throw std::invalid_argument("polynomial method: boundary_d_eps must be > 0");
+  if (!(options.boundary_shift > 0.0)) {
+    throw std::invalid_argument("polynomial method: boundary_shift must be > 0");
   }
   if (options.undetermined_levels < 0 || options.undetermined_levels > 4) {
     throw std::invalid_argument("polynomial method: undetermined_levels must be in 0..4");

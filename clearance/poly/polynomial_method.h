@@ -41,9 +41,11 @@ struct PolynomialOptions {
   double eps1 = 0.0313;   ///< Procedure 1 stops splitting boxes of this size (seed: 1/32)
   double d_eps = 0.04;    ///< Procedure 1 splits boxes whose relative fit error exceeds this
   double eps2 = 0.0156;   ///< Procedure 2 resolution: smaller undecided boxes are undetermined
-  double boundary_d_eps = 0.005;  ///< beyond seed: a box that straddles the D boundary and is
+  double boundary_shift = 0.25;   ///< beyond seed: a box that straddles the D boundary and is
                                   ///< not smaller than eps1 is refitted from its own vertices and
-                                  ///< centre while its fit error exceeds this
+                                  ///< centre while its fit's estimated boundary shift (D margin
+                                  ///< error over margin slope at the fit points) exceeds this
+                                  ///< many eps2
   int undetermined_levels = 2;    ///< beyond seed: undetermined boxes are split this many more
                                   ///< levels on the affine fit alone (no evaluations), so the
                                   ///< centre margins give a finer map verdict; they stay
@@ -57,6 +59,11 @@ struct PolynomialOptions {
                                   ///< the coefficients' second difference at the edge midpoints
                                   ///< exceeds d_eps / 2 (all axes when none does); false: the
                                   ///< seed's bisection of every axis
+  bool boundary_slicing = false;  ///< beyond seed: Procedure 2 cuts a box that straddles the
+                                  ///< D boundary (on an accurate fit) where the fitted boundary
+                                  ///< is, into decided slabs >= eps2 wide and the undecided
+                                  ///< rest, instead of bisecting; false: bisection only
+  double min_cleared_side = 0.0;  ///< EXPERIMENT
   bool validate_cleared = true;        ///< check cleared boxes on the true model (beyond seed)
   bool merge_cleared = true;           ///< unite sibling cleared candidates of one partition box
                                        ///< (halves of a dyadic box) before validating them

@@ -230,21 +230,22 @@ void Summary() {
 
 // Trade-off table over the method's options (not part of the recorded benchmark).
 void Sweep() {
-  std::printf("case boundary_d_eps interior | evals fit valid | miscl undet | grid miscl\n");
+  std::printf("case boundary_shift interior | evals fit valid | miscl undet | grid miscl\n");
   std::vector<AnalyticFamily> cases = clearance::poly::testing::AllFamilies2D();
   for (auto& m : AircraftMaps()) cases.push_back(m);
   for (const auto& f : cases) {
     const auto truth = Truth(f);
     int ge = 0;
     const Score gs = ScoreGrid(truth, GridVerdicts(f, &ge));
-    for (double boundary_d_eps : {0.005, 0.01, 0.02}) {
-      for (int interior : {0, 2}) {
+    for (double boundary_shift : {0.125, 0.25, 0.5, 1.0}) {
+      for (int interior : {0, 1, 2, 3}) {
         clearance::poly::PolynomialOptions o;
-        o.boundary_d_eps = boundary_d_eps;
-        o.validation_interior_points = interior;
+        o.boundary_shift = boundary_shift;
+        o.boundary_slicing = interior & 1;
+        o.min_cleared_side = (interior & 2) ? 0.0157 : 0.0;
         const PolynomialResult r = clearance::poly::RunPolynomialMethod(f.coefficients, f.space, f.region, o);
         const Score s = ScorePoly(truth, Raster(f, r));
-        std::printf("%-12.12s %.4f %d | %5d %5d %5d | %.5f %.5f | %.5f\n", f.name.c_str(), boundary_d_eps,
+        std::printf("%-12.12s %.4f %d | %5d %5d %5d | %.5f %.5f | %.5f\n", f.name.c_str(), boundary_shift,
                     interior, r.evaluations, r.fit_evaluations, r.validation_evaluations,
                     s.misclassified, s.undetermined, gs.misclassified);
       }
