@@ -189,6 +189,24 @@ class Evaluator {
     return std::any_of(bad_.begin(), bad_.end(), [&](const GridPoint& g) { return Contains(b, g); });
   }
 
+  /// Normalised coordinates of every defined evaluated point.
+  std::vector<Eigen::VectorXd> DefinedUnitPoints() const {
+    std::vector<Eigen::VectorXd> out;
+    for (const auto& [g, index] : cache_) {
+      if (result_->points[static_cast<size_t>(index)].defined) out.push_back(ToUnit(g));
+    }
+    return out;
+  }
+  /// Coefficients of every defined evaluated point (same order as DefinedUnitPoints).
+  std::vector<Eigen::VectorXd> DefinedCoefficients() const {
+    std::vector<Eigen::VectorXd> out;
+    for (const auto& [g, index] : cache_) {
+      const EvaluatedPoint& p = result_->points[static_cast<size_t>(index)];
+      if (p.defined) out.push_back(p.coefficients);
+    }
+    return out;
+  }
+
   /// Number of evaluated points strictly inside box b.
   int CountStrictlyInside(const IntBox& b) const {
     int n = 0;
@@ -312,6 +330,7 @@ class Runner {
       }
       ProcessStack();
     }
+    if (opt_.local_map_refit) RefineUndeterminedMargins();
     for (auto& e : emitted_) {
       if (!e.removed) result_->boxes.push_back(std::move(e.out));
     }
@@ -338,6 +357,55 @@ class Runner {
   };
 
   static double NaN() { return std::numeric_limits<double>::quiet_NaN(); }
+
+  // Map verdict of undetermined boxes (beyond seed; no evaluations): the centre margin of an
+  // undetermined box without a true centre evaluation is recomputed from a local least-squares
+  // affine fit (seed 001's regression) to every evaluated point within eps1 of its centre in
+  // each normalised axis, when there are at least 2^k + 1 of them spanning k dimensions. Those
+  // points (refits, validation of the neighbouring cleared boxes) lie closer to the box than
+  // the points of the fit that decided it.
+  void RefineUndeterminedMargins() {
+    const std::vector<Eigen::VectorXd> xs_all = eval_.DefinedUnitPoints();
+    const std::vector<Eigen::VectorXd> cs_all = eval_.DefinedCoefficients();
+    const double reach = opt_.eps1 * kResolutionSlack;
+    std::map<GridPoint, double> cache;  // by window centre
+    for (auto& e : emitted_) {
+      if (e.removed || e.out.label != BoxLabel::kUndetermined || e.out.centre_margin_true || e.fit < 0) continue;
+      // Window centred on the eps2 cell holding the box centre, so sub-boxes of one cell share it.
+      const GridPoint c = Centre(e.box);
+      GridPoint key = c;
+      const int64_t cell = std::max<int64_t>(kMinSide, static_cast<int64_t>(opt_.eps2 * static_cast<double>(kGridMax)));
+      for (auto& v : key) v = v / cell * cell + cell / 2;
+      auto it = cache.find(key);
+      if (it == cache.end()) {
+        const Eigen::VectorXd xc = ToUnit(key);
+        std::vector<Eigen::VectorXd> xs, values;
+        for (size_t i = 0; i < xs_all.size(); ++i) {
+          if (((xs_all[i] - xc).cwiseAbs().array() <= reach).all()) {
+            xs.push_back(xs_all[i]);
+            values.push_back(cs_all[i].tail(cs_all[i].size() - 1));
+          }
+        }
+        double margin = NaN();
+        if (xs.size() >= (size_t{1} << k_) + 1) {
+          try {
+            const AffineFit local = FitAffine(xs, values, xc, reach);
+            (void)local;
+            cache_fits_.push_back(local);
+            margin = 0.0;  // marker: fit available
+          } catch (const std::invalid_argument&) {
+          }
+        }
+        it = cache.emplace(key, margin == margin ? static_cast<double>(cache_fits_.size() - 1) : -1.0).first;
+      }
+      if (it->second < 0.0) continue;
+      const AffineFit& local = cache_fits_[static_cast<size_t>(it->second)];
+      Eigen::VectorXd p(local.offset.size() + 1);
+      p[0] = 1.0;
+      p.tail(local.offset.size()) = local.At(ToUnit(c));
+      e.out.centre_margin = region_.WorstMargin(PolynomialRoots(p));
+    }
+  }
 
   // Examines the stack; cleared candidates are merged with their siblings and validated.
   void ProcessStack() {
@@ -730,7 +798,10 @@ class Runner {
   }
 
   void ValidateGroup(const Group& g) {
-    if (opt_.min_cleared_side > 0.0 && Fraction(g.box.MaxSide()) <= opt_.min_cleared_side * kResolutionSlack) {
+    // Small candidates (beyond seed): a cleared label costs 2^k + 1 evaluations of validation;
+    // certified boxes no longer than min_cleared_side eps1 lie along the D boundary and are
+    // reported undetermined with the fit's (positive) centre margin instead.
+    if (Fraction(g.box.MaxSide()) <= opt_.min_cleared_side * opt_.eps1 * kResolutionSlack) {
       for (const auto& p : g.parts) {
         Emit(p.box, BoxLabel::kUndetermined, FitError(p.fit), Classify(p.box, p.fit).margin, false, false, p.fit, p.own);
       }
@@ -747,7 +818,7 @@ class Runner {
       Emit(g.box, BoxLabel::kCleared, err, c.margin, true, true, g.parts[0].fit, false);
       return;
     }
-    for (const auto& p : g.parts) Cleared(p);  // the union failed: validate the parts one by one
+    for (const auto& p : g.parts) ValidateGroup({p.box, {p}});  // the union failed: part by part
   }
 
   void Cleared(const Work& w) {
@@ -823,7 +894,8 @@ class Runner {
   int64_t grain_;     // boundary slicing cuts at multiples of this many grid cells
   int64_t min_slab_;  // and only cuts off decided slabs at least this wide (eps2)
   std::vector<AffineFit> fits_;
-  std::vector<double> fit_shift_;  // per fit, estimated boundary shift (normalised units)
+  std::vector<double> fit_shift_;
+  std::vector<AffineFit> cache_fits_;  // local map fits of RefineUndeterminedMargins  // per fit, estimated boundary shift (normalised units)
   std::vector<Work> stack_;
   std::vector<Work> candidates_;
   std::vector<Emitted> emitted_;
@@ -918,6 +990,9 @@ PolynomialResult RunPolynomialMethod(const CoefficientFunction& coefficients, Pa
   if (!(options.d_eps > 0.0)) throw std::invalid_argument("polynomial method: d_eps must be > 0");
   if (!(options.rouche_ratio >= 0.0 && options.rouche_ratio < 1.0)) {
     throw std::invalid_argument("polynomial method: rouche_ratio must be in [0, 1)");
+  }
+  if (!(options.min_cleared_side >= 0.0)) {
+    throw std::invalid_argument("polynomial method: min_cleared_side must be >= 0");
   }
   if (!(options.boundary_shift > 0.0)) {
     throw std::invalid_argument("polynomial method: boundary_shift must be > 0");

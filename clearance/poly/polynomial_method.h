@@ -41,7 +41,7 @@ struct PolynomialOptions {
   double eps1 = 0.0313;   ///< Procedure 1 stops splitting boxes of this size (seed: 1/32)
   double d_eps = 0.04;    ///< Procedure 1 splits boxes whose relative fit error exceeds this
   double eps2 = 0.0156;   ///< Procedure 2 resolution: smaller undecided boxes are undetermined
-  double boundary_shift = 0.25;   ///< beyond seed: a box that straddles the D boundary and is
+  double boundary_shift = 0.5;    ///< beyond seed: a box that straddles the D boundary and is
                                   ///< not smaller than eps1 is refitted from its own vertices and
                                   ///< centre while its fit's estimated boundary shift (D margin
                                   ///< error over margin slope at the fit points) exceeds this
@@ -50,7 +50,7 @@ struct PolynomialOptions {
                                   ///< levels on the affine fit alone (no evaluations), so the
                                   ///< centre margins give a finer map verdict; they stay
                                   ///< undetermined. Applied for k <= 2; at most 1 for k = 3; 0 above
-  double rouche_ratio = 0.25;     ///< beyond seed: Procedure 1 also keeps a box whose fit error
+  double rouche_ratio = 0.5;      ///< beyond seed: Procedure 1 also keeps a box whose fit error
                                   ///< exceeds d_eps when, at each of its evaluated fit points,
                                   ///< |fit - true| <= this times |true| on the D boundary
                                   ///< (Rouche: the fit cannot move a root across it there);
@@ -59,16 +59,24 @@ struct PolynomialOptions {
                                   ///< the coefficients' second difference at the edge midpoints
                                   ///< exceeds d_eps / 2 (all axes when none does); false: the
                                   ///< seed's bisection of every axis
-  bool boundary_slicing = false;  ///< beyond seed: Procedure 2 cuts a box that straddles the
-                                  ///< D boundary (on an accurate fit) where the fitted boundary
-                                  ///< is, into decided slabs >= eps2 wide and the undecided
-                                  ///< rest, instead of bisecting; false: bisection only
-  double min_cleared_side = 0.0;  ///< EXPERIMENT
-  bool validate_cleared = true;        ///< check cleared boxes on the true model (beyond seed)
-  bool merge_cleared = true;           ///< unite sibling cleared candidates of one partition box
-                                       ///< (halves of a dyadic box) before validating them
-  int validation_interior_points = 2;  ///< interior points per cleared box larger than eps1
-                                       ///< (quarter points), 0 .. 2^k
+  bool boundary_slicing = true;   ///< beyond seed: Procedure 2 cuts a box that straddles the
+                                  ///< D boundary (on a fit within boundary_shift) at the fitted
+                                  ///< boundary, into slabs that cond() decides (>= eps2 wide)
+                                  ///< and the undecided rest, instead of bisecting
+  bool local_map_refit = true;    ///< beyond seed: undetermined boxes take their map margin
+                                  ///< from a local least-squares fit to the evaluated points
+                                  ///< within eps1 of them (no evaluations)
+  bool validate_cleared = true;   ///< check cleared boxes on the true model (beyond seed)
+  double min_cleared_side = 1.0;  ///< beyond seed, in units of eps1: a cleared candidate (after
+                                  ///< uniting) whose longest side is at most this is reported
+                                  ///< undetermined with its fit margin instead of being
+                                  ///< validated (such boxes only occur along the D boundary);
+                                  ///< 0: every candidate is validated
+  bool merge_cleared = true;      ///< unite cleared candidates that share a whole face
+                                  ///< (repeatedly) before validating them
+  int validation_interior_points = 1;  ///< interior points per cleared box larger than eps1,
+                                       ///< 0 .. 2^k; points of the run already strictly inside
+                                       ///< the box count, the rest are quarter points
   double validation_affine_error = 0.005;  ///< no interior points for a box whose own fit
                                            ///< (its vertices, centre and evaluated edge
                                            ///< midpoints) has at most this relative error

@@ -241,8 +241,8 @@ void Sweep() {
       for (int interior : {0, 1, 2, 3}) {
         clearance::poly::PolynomialOptions o;
         o.boundary_shift = boundary_shift;
-        o.boundary_slicing = interior & 1;
-        o.min_cleared_side = (interior & 2) ? 0.0157 : 0.0;
+        o.boundary_slicing = interior == 3;
+        o.min_cleared_side = interior == 1 ? 0.5 : interior == 2 ? 1.0 : 0.0;
         const PolynomialResult r = clearance::poly::RunPolynomialMethod(f.coefficients, f.space, f.region, o);
         const Score s = ScorePoly(truth, Raster(f, r));
         std::printf("%-12.12s %.4f %d | %5d %5d %5d | %.5f %.5f | %.5f\n", f.name.c_str(), boundary_shift,

@@ -1,5 +1,6 @@
 #include "clearance/poly/polynomial_method.h"
 
+#include <cmath>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -218,12 +219,70 @@ TEST(PolynomialMethod, AnisotropicPartitionSplitsOnlyTheCurvedAxis) {
 TEST(PolynomialMethod, MergingSiblingClearedBoxesSavesValidationEvaluations) {
   const AnalyticFamily f = testing::Hurwitz3();
   PolynomialOptions opt;
+  opt.min_cleared_side = 0.0;  // validate every candidate, so only the merging differs
   const PolynomialResult merged = RunPolynomialMethod(f.coefficients, f.space, f.region, opt);
   opt.merge_cleared = false;
   const PolynomialResult separate = RunPolynomialMethod(f.coefficients, f.space, f.region, opt);
   EXPECT_LT(merged.validation_evaluations, separate.validation_evaluations);
   EXPECT_LT(merged.boxes.size(), separate.boxes.size());
   EXPECT_NEAR(merged.Fraction(BoxLabel::kCleared), separate.Fraction(BoxLabel::kCleared), 0.01);
+}
+
+TEST(PolynomialMethod, RoucheCheckKeepsPartitionBoxesFarFromTheBoundary) {
+  // GIVEN hurwitz3 WHEN Procedure 1 may keep boxes whose fit cannot move a root across the D
+  // boundary (Rouche) THEN it needs fewer boxes and evaluations, with the same cleared area.
+  const AnalyticFamily f = testing::Hurwitz3();
+  PolynomialOptions opt;
+  const PolynomialResult with = RunPolynomialMethod(f.coefficients, f.space, f.region, opt);
+  opt.rouche_ratio = 0.0;
+  const PolynomialResult without = RunPolynomialMethod(f.coefficients, f.space, f.region, opt);
+  EXPECT_LT(with.partition_boxes, without.partition_boxes);
+  EXPECT_LT(with.fit_evaluations - with.refit_evaluations, without.fit_evaluations - without.refit_evaluations);
+  EXPECT_NEAR(with.Fraction(BoxLabel::kCleared), without.Fraction(BoxLabel::kCleared), 0.02);
+}
+
+TEST(PolynomialMethod, BoundarySlicingCutsBoxesAtTheFittedBoundary) {
+  // GIVEN a straddling box on an accurate fit WHEN slicing is on THEN some boxes are cut at
+  // non-dyadic positions, the boxes still tile the space, and less area is left undetermined.
+  const AnalyticFamily f = testing::Hurwitz4Shifted();
+  PolynomialOptions opt;
+  const PolynomialResult sliced = RunPolynomialMethod(f.coefficients, f.space, f.region, opt);
+  opt.boundary_slicing = false;
+  const PolynomialResult bisected = RunPolynomialMethod(f.coefficients, f.space, f.region, opt);
+  int non_dyadic = 0;
+  double area = 0.0;
+  for (const auto& b : sliced.boxes) {
+    area += b.VolumeFraction();
+    double dyadic = 1.0;
+    for (int l : b.levels) dyadic *= std::ldexp(1.0, -l);
+    non_dyadic += std::abs(dyadic - b.VolumeFraction()) > 1e-15 ? 1 : 0;
+  }
+  EXPECT_GT(non_dyadic, 0);
+  EXPECT_NEAR(area, 1.0, 1e-12);
+  EXPECT_LT(sliced.Fraction(BoxLabel::kUndetermined), bisected.Fraction(BoxLabel::kUndetermined));
+}
+
+TEST(PolynomialMethod, SmallCertifiedBoxesAreUndeterminedUnlessTheyAreValidated) {
+  // GIVEN min_cleared_side = 1 (default) THEN no cleared box has its longest side <= eps1, and
+  // the boxes given up carry a positive fit margin; with 0 THEN such small boxes are cleared.
+  const AnalyticFamily f = testing::Hurwitz3();
+  PolynomialOptions opt;
+  auto longest = [&](const ResultBox& b) {
+    return ((b.upper - b.lower).cwiseQuotient(f.space.upper - f.space.lower)).maxCoeff();
+  };
+  const PolynomialResult r = RunPolynomialMethod(f.coefficients, f.space, f.region, opt);
+  for (const auto& b : r.boxes) {
+    if (b.label == BoxLabel::kCleared) {
+      EXPECT_GT(longest(b), opt.eps1 * 1.01);
+    }
+  }
+  opt.min_cleared_side = 0.0;
+  const PolynomialResult all = RunPolynomialMethod(f.coefficients, f.space, f.region, opt);
+  int small = 0;
+  for (const auto& b : all.boxes) small += b.label == BoxLabel::kCleared && longest(b) <= opt.eps1 * 1.01 ? 1 : 0;
+  EXPECT_GT(small, 0);
+  EXPECT_GT(all.Fraction(BoxLabel::kCleared), r.Fraction(BoxLabel::kCleared));
+  EXPECT_GT(all.validation_evaluations, r.validation_evaluations);
 }
 
 TEST(PolynomialMethod, UndefinedPointsBecomeUndeterminedBoxes) {
