@@ -295,8 +295,7 @@ class Runner {
       if (!coarse.empty() && fit < 0) {
         axes = coarse;
       } else if (!coarse.empty() && fits_[static_cast<size_t>(fit)].error > opt_.d_eps) {
-        std::vector<double> vertex_ratio;
-        if (!(opt_.rouche_ratio > 0.0 && FitRouche(b, fit, &vertex_ratio) <= opt_.rouche_ratio)) {
+        if (!(opt_.rouche_ratio > 0.0 && FitRouche(b, fit) <= opt_.rouche_ratio)) {
           axes = opt_.anisotropic ? CurvedAxes(b, coarse) : coarse;
         }
       }
@@ -368,7 +367,7 @@ class Runner {
     const std::vector<Eigen::VectorXd> xs_all = eval_.DefinedUnitPoints();
     const std::vector<Eigen::VectorXd> cs_all = eval_.DefinedCoefficients();
     const double reach = opt_.eps1 * kResolutionSlack;
-    std::map<GridPoint, double> cache;  // by window centre
+    std::map<GridPoint, int> cache;  // index into local_fits_ (-1: none) by window centre
     for (auto& e : emitted_) {
       if (e.removed || e.out.label != BoxLabel::kUndetermined || e.out.centre_margin_true || e.fit < 0) continue;
       // Window centred on the eps2 cell holding the box centre, so sub-boxes of one cell share it.
@@ -386,20 +385,18 @@ class Runner {
             values.push_back(cs_all[i].tail(cs_all[i].size() - 1));
           }
         }
-        double margin = NaN();
+        int index = -1;
         if (xs.size() >= (size_t{1} << k_) + 1) {
           try {
-            const AffineFit local = FitAffine(xs, values, xc, reach);
-            (void)local;
-            cache_fits_.push_back(local);
-            margin = 0.0;  // marker: fit available
-          } catch (const std::invalid_argument&) {
+            local_fits_.push_back(FitAffine(xs, values, xc, reach));
+            index = static_cast<int>(local_fits_.size()) - 1;
+          } catch (const std::invalid_argument&) {  // the points do not span the window
           }
         }
-        it = cache.emplace(key, margin == margin ? static_cast<double>(cache_fits_.size() - 1) : -1.0).first;
+        it = cache.emplace(key, index).first;
       }
-      if (it->second < 0.0) continue;
-      const AffineFit& local = cache_fits_[static_cast<size_t>(it->second)];
+      if (it->second < 0) continue;
+      const AffineFit& local = local_fits_[static_cast<size_t>(it->second)];
       Eigen::VectorXd p(local.offset.size() + 1);
       p[0] = 1.0;
       p.tail(local.offset.size()) = local.At(ToUnit(c));
@@ -407,7 +404,7 @@ class Runner {
     }
   }
 
-  // Examines the stack; cleared candidates are merged with their siblings and validated.
+  // Examines the stack; cleared candidates are united (Merge) and validated.
   void ProcessStack() {
     while (true) {
       while (!stack_.empty()) {
@@ -477,19 +474,15 @@ class Runner {
   // Rouche check of the fit (beyond seed): the largest, over the box's evaluated fit points, of
   // max over the D boundary of |fit - true| / |true| (zero_exclusion.h RoucheRatio). Below 1 the
   // fitted polynomial has the true number of roots in every primitive at each of those points.
-  // vertex_ratio: the ratio at each vertex.
-  double FitRouche(const IntBox& b, int fit, std::vector<double>* vertex_ratio) const {
+  double FitRouche(const IntBox& b, int fit) const {
     double worst = 0.0;
     auto check = [&](const GridPoint& g) {
       const EvaluatedPoint* p = eval_.Lookup(g);
-      if (p == nullptr || !p->defined) return std::numeric_limits<double>::infinity();
+      if (p == nullptr || !p->defined) return;
       const Eigen::VectorXd dp = FittedPoly(fit, g) - p->coefficients;
-      const double r = RoucheRatio(p->coefficients, dp, region_);
-      worst = std::max(worst, r);
-      return r;
+      worst = std::max(worst, RoucheRatio(p->coefficients, dp, region_));
     };
-    vertex_ratio->clear();
-    for (size_t v = 0; v < (size_t{1} << k_); ++v) vertex_ratio->push_back(check(Vertex(b, v)));
+    for (size_t v = 0; v < (size_t{1} << k_); ++v) check(Vertex(b, v));
     check(Centre(b));
     for (size_t i = 0; i < k_; ++i) {
       for (size_t v = 0; v < (size_t{1} << k_); ++v) {
@@ -895,7 +888,7 @@ class Runner {
   int64_t min_slab_;  // and only cuts off decided slabs at least this wide (eps2)
   std::vector<AffineFit> fits_;
   std::vector<double> fit_shift_;
-  std::vector<AffineFit> cache_fits_;  // local map fits of RefineUndeterminedMargins  // per fit, estimated boundary shift (normalised units)
+  std::vector<AffineFit> local_fits_;  // local map fits of RefineUndeterminedMargins  // per fit, estimated boundary shift (normalised units)
   std::vector<Work> stack_;
   std::vector<Work> candidates_;
   std::vector<Emitted> emitted_;

@@ -230,24 +230,25 @@ void Summary() {
 
 // Trade-off table over the method's options (not part of the recorded benchmark).
 void Sweep() {
-  std::printf("case boundary_shift interior | evals fit valid | miscl undet | grid miscl\n");
+  std::printf("case shift small slice interior | evals fit valid | miscl undet | grid miscl\n");
   std::vector<AnalyticFamily> cases = clearance::poly::testing::AllFamilies2D();
   for (auto& m : AircraftMaps()) cases.push_back(m);
   for (const auto& f : cases) {
     const auto truth = Truth(f);
     int ge = 0;
     const Score gs = ScoreGrid(truth, GridVerdicts(f, &ge));
-    for (double boundary_shift : {0.125, 0.25, 0.5, 1.0}) {
-      for (int interior : {0, 1, 2, 3}) {
-        clearance::poly::PolynomialOptions o;
+    for (double boundary_shift : {0.25, 0.5, 1.0}) {
+      for (int mode = 0; mode < 8; ++mode) {
+        clearance::poly::PolynomialOptions o;  // the defaults, one row per combination
         o.boundary_shift = boundary_shift;
-        o.boundary_slicing = interior == 3;
-        o.min_cleared_side = interior == 1 ? 0.5 : interior == 2 ? 1.0 : 0.0;
+        o.min_cleared_side = (mode & 1) ? 1.0 : 0.0;
+        o.boundary_slicing = (mode & 2) != 0;
+        o.validation_interior_points = (mode & 4) ? 2 : 1;
         const PolynomialResult r = clearance::poly::RunPolynomialMethod(f.coefficients, f.space, f.region, o);
         const Score s = ScorePoly(truth, Raster(f, r));
-        std::printf("%-12.12s %.4f %d | %5d %5d %5d | %.5f %.5f | %.5f\n", f.name.c_str(), boundary_shift,
-                    interior, r.evaluations, r.fit_evaluations, r.validation_evaluations,
-                    s.misclassified, s.undetermined, gs.misclassified);
+        std::printf("%-12.12s %.2f %.0f %d %d | %5d %5d %5d | %.5f %.5f | %.5f\n", f.name.c_str(), boundary_shift,
+                    o.min_cleared_side, o.boundary_slicing ? 1 : 0, o.validation_interior_points, r.evaluations,
+                    r.fit_evaluations, r.validation_evaluations, s.misclassified, s.undetermined, gs.misclassified);
       }
     }
   }
