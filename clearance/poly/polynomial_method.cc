@@ -255,11 +255,11 @@ class Evaluator {
 
 using Purpose = Evaluator::Purpose;
 
-// Boundary slicing positions: the largest power of two of grid cells not above eps2 / 16 of the
-// range (at least 2 kMinSide, so a slice can still be halved).
+// Boundary slicing positions: multiples of the largest power-of-two fraction of the range not
+// above eps2 / 2 (1/128 for the seed's eps2; at least 2 kMinSide cells, so a slice can be halved).
 int64_t SlicingGrain(double eps2) {
   int64_t g = kGridMax;
-  while (g > 2 * kMinSide && static_cast<double>(g) > eps2 / 1.0 * static_cast<double>(kGridMax)) g /= 2;
+  while (g > 2 * kMinSide && static_cast<double>(g) > 0.5 * eps2 * kResolutionSlack * static_cast<double>(kGridMax)) g /= 2;
   return g;
 }
 
@@ -272,8 +272,7 @@ class Runner {
         // 2^(k * levels) sub-boxes per undetermined box: keep the map refinement for maps (k <= 2)
         // and one level for k = 3.
         extra_levels_(k_ <= 2 ? o.undetermined_levels : (k_ == 3 ? std::min(1, o.undetermined_levels) : 0)),
-        grain_(SlicingGrain(o.eps2)),
-        min_slab_(std::max(grain_, static_cast<int64_t>(o.eps2 * static_cast<double>(kGridMax)) / grain_ * grain_)) {}
+        grain_(SlicingGrain(o.eps2)) {}
 
   void Run() {
     struct Leaf {
@@ -615,19 +614,18 @@ class Runner {
 
   // Boundary slicing (beyond seed): where a box straddles the boundary of D and its fit is
   // accurate, locate the fitted boundary with cond() itself and cut the box at it along the axis
-  // that separates best (the largest decided fraction), into decided slabs at least eps2 wide and
-  // the undecided rest, instead of bisecting. Empty when no axis gives such a slab.
+  // that separates best (the largest decided fraction), into decided slabs (multiples of the
+  // slicing grain, eps2 / 2) and the undecided rest, instead of bisecting. Empty when no axis
+  // gives such a slab.
   std::vector<IntBox> SliceAtBoundary(const IntBox& b, int fit) const {
     size_t best = k_;
     double best_score = 0.0;
     int64_t best_lo = 0, best_hi = 0;
     for (size_t i = 0; i < k_; ++i) {
       const int64_t side = b.side[i];
-      if (AxisAtResolution(side, opt_.eps2) || side % grain_ != 0 || side < 2 * min_slab_) continue;
-      int64_t lo = DecidedSlab(b, fit, i, true);
+      if (AxisAtResolution(side, opt_.eps2) || side % grain_ != 0) continue;
+      const int64_t lo = DecidedSlab(b, fit, i, true);
       int64_t hi = DecidedSlab(b, fit, i, false);
-      if (lo < min_slab_) lo = 0;
-      if (hi < min_slab_) hi = 0;
       if (lo + hi > side) hi = side - lo;  // both ends decided: one cut between them
       const double score = static_cast<double>(lo + hi) / static_cast<double>(side);
       if (score > best_score) {
@@ -884,8 +882,7 @@ class Runner {
   Evaluator eval_;
   size_t k_;
   int extra_levels_;
-  int64_t grain_;     // boundary slicing cuts at multiples of this many grid cells
-  int64_t min_slab_;  // and only cuts off decided slabs at least this wide (eps2)
+  int64_t grain_;  // boundary slicing cuts at multiples of this many grid cells
   std::vector<AffineFit> fits_;
   std::vector<double> fit_shift_;
   std::vector<AffineFit> local_fits_;  // local map fits of RefineUndeterminedMargins  // per fit, estimated boundary shift (normalised units)

@@ -61,8 +61,9 @@ struct PolynomialOptions {
                                   ///< seed's bisection of every axis
   bool boundary_slicing = true;   ///< beyond seed: Procedure 2 cuts a box that straddles the
                                   ///< D boundary (on a fit within boundary_shift) at the fitted
-                                  ///< boundary, into slabs that cond() decides (>= eps2 wide)
-                                  ///< and the undecided rest, instead of bisecting
+                                  ///< boundary, into slabs that cond() decides (cut at
+                                  ///< multiples of eps2 / 2) and the undecided rest, instead
+                                  ///< of bisecting
   bool local_map_refit = true;    ///< beyond seed: undetermined boxes take their map margin
                                   ///< from a local least-squares fit to the evaluated points
                                   ///< within eps1 of them (no evaluations)
