@@ -41,7 +41,7 @@ struct PolynomialOptions {
   double eps1 = 0.0313;   ///< Procedure 1 stops splitting boxes of this size (seed: 1/32)
   double d_eps = 0.04;    ///< Procedure 1 splits boxes whose relative fit error exceeds this
   double eps2 = 0.0156;   ///< Procedure 2 resolution: smaller undecided boxes are undetermined
-  double boundary_shift = 0.5;    ///< beyond seed: a box that straddles the D boundary and is
+  double boundary_shift = 0.25;   ///< beyond seed: a box that straddles the D boundary and is
                                   ///< not smaller than eps1 is refitted from its own vertices and
                                   ///< centre while its fit's estimated boundary shift (D margin
                                   ///< error over margin slope at the fit points) exceeds this
