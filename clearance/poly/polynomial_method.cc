@@ -793,9 +793,7 @@ class Runner {
     // certified boxes no longer than min_cleared_side eps1 lie along the D boundary and are
     // reported undetermined with the fit's (positive) centre margin instead.
     if (Fraction(g.box.MaxSide()) <= opt_.min_cleared_side * opt_.eps1 * kResolutionSlack) {
-      for (const auto& p : g.parts) {
-        Emit(p.box, BoxLabel::kUndetermined, FitError(p.fit), Classify(p.box, p.fit).margin, false, false, p.fit, p.own);
-      }
+      for (const auto& p : g.parts) EmitWithCentre(p, BoxLabel::kUndetermined, Classify(p.box, p.fit).margin);
       return;
     }
     if (g.parts.size() == 1) {
