@@ -41,22 +41,43 @@ struct PolynomialOptions {
   double eps1 = 0.0313;   ///< Procedure 1 stops splitting boxes of this size (seed: 1/32)
   double d_eps = 0.04;    ///< Procedure 1 splits boxes whose relative fit error exceeds this
   double eps2 = 0.0156;   ///< Procedure 2 resolution: smaller undecided boxes are undetermined
-  double boundary_d_eps = 0.005;  ///< beyond seed: a box that straddles the D boundary and is
+  double boundary_shift = 0.25;   ///< beyond seed: a box that straddles the D boundary and is
                                   ///< not smaller than eps1 is refitted from its own vertices and
-                                  ///< centre while its fit error exceeds this
+                                  ///< centre while its fit's estimated boundary shift (D margin
+                                  ///< error over margin slope at the fit points) exceeds this
+                                  ///< many eps2
   int undetermined_levels = 2;    ///< beyond seed: undetermined boxes are split this many more
                                   ///< levels on the affine fit alone (no evaluations), so the
                                   ///< centre margins give a finer map verdict; they stay
                                   ///< undetermined. Applied for k <= 2; at most 1 for k = 3; 0 above
+  double rouche_ratio = 0.5;      ///< beyond seed: Procedure 1 also keeps a box whose fit error
+                                  ///< exceeds d_eps when, at each of its evaluated fit points,
+                                  ///< |fit - true| <= this times |true| on the D boundary
+                                  ///< (Rouche: the fit cannot move a root across it there);
+                                  ///< 0: off (the seed's d_eps test alone)
   bool anisotropic = true;        ///< beyond seed: Procedure 1 splits only the axes along which
                                   ///< the coefficients' second difference at the edge midpoints
                                   ///< exceeds d_eps / 2 (all axes when none does); false: the
                                   ///< seed's bisection of every axis
-  bool validate_cleared = true;        ///< check cleared boxes on the true model (beyond seed)
-  bool merge_cleared = true;           ///< unite sibling cleared candidates of one partition box
-                                       ///< (halves of a dyadic box) before validating them
-  int validation_interior_points = 2;  ///< interior points per cleared box larger than eps1
-                                       ///< (quarter points), 0 .. 2^k
+  bool boundary_slicing = true;   ///< beyond seed: Procedure 2 cuts a box that straddles the
+                                  ///< D boundary (on a fit within boundary_shift) at the fitted
+                                  ///< boundary, into slabs that cond() decides (cut at
+                                  ///< multiples of eps2 / 2) and the undecided rest, instead
+                                  ///< of bisecting
+  bool local_map_refit = true;    ///< beyond seed: undetermined boxes take their map margin
+                                  ///< from a local least-squares fit to the evaluated points
+                                  ///< within eps1 of them (no evaluations)
+  bool validate_cleared = true;   ///< check cleared boxes on the true model (beyond seed)
+  double min_cleared_side = 1.0;  ///< beyond seed, in units of eps1: a cleared candidate (after
+                                  ///< uniting) whose longest side is at most this is reported
+                                  ///< undetermined with its fit margin instead of being
+                                  ///< validated (such boxes only occur along the D boundary);
+                                  ///< 0: every candidate is validated
+  bool merge_cleared = true;      ///< unite cleared candidates that share a whole face
+                                  ///< (repeatedly) before validating them
+  int validation_interior_points = 1;  ///< interior points per cleared box larger than eps1,
+                                       ///< 0 .. 2^k; points of the run already strictly inside
+                                       ///< the box count, the rest are quarter points
   double validation_affine_error = 0.005;  ///< no interior points for a box whose own fit
                                            ///< (its vertices, centre and evaluated edge
                                            ///< midpoints) has at most this relative error
@@ -77,16 +98,15 @@ struct ResultBox {
   bool centre_margin_true = false; ///< margin from the true model (else from the affine fit)
   double fit_error = 0.0;          ///< relative error of the affine fit used for the box [-]
                                    ///< (the largest of its parts' for a united cleared box)
-  std::vector<int> levels;         ///< k, side of axis i = 2^-levels[i] of its normalised range
-  int depth = 0;                   ///< the largest of levels (the shortest side is 2^-depth)
+  std::vector<int> levels;         ///< k, side of axis i is in (2^-(levels[i]+1), 2^-levels[i]]
+                                   ///< of its normalised range (= 2^-levels[i] for a dyadic side;
+                                   ///< boundary slices and united boxes need not be dyadic)
+  int depth = 0;                   ///< the largest of levels (the shortest side <= 2^-depth)
+  double volume_fraction = 0.0;    ///< volume as a fraction of the parameter box [-]
   bool validated = false;          ///< cleared and checked on the true model
 
-  /// Volume as a fraction of the parameter box, 2^-(sum of levels).
-  double VolumeFraction() const {
-    int sum = 0;
-    for (int l : levels) sum += l;
-    return std::ldexp(1.0, -sum);
-  }
+  /// Volume as a fraction of the parameter box (the product of the normalised sides).
+  double VolumeFraction() const { return volume_fraction; }
 };
 
 /// One evaluation of the coefficient function. Plain value type.
