@@ -39,11 +39,16 @@ class PolynomialStage final : public Method {
     opt_.validate_cleared = n.Bool("validate", true);
     opt_.validation_interior_points = static_cast<int>(n.Int("interior_points", opt_.validation_interior_points, 0, 64));
     opt_.max_evaluations = static_cast<int>(n.Int("max_evaluations", opt_.max_evaluations, 10, 10000000));
+    opt_.min_cleared_side = n.Double("min_cleared_side", opt_.min_cleared_side);
+    if (!(opt_.min_cleared_side >= 0)) throw n.Get("min_cleared_side").Error("expected min_cleared_side >= 0 (units of eps1; 0 = validate every certified box)");
+    opt_.rouche_ratio = n.Double("rouche_ratio", opt_.rouche_ratio);
+    if (!(opt_.rouche_ratio >= 0 && opt_.rouche_ratio < 1)) throw n.Get("rouche_ratio").Error("expected 0 <= rouche_ratio < 1 (0 = off)");
     n.Finish();
     JsonWriter w;
     w.BeginObject().Key("axes").Strings(axes).Key("region").String(region_.Describe());
     w.Key("criterion").String(criterion_).Key("eps1").Number(opt_.eps1).Key("d_eps").Number(opt_.d_eps);
-    w.Key("eps2").Number(opt_.eps2).Key("validate").Bool(opt_.validate_cleared).EndObject();
+    w.Key("eps2").Number(opt_.eps2).Key("validate").Bool(opt_.validate_cleared);
+    w.Key("min_cleared_side").Number(opt_.min_cleared_side).Key("rouche_ratio").Number(opt_.rouche_ratio).EndObject();
     settings_ = w.str();
   }
   std::int64_t PlannedEvaluations() const override { return 0; }

@@ -126,4 +126,29 @@ TEST(Runner, StoppedRunResumesWithoutGapsOrDuplicates) {
 }
 
 }  // namespace
+TEST(Runner, PolynomialStageSettingsAreCheckedWhereTheyAreWritten) {
+  const std::string map = "  - {name: map, method: polynomial, axes: [tilt_deg, M_w_scale], criterion: stable";
+  auto with = [&](const std::string& extra) {
+    std::string text = kGrid;
+    text += map + extra + "}\n";
+    return ParseCampaign(text, "poly.yaml");
+  };
+  // The conservative setting is accepted and echoed in the stage settings.
+  const auto ok = BuildMethods(with(", min_cleared_side: 0, rouche_ratio: 0"));
+  EXPECT_NE(ok.back()->SettingsJson().find("\"min_cleared_side\":0"), std::string::npos) << ok.back()->SettingsJson();
+  EXPECT_NE(ok.back()->SettingsJson().find("\"rouche_ratio\":0"), std::string::npos) << ok.back()->SettingsJson();
+  // Out-of-range values name the file, line and key.
+  for (const auto& [extra, key] : {std::pair<std::string, std::string>{", min_cleared_side: -1", "min_cleared_side"},
+                                   {", rouche_ratio: 1.5", "rouche_ratio"}}) {
+    try {
+      BuildMethods(with(extra));
+      ADD_FAILURE() << extra << " accepted";
+    } catch (const std::exception& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("poly.yaml:13:"), std::string::npos) << what;
+      EXPECT_NE(what.find(key), std::string::npos) << what;
+    }
+  }
+}
+
 }  // namespace clearance
