@@ -145,19 +145,65 @@ Response Api::Handle(const Request& request) const {
   }
 }
 
-void Api::CheckToken(const std::string& authorization) const {
+namespace {
+
+// The value of cookie `name` in a Cookie header ("a=1; b=2"), or "" when absent.
+std::string CookieValue(const std::string& header, const std::string& name) {
+  std::size_t pos = 0;
+  while (pos < header.size()) {
+    std::size_t end = header.find(';', pos);
+    if (end == std::string::npos) end = header.size();
+    std::size_t b = pos;
+    while (b < end && header[b] == ' ') ++b;
+    const std::size_t eq = header.find('=', b);
+    if (eq != std::string::npos && eq < end && header.compare(b, eq - b, name) == 0) return header.substr(eq + 1, end - eq - 1);
+    pos = end + 1;
+  }
+  return "";
+}
+
+constexpr const char* kTokenCookie = "clearrig_token";
+
+}  // namespace
+
+void Api::CheckToken(const Request& request) const {
   if (token_.empty()) return;
   const std::string prefix = "Bearer ";
-  if (authorization.compare(0, prefix.size(), prefix) != 0 ||
-      !SameSecret(authorization.substr(prefix.size()), token_))
-    throw HttpError(401, "unauthorized", "missing or wrong bearer token");
+  const std::string& authorization = request.authorization;
+  if (authorization.compare(0, prefix.size(), prefix) == 0 && SameSecret(authorization.substr(prefix.size()), token_))
+    return;
+  const std::string cookie = CookieValue(request.cookie, kTokenCookie);
+  if (!cookie.empty() && SameSecret(cookie, token_)) return;
+  throw HttpError(401, "unauthorized", "missing or wrong bearer token");
+}
+
+bool Api::IsLogin(const Request& request) const {
+  if (token_.empty() || request.query.empty()) return false;
+  const std::string prefix = kApiPrefix;
+  if (request.path == prefix || request.path.compare(0, prefix.size() + 1, prefix + "/") == 0) return false;
+  return Query::Parse(request.query).Has("token");
+}
+
+Response Api::Login(const Request& request) const {
+  const Query q = Query::Parse(request.query);
+  q.CheckAllowed({"token"});
+  if (!SameSecret(q.Required("token"), token_)) throw HttpError(401, "unauthorized", "wrong token");
+  CheckPath(request.path);
+  Response r = JsonResponse(json{{"login", "ok"}, {"location", request.path}});
+  r.status = 303;
+  r.headers.emplace_back("Location", request.path);
+  // HttpOnly: page scripts never see it; SameSite=Strict: other sites cannot send it.
+  r.headers.emplace_back("Set-Cookie", std::string(kTokenCookie) + "=" + token_ + "; Path=/; HttpOnly; SameSite=Strict");
+  r.headers.emplace_back("Cache-Control", "no-store");
+  return r;
 }
 
 Response Api::Route(const Request& request) const {
   if (request.method != "GET" && request.method != "HEAD")
     throw HttpError(405, "method_not_allowed",
                     "method " + request.method.substr(0, 16) + " not allowed (read-only server)");
-  CheckToken(request.authorization);
+  if (IsLogin(request)) return Login(request);
+  CheckToken(request);
   CheckPath(request.path);
 
   const std::string prefix = kApiPrefix;

@@ -31,6 +31,7 @@ struct Request {
   std::string query;          ///< raw query string after '?', still percent-encoded ("" if none)
   std::string authorization;  ///< value of the Authorization header ("" if absent)
   std::string if_none_match;  ///< value of the If-None-Match header ("" if absent)
+  std::string cookie;         ///< value of the Cookie header ("" if absent)
 };
 
 /// One response. The body is sent for GET only; HEAD gets the same headers with no body.
@@ -45,7 +46,9 @@ struct Response {
 class Api {
  public:
   /// `token` empty = no authentication; otherwise every request must carry
-  /// "Authorization: Bearer <token>". `data` must outlive the Api.
+  /// "Authorization: Bearer <token>" or the cookie `clearrig_token=<token>`, which a browser
+  /// gets from a one-time `GET /?token=<token>` (303 to the same path without the query).
+  /// `data` must outlive the Api.
   Api(DataSource& data, std::string token, std::string version);
   Api(const Api&) = delete;
   Api& operator=(const Api&) = delete;
@@ -60,7 +63,10 @@ class Api {
  private:
   Response Route(const Request& request) const;
   Response RouteApi(const std::vector<std::string>& segments, const Request& request) const;
-  void CheckToken(const std::string& authorization) const;
+  void CheckToken(const Request& request) const;  // throws HttpError 401
+  // Browser login: GET <static path>?token=T sets the token cookie (303), or 401.
+  bool IsLogin(const Request& request) const;
+  Response Login(const Request& request) const;
 
   DataSource& data_;
   std::string token_;

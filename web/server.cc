@@ -87,6 +87,8 @@ int HandleRequest(mg_connection* conn, void* cbdata) {
   req.query = info->query_string ? info->query_string : "";
   const char* auth = mg_get_header(conn, "Authorization");
   req.authorization = auth ? auth : "";
+  const char* cookie = mg_get_header(conn, "Cookie");
+  req.cookie = cookie ? std::string(cookie).substr(0, 4096) : "";
   const char* inm = mg_get_header(conn, "If-None-Match");
   req.if_none_match = inm ? std::string(inm).substr(0, 1024) : "";
   const Response r = api.Handle(req);

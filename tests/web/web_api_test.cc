@@ -356,6 +356,39 @@ TEST(WebServerTest, TokenIsRequiredOnEveryRequestWhenSet) {
   EXPECT_EQ(Get(s.port(), "/nope", "Authorization: Bearer s3cret-token-value\r\n").status, 404);
 }
 
+TEST(WebServerTest, ABrowserLogsInOnceWithTheTokenInTheUrlAndThenUsesTheCookie) {
+  testing::TempDir dir;
+  const std::string path = dir.File("c.db");
+  { db::SqliteStore store(path); testing::FillDemo(store); }
+  ServerOptions o;
+  o.listen = "127.0.0.1:0";
+  o.db_path = path;
+  o.token = "s3cret-token-value";
+  Server s(o);
+  s.Start();
+  // GIVEN the dashboard URL with the token, as a browser opens it
+  const HttpResponse login = Get(s.port(), "/?token=s3cret-token-value");
+  // THEN a 303 back to the page without the token, with an HttpOnly, SameSite=Strict cookie
+  EXPECT_EQ(login.status, 303);
+  EXPECT_EQ(login.Header("location"), "/");
+  const std::string set_cookie = login.Header("set-cookie");
+  EXPECT_EQ(set_cookie.rfind("clearrig_token=s3cret-token-value;", 0), 0u) << set_cookie;
+  EXPECT_NE(set_cookie.find("HttpOnly"), std::string::npos) << set_cookie;
+  EXPECT_NE(set_cookie.find("SameSite=Strict"), std::string::npos) << set_cookie;
+  // AND the page and the API answer with that cookie (among others), and refuse a wrong one
+  const std::string jar = "Cookie: theme=dark; clearrig_token=s3cret-token-value\r\n";
+  EXPECT_EQ(Get(s.port(), "/", jar).status, 200);
+  EXPECT_EQ(Get(s.port(), "/api/v1/campaigns", jar).status, 200);
+  EXPECT_EQ(Get(s.port(), "/api/v1/campaigns", "Cookie: clearrig_token=s3cret-token-valu\r\n").status, 401);
+  EXPECT_EQ(Get(s.port(), "/api/v1/campaigns", "Cookie: xclearrig_token=s3cret-token-value\r\n").status, 401);
+  // AND a wrong token in the URL sets nothing
+  const HttpResponse bad = Get(s.port(), "/?token=wrong-token-value");
+  EXPECT_EQ(bad.status, 401);
+  EXPECT_EQ(bad.Header("set-cookie"), "");
+  // AND the API itself never takes the token from the URL (it would end up in logs and history)
+  EXPECT_EQ(Get(s.port(), "/api/v1/campaigns?token=s3cret-token-value").status, 401);
+}
+
 TEST(WebServerTest, StopIsIdempotentAndTheServerCanRestart) {
   testing::TempDir dir;
   const std::string path = dir.File("r.db");
