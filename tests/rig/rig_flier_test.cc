@@ -12,6 +12,7 @@
 #include "clearance/util/error.h"
 #include "rig/recording.h"
 #include "rig/rig_flier.h"
+#include "tests/rig/campaign_rig_fixture.h"
 #include "tests/dds/test_domain.h"
 
 using namespace clearrig;
@@ -47,14 +48,6 @@ stages:
 
 std::string WithRig(const std::string& rig) { return std::string(kCampaign) + "rig:\n" + rig; }
 
-rig::RigStartOptions Nodes() {
-  rig::RigStartOptions o;
-  o.plant_exe = CLEARRIG_RIG_PLANT;
-  o.scas_exe = CLEARRIG_RIG_SCAS;
-  o.domain = test::ExtraTestDomain();
-  return o;
-}
-
 TEST(RigSettings, bad_rig_sections_name_the_field_and_line) {
   struct Case { std::string rig, expect; };
   const std::vector<Case> cases = {
@@ -87,7 +80,7 @@ TEST(RigSettings, a_channel_that_is_not_on_the_plant_is_refused_before_any_node_
   const clearance::CampaignSpec spec = clearance::ParseCampaign(
       WithRig("  faults: [{kind: sensor_freeze, channel: alpha}]\n"), "bad.yaml");
   try {
-    rig::CampaignRig r(spec, rig::ParseRigSettings(spec.rig), Nodes());
+    rig::CampaignRig r(spec, rig::ParseRigSettings(spec.rig), test::TestRigNodes());
     ADD_FAILURE() << "accepted a fault on a missing channel";
   } catch (const clearance::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("'alpha' is not a plant output"), std::string::npos) << e.what();
@@ -96,33 +89,24 @@ TEST(RigSettings, a_channel_that_is_not_on_the_plant_is_refused_before_any_node_
 
 class RigFlierTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    spec_ = std::make_unique<clearance::CampaignSpec>(clearance::ParseCampaign(
-        WithRig("  plant_rate_hz: 200\n  start_s: 0.5\n"), "flier.yaml"));
-    rig_ = std::make_unique<rig::CampaignRig>(*spec_, rig::ParseRigSettings(spec_->rig), Nodes());
-  }
-  static void TearDownTestSuite() {
-    rig_.reset();
-    spec_.reset();
-  }
-  static std::unique_ptr<clearance::CampaignSpec> spec_;
-  static std::unique_ptr<rig::CampaignRig> rig_;
+  static void SetUpTestSuite() { suite_.Start(WithRig("  plant_rate_hz: 200\n  start_s: 0.5\n"), "flier.yaml"); }
+  static void TearDownTestSuite() { suite_.Reset(); }
+  static test::SuiteRig suite_;
 };
-std::unique_ptr<clearance::CampaignSpec> RigFlierTest::spec_;
-std::unique_ptr<rig::CampaignRig> RigFlierTest::rig_;
+test::SuiteRig RigFlierTest::suite_;
 
 TEST_F(RigFlierTest, verdicts_equal_the_criteria_on_the_offline_sampled_data_simulation) {
-  const Eigen::VectorXd u = spec_->space.Nominal();
-  const clearance::HilRunRecord run = rig_->flier().Fly(u);
+  const Eigen::VectorXd u = suite_.spec->space.Nominal();
+  const clearance::HilRunRecord run = suite_.rig->flier().Fly(u);
   ASSERT_NE(run.verdict, clearance::HilVerdict::kRigFault) << run.fault;
   // Two step amplitudes -> two runs; the judged criteria are the campaign's time-domain ones.
   ASSERT_EQ(run.verdicts.size(), 2u);
-  const auto pitch = spec_->criteria[static_cast<std::size_t>(spec_->CriterionIndex("pitch_step"))];
-  const auto small = spec_->criteria[static_cast<std::size_t>(spec_->CriterionIndex("small_step"))];
+  const auto pitch = suite_.spec->criteria[static_cast<std::size_t>(suite_.spec->CriterionIndex("pitch_step"))];
+  const auto small = suite_.spec->criteria[static_cast<std::size_t>(suite_.spec->CriterionIndex("small_step"))];
   // Reference: the same sampled-data system flown without transport (rig::SimulateOffline),
   // judged on the true attitude computed here from the state (theta is state 3 of the QTW).
   for (const auto& [crit, amp, dur, idx] : {std::tuple{pitch, 0.05, 35.0, 0}, std::tuple{small, 0.01, 8.0, 1}}) {
-    const rig::RunConfig c = rig_->flier().ConfigFor(u, amp, dur);
+    const rig::RunConfig c = suite_.rig->flier().ConfigFor(u, amp, dur);
     EXPECT_EQ(c.num_steps, static_cast<uint64_t>(std::llround((0.5 + dur) * 200)) + 1);
     const rig::Recording off = rig::SimulateOffline(c);
     clearance::ResponseTrace t;
@@ -160,7 +144,7 @@ TEST(RigFlierFaults, a_stuck_elevator_from_the_campaign_fails_the_pitch_step_tha
       WithRig("  plant_rate_hz: 200\n  faults:\n    - {kind: actuator_stuck, channel: d_flelv_CP, start_s: 0}\n"
               "    - {kind: actuator_stuck, channel: d_pwelv_CP, start_s: 0}\n"),
       "stuck.yaml");
-  rig::CampaignRig a(clean, rig::ParseRigSettings(clean.rig), Nodes());
+  rig::CampaignRig a(clean, rig::ParseRigSettings(clean.rig), test::TestRigNodes());
   const clearance::HilRunRecord ok = a.flier().Fly(clean.space.Nominal());
   ASSERT_EQ(ok.verdict, clearance::HilVerdict::kPass) << ok.fault << " margins " << ok.verdicts.at(0).margin << " " << ok.verdicts.at(1).margin;
   // The same rig nodes fly the faulted campaign (the faults travel in the run configuration).

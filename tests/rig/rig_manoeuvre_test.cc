@@ -21,6 +21,7 @@
 #include "db/queries.h"
 #include "rig/recording.h"
 #include "rig/rig_flier.h"
+#include "tests/rig/campaign_rig_fixture.h"
 #include "tests/dds/test_domain.h"
 
 using namespace clearrig;
@@ -64,14 +65,6 @@ rig:
   start_s: 0.5
 )";
 
-rig::RigStartOptions Nodes() {
-  rig::RigStartOptions o;
-  o.plant_exe = CLEARRIG_RIG_PLANT;
-  o.scas_exe = CLEARRIG_RIG_SCAS;
-  o.domain = test::ExtraTestDomain();
-  return o;
-}
-
 /// The plan of the campaign's first (hil) stage.
 clearance::HilPlan StagePlan(const clearance::CampaignSpec& spec) {
   const clearance::YamlView list = spec.stages.at(0).node.Get("manoeuvres");
@@ -86,35 +79,25 @@ clearance::HilPlan StagePlan(const clearance::CampaignSpec& spec) {
 
 class RigManoeuvreTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    spec_ = std::make_unique<clearance::CampaignSpec>(clearance::ParseCampaign(
-        std::string(kCampaign) + "  sensors:\n    theta: {noise_std: 0.0005, quantum: 0.0001}\n    q: {noise_std: 0.001, delay_steps: 1}\n",
-        "manoeuvre.yaml"));
-    rig_ = std::make_unique<rig::CampaignRig>(*spec_, rig::ParseRigSettings(spec_->rig), Nodes());
-  }
-  static void TearDownTestSuite() {
-    rig_.reset();
-    spec_.reset();
-  }
-  static std::unique_ptr<clearance::CampaignSpec> spec_;
-  static std::unique_ptr<rig::CampaignRig> rig_;
+  static void SetUpTestSuite() { suite_.Start(std::string(kCampaign) + "  sensors:\n    theta: {noise_std: 0.0005, quantum: 0.0001}\n    q: {noise_std: 0.001, delay_steps: 1}\n", "manoeuvre.yaml"); }
+  static void TearDownTestSuite() { suite_.Reset(); }
+  static test::SuiteRig suite_;
 };
-std::unique_ptr<clearance::CampaignSpec> RigManoeuvreTest::spec_;
-std::unique_ptr<rig::CampaignRig> RigManoeuvreTest::rig_;
+test::SuiteRig RigManoeuvreTest::suite_;
 
 TEST_F(RigManoeuvreTest, doublet_and_sweep_verdicts_equal_the_criteria_on_the_offline_simulation) {
-  const clearance::HilPlan plan = StagePlan(*spec_);
+  const clearance::HilPlan plan = StagePlan(*suite_.spec);
   ASSERT_EQ(plan.runs.size(), 2u);
   ASSERT_EQ(plan.criteria.size(), 2u);  // doublet_return, sweep_fr (no pitch_step in this stage)
-  const Eigen::VectorXd u = spec_->space.Nominal();
-  const clearance::HilRunRecord run = rig_->flier().Fly(u, plan);
+  const Eigen::VectorXd u = suite_.spec->space.Nominal();
+  const clearance::HilRunRecord run = suite_.rig->flier().Fly(u, plan);
   ASSERT_NE(run.verdict, clearance::HilVerdict::kRigFault) << run.fault;
   ASSERT_EQ(run.verdicts.size(), 2u);
   // Reference: the same sampled-data configuration flown without transport, judged by the core.
-  const clearance::StateSpace model = clearance::ModelCommandResponse(*spec_, u);
+  const clearance::StateSpace model = clearance::ModelCommandResponse(*suite_.spec, u);
   for (std::size_t r = 0; r < plan.runs.size(); ++r) {
     const clearance::ManoeuvreSpec& m = plan.runs[r].manoeuvre;
-    const rig::RunConfig c = rig_->flier().ConfigFor(u, m);
+    const rig::RunConfig c = suite_.rig->flier().ConfigFor(u, m);
     EXPECT_EQ(c.num_steps, static_cast<uint64_t>(std::llround((0.5 + m.record_s()) * 200)) + 1);
     const rig::Recording off = rig::SimulateOffline(c);
     const clearance::ResponseTrace t = rig::RigFlier::JudgedTrace(off, 0.5);
@@ -153,10 +136,10 @@ clearance::HilPlan SweepPlan(const clearance::CampaignSpec& spec) {
 
 TEST_F(RigManoeuvreTest, the_sweep_estimate_agrees_with_the_analytic_closed_loop_at_a_well_damped_point) {
   // GIVEN tilt 0, the best-damped QTW point of the baseline law (|T| peaks at 3.8 dB near 0.15 Hz)
-  const Eigen::VectorXd u = spec_->space.Nominal();
-  const clearance::HilPlan plan = SweepPlan(*spec_);
+  const Eigen::VectorXd u = suite_.spec->space.Nominal();
+  const clearance::HilPlan plan = SweepPlan(*suite_.spec);
   // WHEN the sweep is flown on the rig (200 Hz, noisy quantised theta, 1-step q delay)
-  const clearance::HilRunRecord run = rig_->flier().Fly(u, plan);
+  const clearance::HilRunRecord run = suite_.rig->flier().Fly(u, plan);
   ASSERT_NE(run.verdict, clearance::HilVerdict::kRigFault) << run.fault;
   // THEN the ETFE from the rig trace matches the linear model's analytic T(jw) within 0.3 dB and
   // 3 deg at every analysis frequency (0.145 .. 0.905 Hz): the sampled-data loop adds about
@@ -165,7 +148,7 @@ TEST_F(RigManoeuvreTest, the_sweep_estimate_agrees_with_the_analytic_closed_loop
   const nlohmann::json d = nlohmann::json::parse(run.details_json);
   const nlohmann::json& points = d.at("runs").at(0).at("metrics").at("sweep_fr").at("points");
   ASSERT_EQ(points.size(), 6u);
-  const clearance::StateSpace model = clearance::ModelCommandResponse(*spec_, u);
+  const clearance::StateSpace model = clearance::ModelCommandResponse(*suite_.spec, u);
   for (const auto& p : points) {
     const double f = p.at("frequency_hz").get<double>();
     const std::complex<double> t = clearance::FreqResponse(model, std::complex<double>(0.0, 2 * M_PI * f))(0, 0);
@@ -184,7 +167,7 @@ TEST_F(RigManoeuvreTest, weakened_elevators_fail_the_sweep_criterion_that_the_mo
                                "    - {kind: actuator_loss, channel: d_pwelv_CP, value: 0.4}\n",
       "weak.yaml");
   rig::RigClientOptions co;
-  co.dds.domain = rig_->domain();
+  co.dds.domain = suite_.rig->domain();
   rig::RigClient client(co);
   ASSERT_TRUE(client.WaitForNodes(std::chrono::seconds(10)));
   rig::RigFlier flier(weak, rig::ParseRigSettings(weak.rig), client, nullptr);

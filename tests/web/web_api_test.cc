@@ -288,6 +288,17 @@ TEST_F(WebApiTest, EveryWritingMethodIs405) {
   }
 }
 
+/// Options of a loopback server on port 0 over a fresh demo database `file` in `dir`.
+ServerOptions DemoServer(const testing::TempDir& dir, const std::string& file, const std::string& token = "") {
+  const std::string path = dir.File(file);
+  { db::SqliteStore store(path); testing::FillDemo(store); }
+  ServerOptions o;
+  o.listen = "127.0.0.1:0";
+  o.db_path = path;
+  o.token = token;
+  return o;
+}
+
 TEST(WebServerTest, RefusesANonLoopbackAddressWithoutAToken) {
   ServerOptions o;
   o.listen = "0.0.0.0:0";
@@ -333,12 +344,7 @@ TEST(WebServerTest, AMissingDatabaseFailsAtStartNamingTheFile) {
 
 TEST(WebServerTest, TokenIsRequiredOnEveryRequestWhenSet) {
   testing::TempDir dir;
-  const std::string path = dir.File("t.db");
-  { db::SqliteStore store(path); testing::FillDemo(store); }
-  ServerOptions o;
-  o.listen = "127.0.0.1:0";
-  o.db_path = path;
-  o.token = "s3cret-token-value";
+  ServerOptions o = DemoServer(dir, "t.db", "s3cret-token-value");
   Server s(o);
   s.Start();
   for (const char* t : {"/", "/app.js", "/api/v1/health", "/api/v1/campaigns", "/nope"}) {
@@ -358,12 +364,7 @@ TEST(WebServerTest, TokenIsRequiredOnEveryRequestWhenSet) {
 
 TEST(WebServerTest, ABrowserLogsInOnceWithTheTokenInTheUrlAndThenUsesTheCookie) {
   testing::TempDir dir;
-  const std::string path = dir.File("c.db");
-  { db::SqliteStore store(path); testing::FillDemo(store); }
-  ServerOptions o;
-  o.listen = "127.0.0.1:0";
-  o.db_path = path;
-  o.token = "s3cret-token-value";
+  ServerOptions o = DemoServer(dir, "c.db", "s3cret-token-value");
   Server s(o);
   s.Start();
   // GIVEN the dashboard URL with the token, as a browser opens it
@@ -391,11 +392,7 @@ TEST(WebServerTest, ABrowserLogsInOnceWithTheTokenInTheUrlAndThenUsesTheCookie) 
 
 TEST(WebServerTest, StopIsIdempotentAndTheServerCanRestart) {
   testing::TempDir dir;
-  const std::string path = dir.File("r.db");
-  { db::SqliteStore store(path); testing::FillDemo(store); }
-  ServerOptions o;
-  o.listen = "127.0.0.1:0";
-  o.db_path = path;
+  ServerOptions o = DemoServer(dir, "r.db");
   Server s(o);
   s.Start();
   EXPECT_THROW(s.Start(), std::logic_error);
