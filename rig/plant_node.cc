@@ -112,11 +112,11 @@ class PlantNode {
     const uint64_t run = plant_.config().run_id;
     bus_.BeginTrace(run);
     uint64_t last_frame_step = 0, last_answer_step = 0;  // real time: the tail of the trace
-    // Real time: request the actuator deadline at kDeadlinePeriods frame periods (the SCAS offers
+    // Real time: request the actuator deadline at kDeadlinePeriods frame periods + 1 ms (the SCAS offers
     // one period since its configuration); kSilentDeadlines consecutive misses while frames go
     // out make a silent SCAS a rig fault. Counted from the last answer (or injected frame drop).
     const uint64_t divider = static_cast<uint64_t>(plant_.config().frame_divider);
-    if (!lockstep) bus_.SetActuatorDeadline(std::chrono::nanoseconds(kDeadlinePeriods * plant_.config().frame_period_ns()));
+    if (!lockstep) bus_.SetActuatorDeadline(std::chrono::nanoseconds(RequestedDeadlineNs()));
     const int misses_at_start = bus_.ActuatorDeadlineMisses();
     status_.deadline_misses = 0;
     int misses_base = misses_at_start;
@@ -284,6 +284,10 @@ class PlantNode {
   /// answer that comes a microsecond late is a miss (measured: 351 misses in a healthy 350-frame
   /// run at 500 Hz); two periods leave a period of jitter.
   static constexpr int64_t kDeadlinePeriods = 2;
+  /// The requested deadline (ns): kDeadlinePeriods frame periods + 1 ms, because Fast DDS 2.9
+  /// truncates its deadline timer to whole milliseconds after each sample (a 4 ms deadline fired
+  /// 3 ms after the last answer: 37 misses in a healthy 350-frame run at 500 Hz in one CI run).
+  int64_t RequestedDeadlineNs() const { return kDeadlinePeriods * plant_.config().frame_period_ns() + 1000000; }
   /// Real time: a SCAS silent for kSilentDeadlines consecutive missed deadlines, and at least
   /// kSilentMinS, is a rig fault: 100 ms at 500 Hz and 1 kHz, 200 ms at 100 Hz; well inside the
   /// 0.5 s liveliness lease, and not tripped by a 40 ms preemption on a loaded 2-core machine
@@ -292,6 +296,7 @@ class PlantNode {
   static constexpr double kSilentMinS = 0.1;
   /// The silence bound of the configured run, in missed deadlines.
   int SilentDeadlines() const {
+    // A miss fires at least kDeadlinePeriods frame periods after the last answer.
     const double deadline_s = static_cast<double>(kDeadlinePeriods * plant_.config().frame_period_ns()) * 1e-9;
     return std::max(kSilentDeadlines, static_cast<int>(std::ceil(kSilentMinS / deadline_s)));
   }

@@ -220,8 +220,8 @@ TEST(RigFault, a_scas_killed_mid_real_time_run_is_caught_by_the_frame_deadline_b
   EXPECT_LT(static_cast<double>(back_ns - killed_ns.load()) * 1e-9, 0.45);
   EXPECT_GT(rec.sensors.size(), 200u);  // it ran in real time until the kill
   ASSERT_FALSE(rec.actuators.empty());
-  // On the plant's clock: from the last answer to the fault (nominal 100 ms; Fast DDS 2.9 counts
-  // the misses a little faster than one per period: 10 x 4 ms took 31-32 ms in 5 runs)
+  // On the plant's clock: from the last answer to the fault (nominal 25 x 4 ms = 100 ms;
+  // measured 102 ms in 3 runs)
   const double silence = static_cast<double>(rec.sensors.back().timestamp_ns - rec.actuators.back().timestamp_ns) * 1e-9;
   EXPECT_GT(silence, 0.05);
   EXPECT_LT(silence, 0.3);
