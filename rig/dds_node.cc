@@ -68,12 +68,14 @@ dds::DataWriter* DdsNode::CreateWriter(dds::Topic* topic, const std::string& qos
   return w;
 }
 
-dds::DataReader* DdsNode::CreateReader(dds::Topic* topic, const std::string& qos_profile) {
+dds::DataReader* DdsNode::CreateReader(dds::Topic* topic, const std::string& qos_profile,
+                                       const std::function<void(dds::DataReaderQos&)>& tweak) {
   dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
   if (subscriber_->get_datareader_qos_from_profile(topic->get_name(), qos) != ReturnCode_t::RETCODE_OK &&
       subscriber_->get_datareader_qos_from_profile(qos_profile, qos) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("no data_reader profile '" + qos_profile + "' in " + profile_path_);
   }
+  if (tweak) tweak(qos);
   dds::DataReader* r = subscriber_->create_datareader(topic, qos);
   if (r == nullptr) throw std::runtime_error("cannot create reader on '" + topic->get_name() + "'");
   return r;

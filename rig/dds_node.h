@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -64,6 +65,10 @@ class DdsNode {
   /// Reader on T's default topic (or `topic`); see MakeWriter.
   template <class T>
   std::unique_ptr<Reader<T>> MakeReader(const std::string& topic = TopicTraits<T>::kTopic);
+  /// Reader on T's default topic with the topic profile's QoS changed by `tweak` (e.g. a
+  /// requested deadline on a monitoring reader).
+  template <class T>
+  std::unique_ptr<Reader<T>> MakeReader(const std::function<void(eprosima::fastdds::dds::DataReaderQos&)>& tweak);
 
   /// The underlying participant (owned by this node).
   eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
@@ -75,8 +80,9 @@ class DdsNode {
                                           eprosima::fastdds::dds::TypeSupport type);
   eprosima::fastdds::dds::DataWriter* CreateWriter(eprosima::fastdds::dds::Topic* topic,
                                                    const std::string& qos_profile);
-  eprosima::fastdds::dds::DataReader* CreateReader(eprosima::fastdds::dds::Topic* topic,
-                                                   const std::string& qos_profile);
+  eprosima::fastdds::dds::DataReader* CreateReader(
+      eprosima::fastdds::dds::Topic* topic, const std::string& qos_profile,
+      const std::function<void(eprosima::fastdds::dds::DataReaderQos&)>& tweak = {});
 
   std::string profile_path_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
@@ -108,6 +114,12 @@ class Writer {
     auto q = writer_->get_qos();
     q.deadline().period = DeadlineDuration(period);
     return writer_->set_qos(q) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+  /// Times a reader was not matched because of incompatible QoS (offered vs requested).
+  int incompatible_qos() const {
+    eprosima::fastdds::dds::OfferedIncompatibleQosStatus st;
+    writer_->get_offered_incompatible_qos_status(st);
+    return st.total_count;
   }
   /// Number of matched readers now.
   int matched() const {
@@ -164,6 +176,12 @@ class Reader {
     q.deadline().period = DeadlineDuration(period);
     return reader_->set_qos(q) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
+  /// Times a writer was not matched because of incompatible QoS (offered vs requested).
+  int incompatible_qos() const {
+    eprosima::fastdds::dds::RequestedIncompatibleQosStatus st;
+    reader_->get_requested_incompatible_qos_status(st);
+    return st.total_count;
+  }
   /// Number of matched writers now.
   int matched() const {
     eprosima::fastdds::dds::SubscriptionMatchedStatus st;
@@ -211,6 +229,14 @@ std::unique_ptr<Reader<T>> DdsNode::MakeReader(const std::string& topic) {
   using Traits = TopicTraits<T>;
   auto* t = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new typename Traits::PubSubType()));
   return std::make_unique<Reader<T>>(subscriber_, CreateReader(t, Traits::kTopic));
+}
+
+template <class T>
+std::unique_ptr<Reader<T>> DdsNode::MakeReader(
+    const std::function<void(eprosima::fastdds::dds::DataReaderQos&)>& tweak) {
+  using Traits = TopicTraits<T>;
+  auto* t = GetTopic(Traits::kTopic, eprosima::fastdds::dds::TypeSupport(new typename Traits::PubSubType()));
+  return std::make_unique<Reader<T>>(subscriber_, CreateReader(t, Traits::kTopic, tweak));
 }
 
 }  // namespace clearrig::rig

@@ -107,8 +107,6 @@ class PlantNode {
     // wake-up lateness (bench_rig); ask for 1 ns on this thread for the run, restore after.
     const int slack_before = lockstep ? -1 : prctl(PR_GET_TIMERSLACK, 0, 0, 0, 0);
     if (slack_before >= 0) prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
-    timespec next{};
-    clock_gettime(CLOCK_MONOTONIC, &next);
     const uint64_t run = plant_.config().run_id;
     bus_.BeginTrace(run);
     uint64_t last_frame_step = 0, last_answer_step = 0;  // real time: the tail of the trace
@@ -116,11 +114,28 @@ class PlantNode {
     // one period since its configuration); kSilentDeadlines consecutive misses while frames go
     // out make a silent SCAS a rig fault. Counted from the last answer (or injected frame drop).
     const uint64_t divider = static_cast<uint64_t>(plant_.config().frame_divider);
-    if (!lockstep) bus_.SetActuatorDeadline(std::chrono::nanoseconds(RequestedDeadlineNs()));
+    if (!lockstep) {
+      const bool set = bus_.SetActuatorDeadline(std::chrono::nanoseconds(RequestedDeadlineNs()));
+      // The SCAS's offer (sent before its READY) may still be in flight: then the monitor is
+      // incompatible until it lands. Without a monitor the liveliness lease (0.5 s) still
+      // catches a silent SCAS.
+      if (!set || !bus_.WaitDeadlineMonitor(std::chrono::milliseconds(500))) {
+        std::fprintf(stderr, "rig-plant: run %llu: actuator deadline monitor not matched (%s)\n",
+                     static_cast<unsigned long long>(plant_.config().run_id), bus_.ActuatorLinkSummary().c_str());
+      }
+    }
+    timespec next{};  // the real-time clock starts once the run's endpoints are set up
+    clock_gettime(CLOCK_MONOTONIC, &next);
     const int misses_at_start = bus_.ActuatorDeadlineMisses();
     status_.deadline_misses = 0;
     int misses_base = misses_at_start;
     const int silent_deadlines = SilentDeadlines();
+    uint64_t answers = 0, foreign_answers = 0;  // real time: for the fault message
+    bool was_stalled = false;
+    const auto link = [&] {
+      return " (" + std::to_string(answers) + " answers, " + std::to_string(foreign_answers) + " of other runs; " +
+             bus_.ActuatorLinkSummary() + ")";
+    };
     while (!plant_.done()) {
       if (!lockstep) {  // absolute-deadline loop
         next.tv_nsec += period_ns;
@@ -128,7 +143,15 @@ class PlantNode {
         clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
         timespec now{};
         clock_gettime(CLOCK_MONOTONIC, &now);
-        stats_.Record((now.tv_sec - next.tv_sec) * 1000000000LL + (now.tv_nsec - next.tv_nsec), period_ns);
+        const int64_t late_ns = (now.tv_sec - next.tv_sec) * 1000000000LL + (now.tv_nsec - next.tv_nsec);
+        stats_.Record(late_ns, period_ns);
+        const bool stalled = late_ns > 100000000LL;
+        if (stalled && !was_stalled) {  // rare: say so in the node log (a blocked DDS write, a frozen host)
+          std::fprintf(stderr, "rig-plant: run %llu step %llu: frame loop %lld ms late\n",
+                       static_cast<unsigned long long>(run), static_cast<unsigned long long>(plant_.step()),
+                       static_cast<long long>(late_ns / 1000000));
+        }
+        was_stalled = stalled;  // the catch-up steps after a stall are late too: report once
       }
       bool changed = false;
       PilotSample pilot = plant_.Pilot(changed);
@@ -162,6 +185,9 @@ class PlantNode {
             plant_.Command(a.u_cmd);
             last_answer_step = a.step;
             misses_base = misses;
+            ++answers;
+          } else {
+            ++foreign_answers;
           }
         }
         if (!frame && plant_.step() % divider == 0) misses_base = misses;  // injected frame drop
@@ -169,11 +195,15 @@ class PlantNode {
         if (misses - misses_base >= silent_deadlines) {
           code = kFaultScasSilent;
           msg = "rig fault: SCAS silent for " + std::to_string(silent_deadlines) + " frame deadlines";
+          std::fprintf(stderr, "rig-plant: run %llu step %llu: %s%s\n", static_cast<unsigned long long>(run),
+                       static_cast<unsigned long long>(plant_.step()), msg.c_str(), link().c_str());
           break;
         }
         if (bus_.AliveActuatorWriters() == 0 && plant_.step() > 0) {
           code = kFaultScasSilent;
           msg = "rig fault: SCAS liveliness lost";
+          std::fprintf(stderr, "rig-plant: run %llu step %llu: %s%s\n", static_cast<unsigned long long>(run),
+                       static_cast<unsigned long long>(plant_.step()), msg.c_str(), link().c_str());
           break;
         }
       }
@@ -206,16 +236,18 @@ class PlantNode {
         }
       }
     }
-    if (!lockstep) {
-      status_.deadline_misses = static_cast<uint64_t>(bus_.ActuatorDeadlineMisses() - misses_at_start);
-      bus_.SetActuatorDeadline(std::chrono::nanoseconds(0));  // infinite again (between runs)
-    }
+    if (!lockstep) status_.deadline_misses = static_cast<uint64_t>(bus_.ActuatorDeadlineMisses() - misses_at_start);
     // The last block before the final status: the driver takes the end of the run from status.
     bus_.EndTrace();
     status_.step = plant_.step();
     // A finished, diverged or aborted run returns to ready; a rig fault is reported as fault
     // (the driver's ABORT returns the node to ready).
     SetState(code == kFaultScasSilent ? NodeState::kFault : NodeState::kReady, code, msg);
+    // Only then remove the deadline monitor: deleting a reader waits for the participant's
+    // event thread, which can be stuck for ~1 s sending to a SCAS that was killed while holding
+    // its shared-memory port lock (seen in CI: the verdict came 1 s late). Commands that arrive
+    // meanwhile wait in the control queue.
+    if (!lockstep) bus_.SetActuatorDeadline(std::chrono::nanoseconds(0));
   }
 
   // Lockstep: waits for the actuator frame answering `step`. False on timeout / SCAS lost.

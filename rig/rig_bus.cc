@@ -58,6 +58,7 @@ RigBus::~RigBus() {
   config_r_.reset();
   control_r_.reset();
   sensors_r_.reset();
+  deadline_r_.reset();
   actuators_r_.reset();
   pilot_r_.reset();
   trace_r_.reset();
@@ -208,24 +209,69 @@ void RigBus::AssertLiveliness() {
 }
 int RigBus::AliveActuatorWriters() const { return actuators_r_ ? actuators_r_->alive_writers() : 0; }
 bool RigBus::SetActuatorDeadline(std::chrono::nanoseconds period) {
-  if (!actuators_w_ && !actuators_r_) return false;
-  auto set = [this](std::chrono::nanoseconds p) {
-    return actuators_w_ ? actuators_w_->SetDeadline(p) : actuators_r_->SetDeadline(p);
-  };
+  if (actuators_r_) {
+    // Plant: the requested deadline lives on a monitoring reader created for the run, never
+    // on the data reader. A reader's QoS change is re-matched against its stale copy of the
+    // writer's offer: at START the copy could still say "infinite" (the SCAS's new offer in
+    // flight), the data reader unmatched the SCAS, and a real-time run lost its answers or
+    // its liveliness (1 in ~40 alternating runs under load). The data reader requests
+    // infinity, compatible with any offer; a monitor that is briefly incompatible only delays
+    // the deadline count until the offer arrives (WaitDeadlineMonitor).
+    deadline_r_.reset();
+    actuator_deadline_ = std::chrono::nanoseconds(0);
+    if (period.count() <= 0) return true;
+    try {
+      deadline_r_ = node_->MakeReader<idl::ActuatorFrame>([period](eprosima::fastdds::dds::DataReaderQos& q) {
+        q.deadline().period = DeadlineDuration(period);
+        q.reliability().kind = eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS;  // counts, never asks
+        q.history().kind = eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS;            // never taken:
+        q.history().depth = 1;                                                        // one sample held
+        q.resource_limits().max_samples = 1;
+        q.resource_limits().max_instances = 1;
+        q.resource_limits().max_samples_per_instance = 1;
+        q.resource_limits().allocated_samples = 1;
+      });
+    } catch (const std::exception&) {
+      return false;
+    }
+    actuator_deadline_ = period;
+    return true;
+  }
+  if (!actuators_w_) return false;
+  // SCAS: the offered deadline on the actuator writer. DDS matches while offered <= requested:
+  // the plant's data reader requests infinity, its monitor the run's deadline (>= the offer).
   if (period.count() <= 0 && actuator_deadline_.count() > 0) {
-    // Fast DDS 2.9 aborts (assert in DataWriterImpl/DataReaderImpl::deadline_missed: period !=
-    // infinite) when a finite deadline is set back to infinite while its timer is due: set_qos
-    // stores the new QoS before it cancels the timer (seen in a fresh-clone CI run: rig-scas
-    // died when a lockstep configuration followed a real-time run). So park the deadline far
-    // away first (finite to finite is safe), let the old timer fire once and reschedule itself
-    // at the parked value, then cancel it.
-    set(std::chrono::seconds(1000000));
+    // Fast DDS 2.9 aborts (assert in DataWriterImpl::deadline_missed: period != infinite) when
+    // a finite deadline is set back to infinite while its timer is due: set_qos stores the new
+    // QoS before it cancels the timer (seen in a fresh-clone CI run: rig-scas died when a
+    // lockstep configuration followed a real-time run). So park the deadline far away first
+    // (finite to finite is safe), let the old timer fire once and reschedule itself at the
+    // parked value, then cancel it.
+    actuators_w_->SetDeadline(std::chrono::seconds(1000000));
     std::this_thread::sleep_for(2 * actuator_deadline_ + std::chrono::milliseconds(20));
   }
-  const bool ok = set(period);
+  const bool ok = actuators_w_->SetDeadline(period);
   if (ok) actuator_deadline_ = period;
   return ok;
 }
-int RigBus::ActuatorDeadlineMisses() const { return actuators_r_ ? actuators_r_->deadline_misses() : 0; }
+bool RigBus::WaitDeadlineMonitor(std::chrono::milliseconds timeout) {
+  return deadline_r_ && deadline_r_->WaitForMatched(1, timeout);
+}
+int RigBus::ActuatorDeadlineMisses() const { return deadline_r_ ? deadline_r_->deadline_misses() : 0; }
+std::string RigBus::ActuatorLinkSummary() const {
+  const int matched = actuators_r_ ? actuators_r_->matched() : actuators_w_ ? actuators_w_->matched() : 0;
+  const int incompatible =
+      actuators_r_ ? actuators_r_->incompatible_qos() : actuators_w_ ? actuators_w_->incompatible_qos() : 0;
+  std::string s = "actuators matched " + std::to_string(matched);
+  if (actuators_r_) s += " alive " + std::to_string(actuators_r_->alive_writers());
+  s += " incompatible-QoS " + std::to_string(incompatible) + " deadline ";
+  if (deadline_r_) {
+    s += "monitor matched " + std::to_string(deadline_r_->matched()) + " incompatible-QoS " +
+         std::to_string(deadline_r_->incompatible_qos()) + " ";
+  }
+  s += actuator_deadline_.count() > 0 ? std::to_string(static_cast<double>(actuator_deadline_.count()) * 1e-6) + " ms"
+                                      : std::string("infinite");
+  return s;
+}
 
 }  // namespace clearrig::rig

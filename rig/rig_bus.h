@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <memory>
+#include <string>
 
 #include "rig/convert.h"
 #include "rig/dds_node.h"
@@ -61,15 +62,21 @@ class RigBus {
   void AssertLiveliness();
   /// Plant: number of live actuator writers (SCAS nodes) seen by its actuator reader.
   int AliveActuatorWriters() const;
-  /// Plant: requested-deadline misses on the actuator reader so far.
+  /// Plant: requested-deadline misses of the deadline monitor of this run so far.
   int ActuatorDeadlineMisses() const;
-  /// Deadline of the actuator topic (`period` <= 0: infinite): the SCAS's offered deadline on
-  /// its writer, the plant's requested deadline on its reader. DDS matches a writer to a reader
-  /// only while offered <= requested, so the SCAS sets its offer when a run is configured
-  /// (before READY) and the plant requests it only from START to the end of the run.
-  /// Not real-time safe (a QoS change; going from finite back to infinite sleeps two old
-  /// periods + 20 ms to work around a Fast DDS 2.9 timer race); false when refused.
+  /// The actuator endpoint of this role (plant: reader, SCAS: writer), for fault messages:
+  /// "actuators matched M alive A incompatible-QoS I deadline D ms".
+  std::string ActuatorLinkSummary() const;
+  /// Deadline of the actuator topic (`period` <= 0: infinite). SCAS: the offered deadline of
+  /// its actuator writer, set when a run is configured (before READY). Plant: a monitoring
+  /// reader requesting `period`, created for a real-time run (START) and removed at its end;
+  /// the data reader always requests infinity, so no QoS change can unmatch the SCAS's answers.
+  /// Not real-time safe (the SCAS going from finite back to infinite sleeps two old periods +
+  /// 20 ms to work around a Fast DDS 2.9 timer race); false when refused.
   bool SetActuatorDeadline(std::chrono::nanoseconds period);
+  /// Plant: waits until the deadline monitor matched a SCAS writer (its offer may still be in
+  /// flight right after START); false on timeout or without a monitor.
+  bool WaitDeadlineMonitor(std::chrono::milliseconds timeout);
   /// Waits until the role's peers are matched (frames written before a volatile reader matched
   /// are lost). Plant: the SCAS on sensors, SCAS and driver on pilot, the driver on trace, a SCAS
   /// writer on actuators. SCAS: the plant on actuators, plant writers on sensors and pilot.
@@ -93,6 +100,7 @@ class RigBus {
   std::unique_ptr<Reader<idl::RunControl>> control_r_;
   std::unique_ptr<Reader<idl::SensorFrame>> sensors_r_;
   std::unique_ptr<Reader<idl::ActuatorFrame>> actuators_r_;
+  std::unique_ptr<Reader<idl::ActuatorFrame>> deadline_r_;  // plant, real-time runs: deadline monitor
   std::unique_ptr<Reader<idl::PilotCommand>> pilot_r_;
   std::unique_ptr<Reader<idl::TraceBlock>> trace_r_;
   std::unique_ptr<Reader<idl::NodeStatus>> status_r_;

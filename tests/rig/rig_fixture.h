@@ -39,6 +39,17 @@ class RigEnv {
     return env;
   }
   rig::RigClient& client() { return *client_; }
+  /// The nodes' last statuses, one line each (for failure messages).
+  std::string NodeDump() const {
+    std::string out;
+    for (const auto& [id, v] : client_->nodes()) {
+      out += "  node " + std::to_string(id) + (v.status.kind == rig::NodeKind::kPlant ? " plant" : " scas") +
+             " state " + std::to_string(static_cast<int>(v.status.state)) + " run " + std::to_string(v.status.run_id) +
+             " step " + std::to_string(v.status.step) + " loops " + std::to_string(v.status.loops) + " '" +
+             rig::NameOf(v.status.message) + "'\n";
+    }
+    return out;
+  }
   rig::LocalRig& local() { return *local_; }
   /// After a node crashed, restarts both (as the campaign rig does: a surviving plant keeps
   /// the dead SCAS's shared-memory port mapped and its DDS matches) and waits for both.
