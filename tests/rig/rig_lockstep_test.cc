@@ -278,8 +278,12 @@ TEST(RigFault, killing_rig_scas_mid_run_gives_a_rig_fault_and_a_restarted_scas_i
   killer.join();
   EXPECT_EQ(rec.outcome, rig::RunOutcome::kRigFault) << rec.message;
   EXPECT_FALSE(rec.sensors.empty());
-  // Deadline: liveliness lease 0.5 s (+0.6 s grace), at worst the 3 s step timeout, + margin.
-  EXPECT_LT(s, 0.4 + 3.0 + 1.5) << "rig fault not detected within the deadline";
+  // Deadline: liveliness lease 0.5 s (+0.6 s grace), at worst the 3 s step timeout (measured
+  // ~1.2 s after the 0.4 s kill). A SCAS killed while it held its shared-memory port lock
+  // blocks the plant's next write for 1-5 s (docs/icd.md): then the driver's 5 s progress
+  // timeout is the bound, so that is what is asserted, + margin.
+  EXPECT_LT(s, 0.4 + 5.0 + 1.5) << "rig fault not detected within the driver's progress timeout";
+  std::printf("lockstep kill: rig fault %.3f s after the run started (killed at 0.4 s): %s\n", s, rec.message.c_str());
   // GIVEN a restarted rig-scas (stale SHM segments of the killed one on disk)
   // WHEN the next point is flown THEN it completes normally.
   env.Heal();
