@@ -1,14 +1,30 @@
 #include "rig/dds_node.h"
 
+#include <cstdlib>
 #include <stdexcept>
+
+#include <fastdds/dds/log/Log.hpp>
 
 namespace clearrig::rig {
 
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
+namespace {
+// CLEARRIG_DDS_LOG=warning|info raises Fast DDS's log level (default: errors only) for the
+// processes that inherit it: middleware warnings (shared-memory ports, unmatching) in node logs.
+void ApplyDdsLogLevel() {
+  const char* level = std::getenv("CLEARRIG_DDS_LOG");
+  if (level == nullptr) return;
+  const std::string l(level);
+  if (l == "warning") dds::Log::SetVerbosity(dds::Log::Warning);
+  if (l == "info") dds::Log::SetVerbosity(dds::Log::Info);
+}
+}  // namespace
+
 DdsNode::DdsNode(const DdsNodeOptions& options)
     : profile_path_(ResolveDdsProfilePath(options.profile_path)) {
+  ApplyDdsLogLevel();
   auto* factory = dds::DomainParticipantFactory::get_instance();
   // The profile may already be loaded (FASTRTPS_DEFAULT_PROFILES_FILE or an earlier node);
   // loading the same profiles twice only logs errors, so load only when it is missing.
