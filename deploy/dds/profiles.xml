@@ -191,9 +191,15 @@
       <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos><resourceLimitsQos><max_samples>256</max_samples><max_instances>1</max_instances><max_samples_per_instance>256</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos></topic>
     </data_reader>
 
+    <!-- Data-sharing is OFF on every topic. Under Fast DDS 2.9 data sharing, a writer may
+         reuse a payload only after every known reader has released it. A killed reader never
+         releases its payloads: after ~56 SCAS kills in one driver process under load, the
+         driver's control writer had no free payload, START never arrived, and every run
+         ended "no frames for 5000 ms" (docs/icd.md). -->
     <!-- Configuration: the last one is kept for late joiners (a restarted node gets it). -->
     <data_writer profile_name="clearrig/config">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -201,6 +207,7 @@
     </data_writer>
     <data_reader profile_name="clearrig/config">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -210,6 +217,7 @@
     <!-- Run control: volatile, so a restarted node never replays an old START. -->
     <data_writer profile_name="clearrig/control">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
@@ -217,6 +225,7 @@
     </data_writer>
     <data_reader profile_name="clearrig/control">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
@@ -226,6 +235,7 @@
     <!-- Status: keyed by node_id, last sample per node kept for late joiners. -->
     <data_writer profile_name="clearrig/status">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -233,6 +243,7 @@
     </data_writer>
     <data_reader profile_name="clearrig/status">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -241,6 +252,7 @@
 
     <data_writer profile_name="clearrig/progress">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -248,6 +260,7 @@
     </data_writer>
     <data_reader profile_name="clearrig/progress">
       <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
