@@ -191,15 +191,15 @@
       <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos><resourceLimitsQos><max_samples>256</max_samples><max_instances>1</max_instances><max_samples_per_instance>256</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos></topic>
     </data_reader>
 
-    <!-- Data-sharing is OFF on every topic. Under Fast DDS 2.9 data sharing, a writer may
-         reuse a payload only after every known reader has released it. A killed reader never
-         releases its payloads: after ~56 SCAS kills in one driver process under load, the
-         driver's control writer had no free payload, START never arrived, and every run
-         ended "no frames for 5000 ms" (docs/icd.md). -->
+    <!-- Config, control, status, progress: data-sharing left at its default (AUTO). Turning
+         it off on the driver's topics sends them through the SHM transport. The long-lived
+         driver caches a node's shared-memory port by number, and a restarted node reuses the
+         number with a new segment. Then the driver kept writing config/control into the dead
+         node's segment: 2 of 3 test_rig runs lost the restarted SCAS ("scas not ready").
+         Data-sharing notifies per reader GUID, which a restart renews (docs/icd.md). -->
     <!-- Configuration: the last one is kept for late joiners (a restarted node gets it). -->
     <data_writer profile_name="clearrig/config">
       <qos>
-        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -207,7 +207,6 @@
     </data_writer>
     <data_reader profile_name="clearrig/config">
       <qos>
-        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -217,7 +216,6 @@
     <!-- Run control: volatile, so a restarted node never replays an old START. -->
     <data_writer profile_name="clearrig/control">
       <qos>
-        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
@@ -225,7 +223,6 @@
     </data_writer>
     <data_reader profile_name="clearrig/control">
       <qos>
-        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
@@ -235,7 +232,6 @@
     <!-- Status: keyed by node_id, last sample per node kept for late joiners. -->
     <data_writer profile_name="clearrig/status">
       <qos>
-        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -243,7 +239,6 @@
     </data_writer>
     <data_reader profile_name="clearrig/status">
       <qos>
-        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -252,7 +247,6 @@
 
     <data_writer profile_name="clearrig/progress">
       <qos>
-        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
@@ -260,7 +254,6 @@
     </data_writer>
     <data_reader profile_name="clearrig/progress">
       <qos>
-        <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>

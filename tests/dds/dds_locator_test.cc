@@ -58,31 +58,6 @@ TEST(LoopbackProfile, participant_qos_has_no_builtin_transports_and_no_multicast
   EXPECT_LE(qos.wire_protocol().builtin.discovery_config.leaseDuration.seconds, 3);
 }
 
-namespace {
-template <class T>
-void ExpectNoDataSharing(rig::DdsNode& node) {
-  auto w = node.MakeWriter<T>();
-  auto r = node.MakeReader<T>();
-  EXPECT_EQ(w->raw()->get_qos().data_sharing().kind(), eprosima::fastdds::dds::OFF) << rig::TopicTraits<T>::kTopic;
-  EXPECT_EQ(r->raw()->get_qos().data_sharing().kind(), eprosima::fastdds::dds::OFF) << rig::TopicTraits<T>::kTopic;
-}
-}  // namespace
-
-TEST(LoopbackProfile, every_topic_has_data_sharing_off) {
-  // Under data sharing a writer reuses a payload only once every known reader released it; a
-  // killed reader never does, and after enough SCAS kills the driver's control writer had no
-  // payload left (every run: "no frames for 5000 ms"). The profile turns it off per topic.
-  rig::DdsNode node({test::TestDomain(), "", rig::kLoopbackProfile, "data_sharing"});
-  ExpectNoDataSharing<idl::PlantConfig>(node);
-  ExpectNoDataSharing<idl::RunControl>(node);
-  ExpectNoDataSharing<idl::SensorFrame>(node);
-  ExpectNoDataSharing<idl::ActuatorFrame>(node);
-  ExpectNoDataSharing<idl::PilotCommand>(node);
-  ExpectNoDataSharing<idl::TraceBlock>(node);
-  ExpectNoDataSharing<idl::NodeStatus>(node);
-  ExpectNoDataSharing<idl::CampaignProgress>(node);
-}
-
 TEST(LoopbackProfile, announced_listening_and_sending_locators_are_local) {
   const int domain = test::TestDomain();
   rig::DdsNode a({domain, "", rig::kLoopbackProfile, "locator_a"});

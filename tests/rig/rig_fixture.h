@@ -4,7 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/types.h>
+
+#include <chrono>
+#include <fstream>
 #include <memory>
+#include <string>
+#include <thread>
 
 #include "clearance/models/model_registry.h"
 #include "clearance/models/pi_rate_scas.h"
@@ -29,6 +35,38 @@ inline rig::RunConfig QtwPoint(const std::string& point = "15", uint64_t steps =
   c.manoeuvre.amplitude_rad = 0.05;
   c.manoeuvre.start_s = 0.1;
   return c;
+}
+
+/// Context switches of `pid`'s main thread so far (/proc/<pid>/status), -1 when gone.
+inline long ContextSwitches(pid_t pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/status");
+  std::string key;
+  long total = 0;
+  bool seen = false;
+  while (f >> key) {
+    if (key == "voluntary_ctxt_switches:" || key == "nonvoluntary_ctxt_switches:") {
+      long v = 0;
+      f >> v;
+      total += v;
+      seen = true;
+    }
+  }
+  return seen ? total : -1;
+}
+
+/// Waits until `pid`'s main thread switches more than `per_100ms` times in a 100 ms window: a
+/// node answering frames (lockstep ~1000, 500 Hz ~50 per 100 ms; idle ~5). Lets a test kill a
+/// node mid-run whatever the set-up took under load. False on timeout.
+inline bool WaitUntilBusy(pid_t pid, long per_100ms, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  long before = ContextSwitches(pid);
+  while (before >= 0 && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const long now = ContextSwitches(pid);
+    if (now - before > per_100ms) return true;
+    before = now;
+  }
+  return false;
 }
 
 /// One local rig per test binary, started on first use.

@@ -206,11 +206,13 @@ TEST(RigFault, a_scas_killed_mid_real_time_run_is_caught_by_the_frame_deadline_b
   c.plant_rate_hz = 500.0;
   std::atomic<int64_t> killed_ns{0};
   std::thread killer([&env, &killed_ns] {
-    std::this_thread::sleep_for(600ms);
+    // Mid-run whatever the set-up took under load: once the SCAS answers frames, + 0.5 s
+    test::WaitUntilBusy(env.local().scas().pid(), 25, 10s);
+    std::this_thread::sleep_for(500ms);
     env.local().scas().Signal(SIGKILL);
     killed_ns = std::chrono::steady_clock::now().time_since_epoch().count();
   });
-  // WHEN rig-scas is killed 0.6 s into it
+  // WHEN rig-scas is killed ~0.6 s into it
   const rig::Recording rec = env.client().Fly(c);
   const int64_t back_ns = std::chrono::steady_clock::now().time_since_epoch().count();
   killer.join();
@@ -268,22 +270,25 @@ TEST(RigFault, killing_rig_scas_mid_run_gives_a_rig_fault_and_a_restarted_scas_i
   auto& env = test::RigEnv::Get();
   env.Heal();
   rig::RunConfig c = test::QtwPoint("15", 2000000);  // long enough to be killed mid-run
-  std::thread killer([&env] {
-    std::this_thread::sleep_for(400ms);
+  std::atomic<int64_t> killed_ns{0};
+  std::thread killer([&env, &killed_ns] {
+    test::WaitUntilBusy(env.local().scas().pid(), 100, 10s);  // mid-run (lockstep: ~1000 per 100 ms)
+    std::this_thread::sleep_for(300ms);
     env.local().scas().Signal(SIGKILL);
+    killed_ns = std::chrono::steady_clock::now().time_since_epoch().count();
   });
-  const auto t0 = std::chrono::steady_clock::now();
   const rig::Recording rec = env.client().Fly(c);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const int64_t back_ns = std::chrono::steady_clock::now().time_since_epoch().count();
   killer.join();
   EXPECT_EQ(rec.outcome, rig::RunOutcome::kRigFault) << rec.message;
-  EXPECT_FALSE(rec.sensors.empty());
+  EXPECT_FALSE(rec.sensors.empty()) << rec.message;  // killed mid-run, not during set-up
   // Deadline: liveliness lease 0.5 s (+0.6 s grace), at worst the 3 s step timeout (measured
-  // ~1.2 s after the 0.4 s kill). A SCAS killed while it held its shared-memory port lock
-  // blocks the plant's next write for 1-5 s (docs/icd.md): then the driver's 5 s progress
-  // timeout is the bound, so that is what is asserted, + margin.
-  EXPECT_LT(s, 0.4 + 5.0 + 1.5) << "rig fault not detected within the driver's progress timeout";
-  std::printf("lockstep kill: rig fault %.3f s after the run started (killed at 0.4 s): %s\n", s, rec.message.c_str());
+  // ~0.6 s after the kill). A SCAS killed while it held its shared-memory port lock blocks the
+  // plant's next write for 1-5 s (docs/icd.md): then the driver's 5 s progress timeout is the
+  // bound, so that is what is asserted, + margin.
+  const double s = static_cast<double>(back_ns - killed_ns.load()) * 1e-9;
+  EXPECT_LT(s, 5.0 + 1.5) << "rig fault not detected within the driver's progress timeout";
+  std::printf("lockstep kill: rig fault %.3f s after the kill: %s\n", s, rec.message.c_str());
   // GIVEN a restarted rig-scas (stale SHM segments of the killed one on disk)
   // WHEN the next point is flown THEN it completes normally.
   env.Heal();
