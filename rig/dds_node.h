@@ -170,12 +170,6 @@ class Reader {
                                      static_cast<uint32_t>(ns % 1000000000));
     return reader_->wait_for_unread_message(d);
   }
-  /// Sets the requested deadline period (`period` <= 0: infinite). Returns false when refused.
-  bool SetDeadline(std::chrono::nanoseconds period) {
-    auto q = reader_->get_qos();
-    q.deadline().period = DeadlineDuration(period);
-    return reader_->set_qos(q) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
-  }
   /// Times a writer was not matched because of incompatible QoS (offered vs requested).
   int incompatible_qos() const {
     eprosima::fastdds::dds::RequestedIncompatibleQosStatus st;

@@ -132,9 +132,11 @@ class PlantNode {
     const int silent_deadlines = SilentDeadlines();
     uint64_t answers = 0, foreign_answers = 0;  // real time: for the fault message
     bool was_stalled = false;
-    const auto link = [&] {
-      return " (" + std::to_string(answers) + " answers, " + std::to_string(foreign_answers) + " of other runs; " +
-             bus_.ActuatorLinkSummary() + ")";
+    const auto log_fault = [&](const std::string& what) {  // node log: what the plant saw of the SCAS
+      std::fprintf(stderr, "rig-plant: run %llu step %llu: %s (%llu answers, %llu of other runs; %s)\n",
+                   static_cast<unsigned long long>(run), static_cast<unsigned long long>(plant_.step()), what.c_str(),
+                   static_cast<unsigned long long>(answers), static_cast<unsigned long long>(foreign_answers),
+                   bus_.ActuatorLinkSummary().c_str());
     };
     while (!plant_.done()) {
       if (!lockstep) {  // absolute-deadline loop
@@ -195,15 +197,13 @@ class PlantNode {
         if (misses - misses_base >= silent_deadlines) {
           code = kFaultScasSilent;
           msg = "rig fault: SCAS silent for " + std::to_string(silent_deadlines) + " frame deadlines";
-          std::fprintf(stderr, "rig-plant: run %llu step %llu: %s%s\n", static_cast<unsigned long long>(run),
-                       static_cast<unsigned long long>(plant_.step()), msg.c_str(), link().c_str());
+          log_fault(msg);
           break;
         }
         if (bus_.AliveActuatorWriters() == 0 && plant_.step() > 0) {
           code = kFaultScasSilent;
           msg = "rig fault: SCAS liveliness lost";
-          std::fprintf(stderr, "rig-plant: run %llu step %llu: %s%s\n", static_cast<unsigned long long>(run),
-                       static_cast<unsigned long long>(plant_.step()), msg.c_str(), link().c_str());
+          log_fault(msg);
           break;
         }
       }

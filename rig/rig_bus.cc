@@ -259,18 +259,21 @@ bool RigBus::WaitDeadlineMonitor(std::chrono::milliseconds timeout) {
 }
 int RigBus::ActuatorDeadlineMisses() const { return deadline_r_ ? deadline_r_->deadline_misses() : 0; }
 std::string RigBus::ActuatorLinkSummary() const {
-  const int matched = actuators_r_ ? actuators_r_->matched() : actuators_w_ ? actuators_w_->matched() : 0;
-  const int incompatible =
-      actuators_r_ ? actuators_r_->incompatible_qos() : actuators_w_ ? actuators_w_->incompatible_qos() : 0;
-  std::string s = "actuators matched " + std::to_string(matched);
-  if (actuators_r_) s += " alive " + std::to_string(actuators_r_->alive_writers());
-  s += " incompatible-QoS " + std::to_string(incompatible) + " deadline ";
-  if (deadline_r_) {
-    s += "monitor matched " + std::to_string(deadline_r_->matched()) + " incompatible-QoS " +
-         std::to_string(deadline_r_->incompatible_qos()) + " ";
+  std::string s;
+  if (actuators_r_) {
+    s = "actuators matched " + std::to_string(actuators_r_->matched()) + " alive " +
+        std::to_string(actuators_r_->alive_writers()) + " incompatible-QoS " +
+        std::to_string(actuators_r_->incompatible_qos());
+  } else if (actuators_w_) {
+    s = "actuators matched " + std::to_string(actuators_w_->matched()) + " incompatible-QoS " +
+        std::to_string(actuators_w_->incompatible_qos());
   }
-  s += actuator_deadline_.count() > 0 ? std::to_string(static_cast<double>(actuator_deadline_.count()) * 1e-6) + " ms"
-                                      : std::string("infinite");
+  s += "; deadline " + (actuator_deadline_.count() > 0 ? std::to_string(actuator_deadline_.count() / 1000) + " us"
+                                                       : std::string("infinite"));
+  if (deadline_r_) {
+    s += " (monitor matched " + std::to_string(deadline_r_->matched()) + " incompatible-QoS " +
+         std::to_string(deadline_r_->incompatible_qos()) + ")";
+  }
   return s;
 }
 

@@ -65,7 +65,7 @@ class RigBus {
   /// Plant: requested-deadline misses of the deadline monitor of this run so far.
   int ActuatorDeadlineMisses() const;
   /// The actuator endpoint of this role (plant: reader, SCAS: writer), for fault messages:
-  /// "actuators matched M alive A incompatible-QoS I deadline D ms".
+  /// "actuators matched M alive A incompatible-QoS I; deadline D us (monitor matched ...)".
   std::string ActuatorLinkSummary() const;
   /// Deadline of the actuator topic (`period` <= 0: infinite). SCAS: the offered deadline of
   /// its actuator writer, set when a run is configured (before READY). Plant: a monitoring

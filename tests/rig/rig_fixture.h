@@ -82,7 +82,7 @@ class RigEnv {
     std::string out;
     for (const auto& [id, v] : client_->nodes()) {
       out += "  node " + std::to_string(id) + (v.status.kind == rig::NodeKind::kPlant ? " plant" : " scas") +
-             " state " + std::to_string(static_cast<int>(v.status.state)) + " run " + std::to_string(v.status.run_id) +
+             " state " + rig::NodeStateName(v.status.state) + " run " + std::to_string(v.status.run_id) +
              " step " + std::to_string(v.status.step) + " loops " + std::to_string(v.status.loops) + " '" +
              rig::NameOf(v.status.message) + "'\n";
     }

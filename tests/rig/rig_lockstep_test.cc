@@ -302,11 +302,7 @@ TEST(RigFault, killing_rig_scas_mid_run_gives_a_rig_fault_and_a_restarted_scas_i
   }
   EXPECT_EQ(next.outcome, rig::RunOutcome::kCompleted) << next.message << " first: " << rec.message;
   EXPECT_EQ(next.actuators.size(), 500u);
-  for (const auto& [id, v] : env.client().nodes()) {
-    std::printf("node %u kind %u state %s run %llu msg '%s'\n", id, static_cast<unsigned>(v.status.kind),
-                rig::NodeStateName(v.status.state), static_cast<unsigned long long>(v.status.run_id),
-                rig::NameOf(v.status.message).c_str());
-  }
+  std::printf("%s", env.NodeDump().c_str());
 }
 
 }  // namespace
