@@ -292,13 +292,22 @@ bool ToIdl(const ActuatorSample& s, idl::ActuatorFrame& m) noexcept {
 }
 
 bool FromIdl(const idl::TraceBlock& m, TraceChunk& o) {
-  if (m.num_sensors() > idl::kTraceBlockFrames || m.num_actuators() > idl::kTraceBlockFrames) return false;
+  if (m.num_sensors() > idl::kTraceBlockFrames || m.num_actuators() > idl::kTraceBlockFrames ||
+      m.num_pilots() > idl::kTraceBlockFrames) {
+    return false;
+  }
   o.run_id = m.run_id();
   o.seq = m.seq();
+  o.steps = m.steps();
   o.last = m.last();
   o.sensors.clear();
   o.actuators.clear();
+  o.pilots.clear();
   o.invalid_frames = 0;
+  for (uint32_t i = 0; i < m.num_pilots(); ++i) {
+    PilotSample p;
+    if (FromIdl(m.pilots()[i], p)) o.pilots.push_back(p); else ++o.invalid_frames;
+  }
   for (uint32_t i = 0; i < m.num_sensors(); ++i) {
     SensorSample s;
     if (FromIdl(m.sensors()[i], s)) o.sensors.push_back(s); else ++o.invalid_frames;

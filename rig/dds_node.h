@@ -2,6 +2,7 @@
 // A DDS participant created from the project's profile, and typed writers/readers on the
 // clearrig/ topics with QoS from the profile's per-topic data_writer/data_reader profiles.
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -127,11 +128,11 @@ class Writer {
     writer_->get_publication_matched_status(st);
     return st.current_count;
   }
-  /// Waits until at least `n` readers are matched; returns false on timeout.
-  bool WaitForMatched(int n, std::chrono::milliseconds timeout) {
+  /// Waits until at least `n` readers are matched; returns false on timeout or once `*stop`.
+  bool WaitForMatched(int n, std::chrono::milliseconds timeout, const std::atomic<bool>* stop = nullptr) {
     auto end = std::chrono::steady_clock::now() + timeout;
     while (matched() < n) {
-      if (std::chrono::steady_clock::now() > end) return false;
+      if (std::chrono::steady_clock::now() > end || (stop != nullptr && stop->load())) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     return true;
@@ -182,11 +183,11 @@ class Reader {
     reader_->get_subscription_matched_status(st);
     return st.current_count;
   }
-  /// Waits until at least `n` writers are matched; returns false on timeout.
-  bool WaitForMatched(int n, std::chrono::milliseconds timeout) {
+  /// Waits until at least `n` writers are matched; returns false on timeout or once `*stop`.
+  bool WaitForMatched(int n, std::chrono::milliseconds timeout, const std::atomic<bool>* stop = nullptr) {
     auto end = std::chrono::steady_clock::now() + timeout;
     while (matched() < n) {
-      if (std::chrono::steady_clock::now() > end) return false;
+      if (std::chrono::steady_clock::now() > end || (stop != nullptr && stop->load())) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     return true;

@@ -1,6 +1,8 @@
 #include "rig/node_main.h"
 
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <thread>
 
@@ -51,6 +53,16 @@ int NodeMain(int argc, char** argv, const char* name, const char* description,
       }
     }).detach();
   }
+  // SIGTERM contract: the process is gone within 1 s in every state (docs/icd.md). The loops
+  // check the flag at least every 20 ms; tearing the participant down can still block on a
+  // killed peer's shared-memory port (Fast DDS 2.9, ~1 s per attempt), so a watchdog ends the
+  // process 0.8 s after the request whatever it is doing. Nothing of a node's state outlives it.
+  std::thread([name] {
+    while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(std::chrono::milliseconds(800));
+    std::fprintf(stderr, "%s: still stopping 0.8 s after the request; exiting now\n", name);
+    std::_Exit(0);
+  }).detach();
   try {
     return run(opt, g_stop);
   } catch (const std::exception& e) {

@@ -90,13 +90,15 @@ PilotSample PlantEmulator::Pilot(bool& changed) noexcept {
   return s;
 }
 
-bool PlantEmulator::PublishesFrame() const noexcept {
-  if (step_ % static_cast<uint64_t>(config_.frame_divider) != 0) return false;
-  for (const auto& f : config_.faults) {
-    if (f.kind == FaultKind::kFrameDrop && f.ActiveAt(step_)) return false;
+bool FramePublishedAt(const RunConfig& config, uint64_t step) noexcept {
+  if (step % static_cast<uint64_t>(config.frame_divider) != 0) return false;
+  for (const auto& f : config.faults) {
+    if (f.kind == FaultKind::kFrameDrop && f.ActiveAt(step)) return false;
   }
   return true;
 }
+
+bool PlantEmulator::PublishesFrame() const noexcept { return FramePublishedAt(config_, step_); }
 
 void PlantEmulator::Measure(SensorSample& out) noexcept {
   // True outputs y = C x + D u (u: positions applied over the previous step).

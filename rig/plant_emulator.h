@@ -24,6 +24,10 @@ double ManoeuvreCommand(const Manoeuvre& m, double t_s) noexcept;
 /// Box-Muller), so it does not depend on how many variates were drawn before. Real-time safe.
 double NormalVariate(uint64_t seed, uint64_t k, uint64_t channel) noexcept;
 
+/// True when the plant publishes the sensor frame of step `step` of a run flown with `config`
+/// (every frame_divider-th step, none while a frame-drop fault is active). Real-time safe.
+bool FramePublishedAt(const RunConfig& config, uint64_t step) noexcept;
+
 /// The plant side of one rig run. Setup (Configure) may allocate and throw; every other method
 /// is real-time safe: no allocation, no exception. Copyable value type.
 class PlantEmulator {

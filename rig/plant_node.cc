@@ -51,7 +51,7 @@ class PlantNode {
           status_.run_id = c.run_id;
           // READY only once the frame topics are matched both ways (bounded wait): frames
           // written before a volatile reader matched would be lost.
-          bus_.WaitMatched(opt_.step_timeout);
+          bus_.WaitMatched(opt_.step_timeout, &stop_);
           SetState(NodeState::kReady, kFaultNone, "configured");
         }
       } catch (const std::exception& e) {
@@ -98,7 +98,7 @@ class PlantNode {
     stats_.Reset();
     SetState(NodeState::kRunning, kFaultNone, "running");
     // Frames written before discovery matched SCAS and driver would be lost (volatile).
-    bus_.WaitMatched(opt_.step_timeout);
+    bus_.WaitMatched(opt_.step_timeout, &stop_);
     const bool lockstep = plant_.config().mode == StepMode::kLockstep;
     uint32_t code = kFaultNone;
     std::string msg = "done";
@@ -139,6 +139,11 @@ class PlantNode {
                    bus_.ActuatorLinkSummary().c_str());
     };
     while (!plant_.done()) {
+      if (stop_) {  // SIGTERM: every step, so a node stops within a period whatever the rate
+        code = kFaultAborted;
+        msg = "aborted";
+        break;
+      }
       if (!lockstep) {  // absolute-deadline loop
         next.tv_nsec += period_ns;
         while (next.tv_nsec >= 1000000000L) { next.tv_nsec -= 1000000000L; ++next.tv_sec; }
@@ -154,19 +159,29 @@ class PlantNode {
                        static_cast<long long>(late_ns / 1000000));
         }
         was_stalled = stalled;  // the catch-up steps after a stall are late too: report once
+        if (late_ns > kStallFaultNs) {  // the run no longer flew in real time: no verdict from it
+          code = kFaultLoopStall;
+          msg = "rig fault: real-time loop stalled " + std::to_string(late_ns / 1000000) + " ms at step " +
+                std::to_string(plant_.step());
+          log_fault(msg);
+          break;
+        }
       }
       bool changed = false;
       PilotSample pilot = plant_.Pilot(changed);
       if (changed) {
         pilot.timestamp_ns = MonotonicNs();
-        bus_.Publish(pilot);
+        if (bus_.Publish(pilot)) bus_.Trace(pilot);
+        if (!DeliverTrace(lockstep, code, msg)) break;
       }
       SensorSample s;
       plant_.Measure(s);
+      bus_.TraceSteps(s.step + 1);
       const bool frame = plant_.PublishesFrame();
       if (frame) {
         s.timestamp_ns = MonotonicNs();
         if (bus_.Publish(s)) bus_.Trace(s);
+        if (!DeliverTrace(lockstep, code, msg)) break;
         last_frame_step = s.step;
       }
       if (frame && lockstep) {
@@ -177,13 +192,16 @@ class PlantNode {
           break;
         }
         bus_.Trace(a);
+        if (!DeliverTrace(lockstep, code, msg)) break;
         plant_.Command(a.u_cmd);
       } else if (!lockstep) {
         ActuatorSample a;
         const int misses = bus_.ActuatorDeadlineMisses();
-        while (bus_.Take(a)) {
+        bool delivered = true;
+        while (delivered && bus_.Take(a)) {
           if (a.run_id == run) {
             bus_.Trace(a);
+            delivered = DeliverTrace(lockstep, code, msg);
             plant_.Command(a.u_cmd);
             last_answer_step = a.step;
             misses_base = misses;
@@ -192,6 +210,7 @@ class PlantNode {
             ++foreign_answers;
           }
         }
+        if (!delivered) break;
         if (!frame && plant_.step() % divider == 0) misses_base = misses;  // injected frame drop
         status_.deadline_misses = static_cast<uint64_t>(misses - misses_at_start);
         if (misses - misses_base >= silent_deadlines) {
@@ -213,7 +232,7 @@ class PlantNode {
         break;
       }
       status_.step = plant_.step();
-      if (Interrupted(run)) {
+      if (Interrupted(run, lockstep)) {
         code = kFaultAborted;
         msg = "aborted";
         break;
@@ -223,31 +242,63 @@ class PlantNode {
     if (slack_before >= 0) prctl(PR_SET_TIMERSLACK, static_cast<unsigned long>(slack_before), 0, 0, 0);
     if (!lockstep && code == kFaultNone) {
       // Real time: the answer to the last frame comes after the last step; record it too
-      // (bounded wait of 20 ms), so that replay covers every frame of the run.
-      const auto end = Clock::now() + std::chrono::milliseconds(20);
-      while (last_answer_step < last_frame_step && Clock::now() < end) {
+      // (bounded wait of 100 ms), so that the trace holds an answer to every frame of the run.
+      const auto end = Clock::now() + std::chrono::milliseconds(100);
+      bool delivered = true;
+      while (delivered && last_answer_step < last_frame_step && Clock::now() < end && !stop_) {
         bus_.WaitActuators(std::chrono::milliseconds(2));
         ActuatorSample a;
-        while (bus_.Take(a)) {
+        while (delivered && bus_.Take(a)) {
           if (a.run_id == run) {
             bus_.Trace(a);
+            delivered = DeliverTrace(true, code, msg);  // the run is over: waiting costs no deadline
             last_answer_step = a.step;
           }
         }
       }
     }
     if (!lockstep) status_.deadline_misses = static_cast<uint64_t>(bus_.ActuatorDeadlineMisses() - misses_at_start);
-    // The last block before the final status: the driver takes the end of the run from status.
-    bus_.EndTrace();
+    // The last block before the final status: the driver takes the end of the run from status
+    // and judges it only once every block up to this one arrived. Waiting for room costs no
+    // deadline now (the run is over), in real time too.
+    if (code != kFaultTraceLost) {
+      bus_.EndTrace();
+      DeliverTrace(true, code, msg);
+    }
     status_.step = plant_.step();
     // A finished, diverged or aborted run returns to ready; a rig fault is reported as fault
     // (the driver's ABORT returns the node to ready).
-    SetState(code == kFaultScasSilent ? NodeState::kFault : NodeState::kReady, code, msg);
+    const bool rig_fault = code == kFaultScasSilent || code == kFaultTraceLost || code == kFaultLoopStall;
+    SetState(rig_fault ? NodeState::kFault : NodeState::kReady, code, msg);
     // Only then remove the deadline monitor: deleting a reader waits for the participant's
     // event thread, which can be stuck for ~1 s sending to a SCAS that was killed while holding
     // its shared-memory port lock (seen in CI: the verdict came 1 s late). Commands that arrive
     // meanwhile wait in the control queue.
     if (!lockstep) bus_.SetActuatorDeadline(std::chrono::nanoseconds(0));
+  }
+
+  // After a Trace(): true when the block (if one was written) was accepted. A block that found
+  // the keep-all history full: lockstep waits for the driver to acknowledge earlier blocks
+  // (bounded by kTraceWaitS, SIGTERM and the driver's presence); real time does not wait (a
+  // deadline would be lost) and ends the run as a rig fault. On failure sets code/msg (a code
+  // set earlier is kept).
+  bool DeliverTrace(bool wait, uint32_t& code, std::string& msg) {
+    if (!bus_.trace_pending()) return true;
+    const auto end = Clock::now() + std::chrono::duration<double>(kTraceWaitS);
+    while (wait && !stop_ && Clock::now() < end && bus_.TraceReaders() > 0) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      if (bus_.RetryTrace()) return true;
+      MaybeStatus();
+    }
+    if (code == kFaultNone || code == kFaultDiverged) {
+      code = kFaultTraceLost;
+      msg = "rig fault: trace block " + std::to_string(bus_.trace_seq()) + " not delivered (" +
+            (bus_.TraceReaders() == 0 ? std::string("no driver") : stop_ ? std::string("stopping")
+             : wait ? "driver silent for " + std::to_string(static_cast<int>(kTraceWaitS)) + " s"
+                    : std::string("driver behind by 256 blocks in real time")) + ")";
+      std::fprintf(stderr, "rig-plant: run %llu: %s\n", static_cast<unsigned long long>(plant_.config().run_id), msg.c_str());
+    }
+    return false;
   }
 
   // Lockstep: waits for the actuator frame answering `step`. False on timeout / SCAS lost.
@@ -270,8 +321,10 @@ class PlantNode {
     }
   }
 
-  bool Interrupted(uint64_t run) {
-    if ((plant_.step() & 0xff) != 0) return false;  // cheap: check commands every 256 steps
+  // Commands are checked every 256 steps in lockstep (thousands of steps per second), every
+  // 16 in real time (16 ms at 1 kHz, 0.16 s at 100 Hz); SIGTERM every step (the loop's top).
+  bool Interrupted(uint64_t run, bool lockstep) {
+    if ((plant_.step() & (lockstep ? 0xffu : 0xfu)) != 0) return false;
     ControlMsg m;
     while (bus_.Take(m)) {
       if (m.command == RunCommand::kShutdown) shutdown_ = true;
@@ -325,6 +378,13 @@ class PlantNode {
   /// 0.5 s liveliness lease, and not tripped by a 40 ms preemption on a loaded 2-core machine
   /// (seen with a bound of 40 ms while a build ran).
   static constexpr int kSilentDeadlines = 10;
+  /// Real time: a wake-up later than this ends the run as a rig fault (kFaultLoopStall): the
+  /// steps that follow a stall run back to back to catch up, so the SCAS no longer sees a
+  /// real-time plant (a SIGSTOPped plant gave other verdicts). The SCAS silence bound's value.
+  static constexpr int64_t kStallFaultNs = 100000000;
+  /// Lockstep: longest wait for room in the trace history (the driver acknowledges nothing):
+  /// longer than the driver's own progress timeout (5 s), so a slow driver decides first.
+  static constexpr double kTraceWaitS = 10.0;
   static constexpr double kSilentMinS = 0.1;
   /// The silence bound of the configured run, in missed deadlines.
   int SilentDeadlines() const {

@@ -1,6 +1,8 @@
 #include "rig/recording.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -18,6 +20,60 @@ const char* RunOutcomeName(RunOutcome o) {
     case RunOutcome::kRigFault: return "rig_fault";
   }
   return "?";
+}
+
+std::string TraceGaps(const Recording& rec, uint64_t steps, bool final_answer) {
+  const RunConfig& c = rec.config;
+  const auto range = [](uint64_t a, uint64_t b) {
+    return a == b ? "step " + std::to_string(a) : "steps " + std::to_string(a) + ".." + std::to_string(b);
+  };
+  // Sensor frames: exactly the published steps below `steps`, increasing.
+  uint64_t expected = 0;
+  for (uint64_t k = 0; k < steps; ++k) expected += FramePublishedAt(c, k) ? 1 : 0;
+  const std::string present = " (" + std::to_string(rec.sensors.size()) + " of " + std::to_string(expected) + " present)";
+  std::size_t i = 0;
+  for (uint64_t k = 0; k < steps; ++k) {
+    if (!FramePublishedAt(c, k)) continue;
+    if (i < rec.sensors.size() && rec.sensors[i].step == k) {
+      ++i;
+      continue;
+    }
+    // Frame k missing: up to the next frame present (or the end of the run).
+    const uint64_t next = i < rec.sensors.size() ? rec.sensors[i].step : steps;
+    if (next <= k) return "sensor frame of step " + std::to_string(next) + " out of order or repeated" + present;
+    uint64_t last = k;
+    for (uint64_t j = k; j < next && j < steps; ++j) last = FramePublishedAt(c, j) ? j : last;
+    return "sensor frames of " + range(k, last) + " missing" + present;
+  }
+  if (i < rec.sensors.size()) {
+    return "sensor frame of step " + std::to_string(rec.sensors[i].step) + " beyond the " + std::to_string(steps) +
+           " steps flown or repeated" + present;
+  }
+  // Actuator frames: one answer per sensor frame, same order.
+  const std::size_t answers = rec.sensors.size() - (final_answer || rec.sensors.empty() ? 0 : 1);
+  for (std::size_t j = 0; j < answers; ++j) {
+    if (j < rec.actuators.size() && rec.actuators[j].step == rec.sensors[j].step) continue;
+    std::size_t e = j;  // the missing run of answers ends before the frame the next answer answers
+    const uint64_t next = j < rec.actuators.size() ? rec.actuators[j].step : UINT64_MAX;
+    while (e + 1 < answers && rec.sensors[e + 1].step < next) ++e;
+    return "actuator frames answering " + range(rec.sensors[j].step, rec.sensors[e].step) + " missing (" +
+           std::to_string(std::min(rec.actuators.size(), answers)) + " of " + std::to_string(answers) + " answers present)";
+  }
+  if (rec.actuators.size() > rec.sensors.size() ||
+      (rec.actuators.size() > answers && rec.actuators[answers].step != rec.sensors[answers].step)) {
+    return "an actuator frame answers no sensor frame of the run (" + std::to_string(rec.actuators.size()) + " answers, " +
+           std::to_string(rec.sensors.size()) + " frames)";
+  }
+  // Pilot commands: the one each frame names.
+  std::size_t p = 0;
+  for (const SensorSample& s : rec.sensors) {
+    while (p < rec.pilots.size() && rec.pilots[p].step < s.pilot_step) ++p;
+    if (p == rec.pilots.size() || rec.pilots[p].step != s.pilot_step) {
+      return "pilot command of step " + std::to_string(s.pilot_step) + " (named by the sensor frame of step " +
+             std::to_string(s.step) + ") missing";
+    }
+  }
+  return "";
 }
 
 Recording SimulateOffline(const RunConfig& config) {

@@ -28,6 +28,15 @@ struct Recording {
   std::string message;                   ///< fault or divergence text
 };
 
+/// Why `rec`, assembled from a plant's trace, is not a complete record of the first `steps`
+/// plant steps of its run; "" when it is. Complete: a sensor frame for every step the plant
+/// publishes one (FramePublishedAt), in order, each once; an actuator frame answering each of
+/// them, in the same order (the last frame's answer may be missing when `final_answer` is
+/// false: a diverged run ends without it); the pilot command each frame names (pilot_step).
+/// The reason names the first missing range, e.g. "sensor frames of steps 1386..8100 missing
+/// (1386 of 8101 present)".
+std::string TraceGaps(const Recording& rec, uint64_t steps, bool final_answer = true);
+
 /// The same sampled-data system flown in-process without transport: PlantEmulator and
 /// ScasStepper in lockstep (actuator frame k applied from step k on). Throws
 /// std::invalid_argument for a bad configuration.

@@ -40,8 +40,9 @@ RigBus::RigBus(const DdsNodeOptions& options, BusRole role)
       // No reader on the frame topics: the plant's trace blocks carry the run's frames (a third
       // reader of every frame cost ~25 % of the lockstep rate on 2 cores, docs/benchmarks.md).
       trace_r_ = n.MakeReader<idl::TraceBlock>();
+      // Nor on pilot: the trace blocks carry the pilot commands too, under the same lossless
+      // delivery (a slow driver's keep-last pilot reader lost commands of sweeps).
       trace_msg_ = std::make_unique<idl::TraceBlock>();
-      pilot_r_ = n.MakeReader<idl::PilotCommand>();
       status_r_ = n.MakeReader<idl::NodeStatus>();
       break;
   }
@@ -97,42 +98,76 @@ void RigBus::BeginTrace(uint64_t run_id) {
   if (!trace_msg_) return;
   trace_msg_->run_id(run_id);
   trace_msg_->seq(0);
+  trace_msg_->steps(0);
   trace_msg_->num_sensors(0);
   trace_msg_->num_actuators(0);
+  trace_msg_->num_pilots(0);
   trace_msg_->last(false);
   trace_ok_ = true;
+  trace_pending_ = false;
+}
+
+void RigBus::TraceSteps(uint64_t steps) {
+  if (trace_msg_) trace_msg_->steps(steps);
+}
+
+bool RigBus::TraceFull() const {
+  const auto& b = *trace_msg_;
+  return b.num_sensors() == idl::kTraceBlockFrames || b.num_actuators() == idl::kTraceBlockFrames ||
+         b.num_pilots() == idl::kTraceBlockFrames;
 }
 
 bool RigBus::Trace(const SensorSample& s) {
-  if (!trace_w_) return false;
+  if (!trace_w_ || trace_pending_) return trace_ok_ = false;
   const uint32_t n = trace_msg_->num_sensors();
-  if (!ToIdl(s, trace_msg_->sensors()[n])) return false;
+  if (!ToIdl(s, trace_msg_->sensors()[n])) return trace_ok_ = false;
   trace_msg_->num_sensors(n + 1);
-  if (n + 1 == idl::kTraceBlockFrames) return WriteTrace(false);
-  return true;
+  return TraceFull() ? WriteTrace() : true;
 }
 
 bool RigBus::Trace(const ActuatorSample& a) {
-  if (!trace_w_) return false;
+  if (!trace_w_ || trace_pending_) return trace_ok_ = false;
   const uint32_t n = trace_msg_->num_actuators();
-  if (!ToIdl(a, trace_msg_->actuators()[n])) return false;
+  if (!ToIdl(a, trace_msg_->actuators()[n])) return trace_ok_ = false;
   trace_msg_->num_actuators(n + 1);
-  if (n + 1 == idl::kTraceBlockFrames) return WriteTrace(false);
-  return true;
+  return TraceFull() ? WriteTrace() : true;
 }
 
-bool RigBus::EndTrace() { return trace_w_ ? WriteTrace(true) && trace_ok_ : false; }
+bool RigBus::Trace(const PilotSample& p) {
+  if (!trace_w_ || trace_pending_) return trace_ok_ = false;
+  const uint32_t n = trace_msg_->num_pilots();
+  if (!ToIdl(p, trace_msg_->pilots()[n])) return trace_ok_ = false;
+  trace_msg_->num_pilots(n + 1);
+  return TraceFull() ? WriteTrace() : true;
+}
 
-bool RigBus::WriteTrace(bool last) {
+bool RigBus::RetryTrace() { return !trace_pending_ || WriteTrace(); }
+
+bool RigBus::EndTrace() {
+  if (!trace_w_) return false;
+  if (trace_pending_ && !WriteTrace()) return false;  // a full block first, then the last one
+  trace_msg_->last(true);
+  return WriteTrace() && trace_ok_;
+}
+
+int RigBus::TraceReaders() const { return trace_w_ ? trace_w_->matched() : 0; }
+uint64_t RigBus::trace_seq() const { return trace_msg_ ? trace_msg_->seq() : 0; }
+
+bool RigBus::WriteTrace() {
   auto& b = *trace_msg_;
-  b.last(last);
   b.timestamp_ns(MonotonicNs());
-  const bool ok = trace_w_->Write(b);
-  trace_ok_ = trace_ok_ && ok;
+  // Keep-all history with max_blocking_time 0 (profile): a write that finds no room returns at
+  // once; the block stays pending and is written again (the plant decides how long to wait).
+  if (!trace_w_->Write(b)) {
+    trace_pending_ = true;
+    return false;
+  }
+  trace_pending_ = false;
   b.seq(b.seq() + 1);
   b.num_sensors(0);
   b.num_actuators(0);
-  return ok;
+  b.num_pilots(0);
+  return true;
 }
 
 bool RigBus::Take(TraceChunk& t) {
@@ -188,18 +223,18 @@ bool RigBus::WaitCommands(std::chrono::nanoseconds t) {
   return control_r_ && control_r_->Wait(t / 2);
 }
 
-bool RigBus::WaitMatched(std::chrono::milliseconds timeout) {
+bool RigBus::WaitMatched(std::chrono::milliseconds timeout, const std::atomic<bool>* stop) {
   bool ok = true;
-  if (sensors_w_) {  // plant: SCAS on sensors, SCAS + driver on pilot, driver on trace, a SCAS writer
-    ok = ok && sensors_w_->WaitForMatched(1, timeout);
-    ok = ok && pilot_w_->WaitForMatched(2, timeout);
-    ok = ok && trace_w_->WaitForMatched(1, timeout);
-    ok = ok && actuators_r_->WaitForMatched(1, timeout);
+  if (sensors_w_) {  // plant: SCAS on sensors and pilot, driver on trace, a SCAS writer
+    ok = ok && sensors_w_->WaitForMatched(1, timeout, stop);
+    ok = ok && pilot_w_->WaitForMatched(1, timeout, stop);
+    ok = ok && trace_w_->WaitForMatched(1, timeout, stop);
+    ok = ok && actuators_r_->WaitForMatched(1, timeout, stop);
   }
   if (actuators_w_) {  // SCAS: the plant on actuators, a plant writer on sensors and pilot
-    ok = ok && actuators_w_->WaitForMatched(1, timeout);
-    ok = ok && sensors_r_->WaitForMatched(1, timeout);
-    ok = ok && pilot_r_->WaitForMatched(1, timeout);
+    ok = ok && actuators_w_->WaitForMatched(1, timeout, stop);
+    ok = ok && sensors_r_->WaitForMatched(1, timeout, stop);
+    ok = ok && pilot_r_->WaitForMatched(1, timeout, stop);
   }
   return ok;
 }

@@ -36,20 +36,35 @@ class RigBus {
   bool Take(ControlMsg& c);      ///< plant, scas
   bool Take(SensorSample& s);    ///< scas, driver (invalid frames are skipped)
   bool Take(ActuatorSample& a);  ///< plant, driver
-  bool Take(PilotSample& p);     ///< scas, driver
+  bool Take(PilotSample& p);     ///< scas
   bool Take(StatusSample& s);    ///< driver
   bool Take(TraceChunk& t);      ///< driver: the next trace block (invalid frames are skipped)
 
   /// Plant: starts the trace of run `run_id` (block seq 0, empty). Real-time safe.
   void BeginTrace(uint64_t run_id);
-  /// Plant: appends a published sensor frame / a taken actuator frame to the trace and writes
-  /// the block when it is full (kTraceBlockFrames). False when the frame is non-finite or the
-  /// middleware refused the block. Real-time safe (no allocation).
+  /// Plant: the steps measured in the run so far, carried by the next block written. Real-time safe.
+  void TraceSteps(uint64_t steps);
+  /// Plant: appends a published sensor frame / a taken actuator frame / a published pilot
+  /// command to the trace and writes the block when one of its arrays is full
+  /// (kTraceBlockFrames). False when the frame is non-finite (not appended) or the full block
+  /// was not accepted yet: then trace_pending() holds and nothing may be appended until
+  /// RetryTrace() succeeds. Real-time safe (no allocation, never blocks).
   bool Trace(const SensorSample& s);
   bool Trace(const ActuatorSample& a);
-  /// Plant: writes the run's final block (`last` set). False when it or any earlier block of
-  /// the run was refused.
+  bool Trace(const PilotSample& p);
+  /// Plant: true while a written block waits for room in the writer's keep-all history (the
+  /// driver has not acknowledged enough earlier blocks).
+  bool trace_pending() const { return trace_pending_; }
+  /// Plant: writes the pending block again; true when it was accepted or none was pending.
+  /// Real-time safe.
+  bool RetryTrace();
+  /// Plant: writes the run's final block (`last` set); false when it was not accepted yet (then
+  /// it is pending: RetryTrace()) or a frame of the run was refused.
   bool EndTrace();
+  /// Plant: driver readers matched on clearrig/trace now.
+  int TraceReaders() const;
+  /// Plant: the current block's index in the run.
+  uint64_t trace_seq() const;
 
   /// Waits up to `timeout` for an unread sensor / actuator / pilot / config-or-control sample.
   bool WaitSensors(std::chrono::nanoseconds timeout);
@@ -78,15 +93,16 @@ class RigBus {
   /// flight right after START); false on timeout or without a monitor.
   bool WaitDeadlineMonitor(std::chrono::milliseconds timeout);
   /// Waits until the role's peers are matched (frames written before a volatile reader matched
-  /// are lost). Plant: the SCAS on sensors, SCAS and driver on pilot, the driver on trace, a SCAS
-  /// writer on actuators. SCAS: the plant on actuators, plant writers on sensors and pilot.
-  /// Returns false on timeout.
-  bool WaitMatched(std::chrono::milliseconds timeout);
+  /// are lost). Plant: the SCAS on sensors and pilot, the driver on trace, a SCAS writer on
+  /// actuators. SCAS: the plant on actuators, plant writers on sensors and pilot.
+  /// Returns false on timeout or as soon as `*stop` is set.
+  bool WaitMatched(std::chrono::milliseconds timeout, const std::atomic<bool>* stop = nullptr);
   /// The participant node.
   DdsNode& node() { return *node_; }
 
  private:
-  bool WriteTrace(bool last);  // writes the block being filled, starts the next
+  bool WriteTrace();  // writes the block being filled; starts the next when it was accepted
+  bool TraceFull() const;
 
   std::unique_ptr<DdsNode> node_;
   std::unique_ptr<Writer<idl::PlantConfig>> config_w_;
@@ -107,7 +123,8 @@ class RigBus {
   // Reused message buffers (PlantConfig is ~12 kB; frames are small).
   std::unique_ptr<idl::PlantConfig> config_msg_;
   std::unique_ptr<idl::TraceBlock> trace_msg_;  // ~16 kB: the block being filled / taken
-  bool trace_ok_ = true;                        // every block of the run was written
+  bool trace_ok_ = true;                        // no frame of the run was refused
+  bool trace_pending_ = false;                  // the block is full (or last) and not yet accepted
   std::chrono::nanoseconds actuator_deadline_{0};  // current actuator deadline (0 = infinite)
   idl::SensorFrame sensor_msg_;
   idl::ActuatorFrame actuator_msg_;

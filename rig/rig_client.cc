@@ -1,7 +1,9 @@
 #include "rig/rig_client.h"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -14,6 +16,9 @@ RigClient::RigClient(const RigClientOptions& options) : opt_(options) {
   DdsNodeOptions d = options.dds;
   if (d.name == "clearrig") d.name = "clearrig-driver";
   bus_ = std::make_unique<RigBus>(d, BusRole::kDriver);
+  if (const char* hook = std::getenv("CLEARRIG_TEST_TRACE_DELAY_US"); hook != nullptr && *hook != '\0') {
+    opt_.trace_take_delay = std::chrono::microseconds(std::strtoll(hook, nullptr, 10));
+  }
   // Run ids unique per driver session: pid in the high bits, a counter below.
   next_run_ = (static_cast<uint64_t>(::getpid()) << 24) | (MonotonicNs() & 0xfff000ULL);
 }
@@ -47,8 +52,8 @@ bool RigClient::WaitForNodes(std::chrono::milliseconds timeout) {
       if (ok && v.status.kind == NodeKind::kScas) scas = true;
     }
     if (plant && scas) return true;
-    if (Clock::now() > end) return false;
-    bus_->WaitStatus(std::chrono::milliseconds(50));
+    if (Clock::now() > end || stopped()) return false;
+    bus_->WaitStatus(std::chrono::milliseconds(20));
   }
 }
 
@@ -61,8 +66,8 @@ bool RigClient::WaitForNodes(std::chrono::milliseconds timeout, uint32_t plant_i
       return it != nodes_.end() && it->second.status.kind == kind && NameOf(it->second.status.message) != "exiting";
     };
     if (up(plant_id, NodeKind::kPlant) && up(scas_id, NodeKind::kScas)) return true;
-    if (Clock::now() > end) return false;
-    bus_->WaitStatus(std::chrono::milliseconds(50));
+    if (Clock::now() > end || stopped()) return false;
+    bus_->WaitStatus(std::chrono::milliseconds(20));
   }
 }
 
@@ -80,8 +85,8 @@ Recording RigClient::Fly(RunConfig config) {
     SendControl(RunCommand::kAbort, run);
     return rec;
   };
-  // Drain frames of earlier runs.
-  { TraceChunk t; PilotSample p; while (bus_->Take(t)) {} while (bus_->Take(p)) {} }
+  // Drain blocks of earlier runs.
+  { TraceChunk t; while (bus_->Take(t)) {} }
   bus_->Publish(config);
   // Wait for both nodes READY with this run. The configuration is re-sent every second: a node
   // that (re)joined while discovery was incomplete may have missed it.
@@ -89,6 +94,7 @@ Recording RigClient::Fly(RunConfig config) {
   const auto ready_end = ready_start + opt_.node_timeout;
   auto last_sent = Clock::now();
   for (;;) {
+    if (stopped()) return fault("interrupted (stop requested)");
     if (Clock::now() - last_sent > std::chrono::seconds(1)) {
       bus_->Publish(config);
       last_sent = Clock::now();
@@ -132,28 +138,33 @@ Recording RigClient::Fly(RunConfig config) {
   auto last_progress = Clock::now();
   TraceChunk chunk;
   uint64_t next_block = 0;
-  bool trace_complete = false;  // the plant's final trace block arrived
+  bool last_block = false;      // the plant's final trace block arrived
+  uint64_t traced_steps = 0;    // steps the plant had measured when it wrote the latest block
   uint64_t plant_step = 0;      // last step the plant's status reported
   bool plant_done = false;
   uint32_t plant_code = 0;
   std::string plant_msg;
-  Clock::time_point done_at{};
   for (;;) {
+    if (stopped()) return fault("interrupted (stop requested)");
     bool progressed = false;
     while (bus_->Take(chunk)) {
       if (chunk.run_id != run) continue;
       if (chunk.seq != next_block) {
-        return fault("trace block " + std::to_string(next_block) + " missing (got " + std::to_string(chunk.seq) + ")");
+        return fault("trace incomplete: block " + std::to_string(next_block) + " missing (got " + std::to_string(chunk.seq) +
+                     "; frames from step " + std::to_string(rec.sensors.empty() ? 0 : rec.sensors.back().step + 1) + " on)");
+      }
+      if (chunk.invalid_frames > 0) {
+        return fault("trace incomplete: block " + std::to_string(chunk.seq) + " holds " + std::to_string(chunk.invalid_frames) +
+                     " invalid frames");
       }
       ++next_block;
       rec.sensors.insert(rec.sensors.end(), chunk.sensors.begin(), chunk.sensors.end());
       rec.actuators.insert(rec.actuators.end(), chunk.actuators.begin(), chunk.actuators.end());
-      trace_complete = chunk.last;
+      rec.pilots.insert(rec.pilots.end(), chunk.pilots.begin(), chunk.pilots.end());
+      traced_steps = chunk.steps;
+      last_block = chunk.last;
       progressed = true;
-    }
-    PilotSample p;
-    while (bus_->Take(p)) {
-      if (p.run_id == run) rec.pilots.push_back(p);
+      if (opt_.trace_take_delay.count() > 0) std::this_thread::sleep_for(opt_.trace_take_delay);
     }
     StatusSample st;
     while (bus_->Take(st)) {
@@ -169,25 +180,38 @@ Recording RigClient::Fly(RunConfig config) {
         plant_done = true;
         plant_code = st.fault_code;
         plant_msg = NameOf(st.message);
-        done_at = Clock::now();
       }
     }
     if (progressed) last_progress = Clock::now();
-    if (plant_done) {
-      // The trace travels on another topic than status: collect its tail (bounded wait).
-      if (trace_complete || Clock::now() - done_at > std::chrono::milliseconds(500)) break;
-    }
+    // The trace travels on another topic than status: the run is over when both the plant's
+    // final status and its last block arrived (blocks still arriving count as progress).
+    if (plant_done && (last_block || (plant_code != 0 && plant_code != 2))) break;  // a rig fault: no verdict anyway
     if (Clock::now() - last_progress > opt_.progress_timeout) {
+      if (plant_done) {
+        return fault("trace incomplete: blocks from " + std::to_string(next_block) + " on did not arrive within " +
+                     std::to_string(opt_.progress_timeout.count()) + " ms of the plant's end (" +
+                     std::to_string(rec.sensors.size()) + " sensor frames received)");
+      }
       return fault("no frames for " + std::to_string(opt_.progress_timeout.count()) + " ms");
     }
     // Poll, do not wake per block: on 2 cores every wake-up of this process takes time from the
-    // lockstep loop it only records (bench_rig, docs/benchmarks.md). Blocks queue meanwhile
-    // (keep-last 256 blocks = 8192 frames = 0.8 s at 10 000 steps/s).
+    // lockstep loop it only records (bench_rig, docs/benchmarks.md). Blocks queue meanwhile in
+    // the keep-all histories (256 blocks in the reader, 256 in the plant's writer).
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  if (plant_code == 1 || plant_code == 5) return fault(plant_msg);
+  // Plant fault codes 1 SCAS silent, 4 aborted, 5 pilot missing, 6 trace lost, 7 loop stall
+  // (rig/rig_nodes.h): no verdict, whatever arrived.
   if (plant_code == 4) return fault("aborted");
-  if (plant_code == 2) {
+  if (plant_code != 0 && plant_code != 2) return fault(plant_msg);
+  const bool diverged = plant_code == 2;
+  if (!diverged && traced_steps != config.num_steps) {
+    return fault("trace incomplete: the plant's last block covers " + std::to_string(traced_steps) + " of " +
+                 std::to_string(config.num_steps) + " steps");
+  }
+  if (const std::string gaps = TraceGaps(rec, traced_steps, !diverged); !gaps.empty()) {
+    return fault("trace incomplete: " + gaps);
+  }
+  if (diverged) {
     rec.outcome = RunOutcome::kDiverged;
     rec.message = plant_msg;
   }
@@ -200,6 +224,9 @@ LocalRig::LocalRig(const LocalRigOptions& options) : opt_(options) {
 }
 
 LocalRig::~LocalRig() {
+  // Both at once: each node exits within a second of SIGTERM, so the rig goes down in one.
+  scas_.Signal(SIGTERM);
+  plant_.Signal(SIGTERM);
   scas_.Stop();
   plant_.Stop();
 }
@@ -229,6 +256,8 @@ void CleanStaleShm() {
 }  // namespace
 
 void LocalRig::Restart() {
+  scas_.Signal(SIGTERM);
+  plant_.Signal(SIGTERM);
   scas_.Stop();
   plant_.Stop();
   CleanStaleShm();

@@ -2,6 +2,7 @@
 // The driver side of the rig: configure the plant for a test point, wait for both nodes, fly,
 // record the trace. Also LocalRig, which starts rig-plant and rig-scas as child processes.
 
+#include <atomic>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -18,6 +19,10 @@ struct RigClientOptions {
   DdsNodeOptions dds;                                   ///< domain, profile
   std::chrono::milliseconds node_timeout{10000};        ///< wait for both nodes READY
   std::chrono::milliseconds progress_timeout{5000};     ///< longest time without a new trace block or plant step
+  const std::atomic<bool>* stop = nullptr;              ///< set (SIGTERM): every wait returns within ~20 ms
+  /// Test hook: sleep this long after each trace block taken (a slow driver). Also set by
+  /// $CLEARRIG_TEST_TRACE_DELAY_US (microseconds) in the process environment.
+  std::chrono::microseconds trace_take_delay{0};
 };
 
 /// Last status seen from one node.
@@ -36,18 +41,22 @@ class RigClient {
   RigClient& operator=(const RigClient&) = delete;
 
   /// Waits until a plant and a SCAS node are on the domain (status seen, not faulted), up to
-  /// `timeout`. Returns false on timeout.
+  /// `timeout`. Returns false on timeout or stop.
   bool WaitForNodes(std::chrono::milliseconds timeout);
   /// As above, but for these node ids (the pids of a plant and a SCAS just started): after a
   /// restart the dead nodes' last statuses are still fresh and would satisfy the plain wait.
   bool WaitForNodes(std::chrono::milliseconds timeout, uint32_t plant_id, uint32_t scas_id);
   /// Flies one run: publishes `config` (run_id replaced by a fresh one), waits for both nodes
-  /// READY, starts, records every frame until the plant reports the end. A silent node, a
-  /// refused configuration or a stalled run gives outcome kRigFault (never throws for those);
-  /// throws std::invalid_argument for an invalid configuration.
+  /// READY, starts, records every frame until the plant reports the end. The recording is
+  /// complete or the outcome is kRigFault: every trace block from 0 to the last, every frame of
+  /// every step the plant flew with its answer and pilot command (TraceGaps). A silent node, a
+  /// refused configuration, a stalled run, an incomplete trace or a stop gives kRigFault (never
+  /// throws for those); throws std::invalid_argument for an invalid configuration.
   Recording Fly(RunConfig config);
   /// Asks every node to exit (CMD_SHUTDOWN).
   void ShutdownNodes();
+  /// True once the stop flag of the options is set.
+  bool stopped() const { return opt_.stop != nullptr && opt_.stop->load(); }
   /// Last status per node id.
   std::map<uint32_t, NodeView> nodes() const { return nodes_; }
 

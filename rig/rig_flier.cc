@@ -226,6 +226,7 @@ clearance::ResponseTrace RigFlier::JudgedTrace(const Recording& rec, double star
 
 void RigFlier::Heal() {
   if (local_ == nullptr) return;  // an attached rig is the lab's to restart
+  if (client_.stopped()) return;  // stopping: the nodes go down with the rig
   // After a rig fault both local nodes restart: a surviving plant would still count a dead
   // SCAS's reader as matched (until its participant lease expires) and start runs the new SCAS
   // never sees; a wedged node would fault the retry as well.
@@ -359,6 +360,7 @@ CampaignRig::CampaignRig(const clearance::CampaignSpec& spec, RigSettings settin
   co.dds = dds;
   co.node_timeout = std::chrono::milliseconds(static_cast<long long>(settings.node_timeout_s * 1000));
   co.progress_timeout = std::chrono::milliseconds(static_cast<long long>(settings.progress_timeout_s * 1000));
+  co.stop = options.stop;
   client_ = std::make_unique<RigClient>(co);
   flier_ = std::make_unique<RigFlier>(spec, settings, *client_, nullptr);  // validates before any node starts
   if (!settings.attach) {
@@ -370,7 +372,9 @@ CampaignRig::CampaignRig(const clearance::CampaignSpec& spec, RigSettings settin
     local_ = std::make_unique<LocalRig>(lo);
     flier_->set_local(local_.get());
   }
-  if (!client_->WaitForNodes(co.node_timeout))
+  const bool up = client_->WaitForNodes(co.node_timeout);
+  if (!up && client_->stopped()) throw std::runtime_error("rig: interrupted while waiting for rig-plant and rig-scas");
+  if (!up)
     throw std::runtime_error("rig: rig-plant and rig-scas did not appear on DDS domain " + std::to_string(domain_) + " within " +
                              std::to_string(settings.node_timeout_s) + " s" + (settings.attach ? " (mode: attach)" : ""));
   clearance::log::Info(std::string("rig: ") + (settings.attach ? "attached to the rig" : "local rig-plant and rig-scas up") +

@@ -102,6 +102,7 @@ struct RigStartOptions {
   int domain = -1;           ///< overrides RigSettings::domain when >= 0
   std::string plant_exe;     ///< "" = DefaultNodeExe("rig-plant")
   std::string scas_exe;      ///< "" = DefaultNodeExe("rig-scas")
+  const std::atomic<bool>* stop = nullptr;  ///< SIGTERM: rig waits and runs return at once
 };
 
 /// The rig of one campaign: local nodes (stopped on destruction) or an attached rig, the driver
@@ -109,7 +110,8 @@ struct RigStartOptions {
 class CampaignRig {
  public:
   /// Starts (or attaches to) the rig and waits for both nodes. Throws std::runtime_error when
-  /// the nodes cannot be started or do not appear within node_timeout_s; InputError as RigFlier.
+  /// the nodes cannot be started or do not appear within node_timeout_s (or a stop came first);
+  /// InputError as RigFlier.
   CampaignRig(const clearance::CampaignSpec& spec, RigSettings settings, const RigStartOptions& options);
   ~CampaignRig();
   CampaignRig(const CampaignRig&) = delete;

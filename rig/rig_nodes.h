@@ -21,6 +21,8 @@ enum FaultCode : uint32_t {
   kFaultBadConfig = 3,   ///< configuration rejected
   kFaultAborted = 4,     ///< run aborted by the driver
   kFaultPilotMissing = 5,///< SCAS: pilot command of a frame never arrived
+  kFaultTraceLost = 6,   ///< plant: a trace block found no room (driver too slow or gone)
+  kFaultLoopStall = 7,   ///< plant, real time: the loop woke more than 100 ms late
 };
 
 /// Options shared by both nodes. Plain struct.

@@ -190,9 +190,11 @@ struct PilotSample {
 struct TraceChunk {
   uint64_t run_id = 0;
   uint64_t seq = 0;                      ///< block index in the run, from 0
+  uint64_t steps = 0;                    ///< plant steps measured in the run when it was written
   bool last = false;                     ///< the run's final block
   std::vector<SensorSample> sensors;     ///< sensor frames as published, increasing step
   std::vector<ActuatorSample> actuators; ///< actuator frames as taken by the plant
+  std::vector<PilotSample> pilots;       ///< pilot commands as published, increasing step
   int invalid_frames = 0;                ///< frames dropped (non-finite or out of bounds)
 };
 

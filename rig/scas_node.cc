@@ -45,7 +45,7 @@ class ScasNode {
           bus_.SetActuatorDeadline(std::chrono::nanoseconds(c.mode == StepMode::kRealtime ? c.frame_period_ns() : 0));
           // READY only once the frame topics are matched both ways (bounded wait): frames
           // written before a volatile reader matched would be lost.
-          bus_.WaitMatched(opt_.step_timeout);
+          bus_.WaitMatched(opt_.step_timeout, &stop_);
           SetState(NodeState::kReady, kFaultNone, "configured");
         }
       } catch (const std::exception& e) {
@@ -103,7 +103,7 @@ class ScasNode {
         continue;
       }
       if (!answer_matched_) {  // once per process: the plant's actuator reader (bounded wait)
-        bus_.WaitMatched(opt_.step_timeout);
+        bus_.WaitMatched(opt_.step_timeout, &stop_);
         answer_matched_ = true;
       }
       ActuatorSample a = scas_.Step(s, *pilot);

@@ -53,11 +53,11 @@ nlohmann::json RunSummaryJson(const CampaignSpec& spec, const RunResult& r, cons
 int RunCampaignCommand(const RunArgs& a) {
   const CampaignSpec spec = LoadCampaign(a.campaign);
   const std::vector<MethodPtr> methods = BuildMethods(spec);  // validates every stage first
-  RigSession rig = StartRigIfNeeded(spec, methods, a);        // validates the rig section, starts the nodes
-  clearrig::db::SqliteStore store(a.db);
   g_stop = false;
-  std::signal(SIGINT, OnSignal);
+  std::signal(SIGINT, OnSignal);  // before the rig starts: SIGTERM interrupts its waits too
   std::signal(SIGTERM, OnSignal);
+  RigSession rig = StartRigIfNeeded(spec, methods, a, &g_stop);  // validates the rig section, starts the nodes
+  clearrig::db::SqliteStore store(a.db);
   ProgressPrinter printer(a.quiet || log::Threshold().load() > log::Level::kInfo);
   RunOptions opt;
   opt.jobs = a.jobs > 0 ? a.jobs : HardwareJobs();

@@ -16,7 +16,8 @@ void AddCommonRunOptions(CLI::App* cmd, RunArgs* a) {
   cmd->add_option("--domain", a->domain, "DDS domain of the rig")->check(CLI::Range(0, 232));
 }
 
-RigSession StartRigIfNeeded(const CampaignSpec& spec, const std::vector<MethodPtr>& methods, const RunArgs& a) {
+RigSession StartRigIfNeeded(const CampaignSpec& spec, const std::vector<MethodPtr>& methods, const RunArgs& a,
+                            const std::atomic<bool>* stop) {
   // The rig section is validated whether or not a stage flies (a typo must not wait for the rig).
   clearrig::rig::RigSettings settings = clearrig::rig::ParseRigSettings(spec.rig);
   bool needed = false;
@@ -25,6 +26,7 @@ RigSession StartRigIfNeeded(const CampaignSpec& spec, const std::vector<MethodPt
   clearrig::rig::RigStartOptions o;
   o.profile_path = a.dds_profile;
   o.domain = a.domain;
+  o.stop = stop;
   auto rig = std::make_shared<clearrig::rig::CampaignRig>(spec, std::move(settings), o);
   RigSession s;
   s.flier = std::shared_ptr<PointFlier>(rig, &rig->flier());

@@ -1,6 +1,7 @@
 #pragma once
 // Shared pieces of `clearance run`, `clearance demo` and `clearance serve`.
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -45,7 +46,9 @@ struct RigSession {
 };
 
 /// Starts the local rig (or attaches to one) when a method needs_rig(); empty otherwise.
-RigSession StartRigIfNeeded(const CampaignSpec& spec, const std::vector<MethodPtr>& methods, const RunArgs& a);
+/// `stop` (SIGTERM) interrupts the wait for the nodes and every run.
+RigSession StartRigIfNeeded(const CampaignSpec& spec, const std::vector<MethodPtr>& methods, const RunArgs& a,
+                            const std::atomic<bool>* stop = nullptr);
 
 /// The machine-readable run summary printed by --json.
 nlohmann::json RunSummaryJson(const CampaignSpec& spec, const RunResult& r, const std::string& db_path);

@@ -118,9 +118,11 @@ class HilStage final : public Method {
       if (std::find(stored.begin(), stored.end(), static_cast<std::int64_t>(i)) != stored.end()) continue;
       const Eigen::VectorXd& u = points[i].second;
       HilRunRecord run = ctx.flier->Fly(u, plan_);
+      if (ctx.stop.load()) break;  // a run cut short by a stop is no rig fault: --resume flies the point
       if (run.verdict == HilVerdict::kRigFault) {
         log::Warn("hil: rig fault at " + points[i].first + " (" + run.fault + "), retrying once");
         run = ctx.flier->Fly(u, plan_);
+        if (ctx.stop.load()) break;
       }
       run.point_index = static_cast<std::int64_t>(i);
       run.point_label = points[i].first;

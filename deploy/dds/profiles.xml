@@ -172,15 +172,21 @@
       <topic><historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos><resourceLimitsQos><max_samples>4096</max_samples><max_instances>1</max_instances><max_samples_per_instance>4096</max_samples_per_instance><allocated_samples>256</allocated_samples></resourceLimitsQos></topic>
     </data_reader>
 
-    <!-- Trace blocks (plant -> driver): 32 sensor + 32 actuator frames each, ~16 kB; 256 blocks
-         = 8192 frames = 0.8 s of lockstep at 10 000 steps/s queue while the driver polls. -->
+    <!-- Trace blocks (plant -> driver): 32 sensor + 32 actuator frames + 32 pilot commands each,
+         ~17 kB. Lossless: keep-all, at most 256 blocks (8192 frames, 4.4 MB) in the writer's
+         history and as many in the reader's. A block the driver has not acknowledged is never
+         replaced: when the history is full, write() returns at once (max_blocking_time 0) and
+         the plant decides (lockstep: waits for room, bounded; real time: rig fault). A full
+         reader rejects blocks until the driver takes some; the writer's 20 ms heartbeat makes
+         the reader ask for them again soon (default 3 s). docs/icd.md "Trace delivery". -->
     <data_writer profile_name="clearrig/trace">
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>0</sec><nanosec>0</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos><resourceLimitsQos><max_samples>256</max_samples><max_instances>1</max_instances><max_samples_per_instance>256</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos></topic>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>256</max_samples><max_instances>1</max_instances><max_samples_per_instance>256</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos></topic>
     </data_writer>
     <data_reader profile_name="clearrig/trace">
       <qos>
@@ -188,7 +194,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos><resourceLimitsQos><max_samples>256</max_samples><max_instances>1</max_instances><max_samples_per_instance>256</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>256</max_samples><max_instances>1</max_instances><max_samples_per_instance>256</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos></topic>
     </data_reader>
 
     <!-- Config, control, status, progress: data-sharing left at its default (AUTO). Turning

@@ -1,6 +1,6 @@
 # Rig tests (label rig): real rig-plant / rig-scas processes on the loopback profile.
 clearrig_add_gtest(test_rig rig
-  SOURCES rig_lockstep_test.cc rig_fault_injection_test.cc rig_offline_test.cc
+  SOURCES rig_lockstep_test.cc rig_fault_injection_test.cc rig_offline_test.cc rig_trace_gaps_test.cc
   LIBS clearrig_rig clearance_models
   TIMEOUT 240)
 target_compile_definitions(test_rig PRIVATE CLEARRIG_RIG_PLANT="$<TARGET_FILE:rig-plant>"
@@ -19,3 +19,28 @@ target_compile_definitions(test_rig_campaign PRIVATE CLEARRIG_RIG_PLANT="$<TARGE
                                                      CLEARANCE_EXE="$<TARGET_FILE:clearance>")
 target_include_directories(test_rig_campaign PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(test_rig_campaign rig-plant rig-scas clearance)
+
+# Slow parties and SIGTERM (issue 24): every disturbed run is the quiet one or a rig fault; every
+# node stops within 1 s of SIGTERM. Three ctest entries of one binary, so -j2 runs them side by
+# side (each on DDS domains of its own).
+add_executable(rig_test_driver rig_test_driver.cc)
+clearrig_set_warnings(rig_test_driver)
+target_link_libraries(rig_test_driver PRIVATE clearrig_rig clearance_models GTest::gtest Threads::Threads)
+target_include_directories(rig_test_driver PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(rig_test_driver PRIVATE CLEARRIG_RIG_PLANT="$<TARGET_FILE:rig-plant>" CLEARRIG_RIG_SCAS="$<TARGET_FILE:rig-scas>")
+add_executable(test_rig_slow rig_slow_party_test.cc rig_sigterm_test.cc)
+clearrig_set_warnings(test_rig_slow)
+target_link_libraries(test_rig_slow PRIVATE clearrig_rig clearance_models GTest::gtest GTest::gtest_main Threads::Threads)
+target_compile_definitions(test_rig_slow PRIVATE CLEARRIG_RIG_PLANT="$<TARGET_FILE:rig-plant>"
+                                                 CLEARRIG_RIG_SCAS="$<TARGET_FILE:rig-scas>"
+                                                 CLEARRIG_TEST_DRIVER="$<TARGET_FILE:rig_test_driver>"
+                                                 CLEARANCE_EXE="$<TARGET_FILE:clearance>"
+                                                 CLEARRIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(test_rig_slow PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(test_rig_slow rig-plant rig-scas rig_test_driver clearance)
+foreach(part IN ITEMS "SlowDriver.*" "SlowNode.*" "Sigterm.*")
+  string(REGEX REPLACE "\\..*" "" part_name "${part}")
+  add_test(NAME test_rig_slow_${part_name} COMMAND test_rig_slow --gtest_color=no --gtest_filter=${part})
+  set_tests_properties(test_rig_slow_${part_name} PROPERTIES LABELS rig TIMEOUT 600
+    ENVIRONMENT "CLEARRIG_SOURCE_DIR=${PROJECT_SOURCE_DIR};CLEARRIG_BINARY_DIR=${PROJECT_BINARY_DIR};FASTRTPS_DEFAULT_PROFILES_FILE=${CLEARRIG_DDS_PROFILE}")
+endforeach()
