@@ -295,7 +295,7 @@ class PlantNode {
       msg = "rig fault: trace block " + std::to_string(bus_.trace_seq()) + " not delivered (" +
             (bus_.TraceReaders() == 0 ? std::string("no driver") : stop_ ? std::string("stopping")
              : wait ? "driver silent for " + std::to_string(static_cast<int>(kTraceWaitS)) + " s"
-                    : std::string("driver behind by 256 blocks in real time")) + ")";
+                    : std::string("driver behind: trace history full in real time")) + ")";
       std::fprintf(stderr, "rig-plant: run %llu: %s\n", static_cast<unsigned long long>(plant_.config().run_id), msg.c_str());
     }
     return false;

@@ -202,6 +202,7 @@ Recording RigClient::Fly(RunConfig config) {
   // Plant fault codes 1 SCAS silent, 4 aborted, 5 pilot missing, 6 trace lost, 7 loop stall
   // (rig/rig_nodes.h): no verdict, whatever arrived.
   if (plant_code == 4) return fault("aborted");
+  if (plant_msg == "exiting") return fault("plant exited mid-run");  // its 'aborted' status was replaced
   if (plant_code != 0 && plant_code != 2) return fault(plant_msg);
   const bool diverged = plant_code == 2;
   if (!diverged && traced_steps != config.num_steps) {

@@ -330,12 +330,17 @@ clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance:
     d.Key("start_s").Number(f.start_s).Key("end_s").Number(f.end_s).Key("value").Number(f.value).EndObject();
   }
   d.EndArray().Key("runs").Raw(runs.str()).Key("nodes").BeginArray();
+  const uint64_t last_run = flown.empty() ? 0 : flown.back().config.run_id;
   for (const auto& [id, v] : client_.nodes()) {
     const StatusSample& s = v.status;
+    // Loop statistics of the run flown last only: a node's status of an earlier run (or of a
+    // node that went away) would be stored as this point's figures.
+    if (s.run_id != last_run) continue;
     d.BeginObject().Key("name").String(NameOf(s.name)).Key("state").String(NodeStateName(s.state));
     d.Key("loops").Int(static_cast<long long>(s.loops)).Key("late_loops").Int(static_cast<long long>(s.late_loops));
     d.Key("overruns").Int(static_cast<long long>(s.overruns));
-    d.Key("jitter_p50_ns").Number(s.jitter_p50_ns).Key("jitter_p99_ns").Number(s.jitter_p99_ns).EndObject();
+    d.Key("jitter_p50_ns").Number(s.jitter_p50_ns).Key("jitter_p99_ns").Number(s.jitter_p99_ns);
+    d.Key("run_id").Int(static_cast<long long>(s.run_id)).EndObject();
   }
   d.EndArray().EndObject();
   out.details_json = d.str();

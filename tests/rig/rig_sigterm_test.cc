@@ -96,8 +96,8 @@ TEST(Sigterm, a_plant_waiting_for_a_stopped_scas_and_after_the_rig_fault_stops_w
 }
 
 TEST(Sigterm, a_plant_waiting_for_room_in_the_trace_history_stops_within_a_second) {
-  // GIVEN a driver that takes a block every 2 s: the plant waits for room from ~8 blocks on
-  test::SlowRig rig(2000000us);
+  // GIVEN a driver that takes a block a second: the plant waits for room from ~16 blocks on
+  test::SlowRig rig(1000000us);
   rig::Recording rec;
   std::thread fly([&] { rec = rig.client().Fly(test::QtwPoint("15", 20000)); });
   ASSERT_TRUE(test::WaitUntilBusy(rig.local().scas().pid(), 100, 10s));
@@ -153,7 +153,8 @@ TEST(Sigterm, the_driver_stops_within_a_second_waiting_for_the_rig_mid_run_and_a
   }
   test::SlowRig rig;
   {
-    // GIVEN a driver mid-run (600 s of lockstep flight per point)
+    // GIVEN a driver mid-run (600 s of lockstep flight per point), the only one on the domain
+    rig.DropDriver();
     rig::ChildProcess d = StartDriver(AttachCampaign(rig.domain(), "midrun"), db);
     ASSERT_TRUE(test::WaitUntilBusy(rig.local().scas().pid(), 100, 20s));
     std::this_thread::sleep_for(300ms);
@@ -165,6 +166,7 @@ TEST(Sigterm, the_driver_stops_within_a_second_waiting_for_the_rig_mid_run_and_a
     // GIVEN a driver after a rig fault: the SCAS stopped mid-run (the plant reports the fault,
     // the driver retries the point and waits for a SCAS that does not answer)
     rig.Restart();
+    rig.DropDriver();
     rig::ChildProcess d = StartDriver(AttachCampaign(rig.domain(), "fault"), db);
     ASSERT_TRUE(test::WaitUntilBusy(rig.local().scas().pid(), 100, 20s));
     rig.local().scas().Signal(SIGSTOP);

@@ -64,17 +64,21 @@ class SlowRig {
     o.dds.domain = domain_;
     o.dds.profile_path = SmallTraceProfile();
     local_ = std::make_unique<rig::LocalRig>(o);
-    rig::RigClientOptions co;
-    co.dds = o.dds;
-    co.trace_take_delay = trace_take_delay;
-    client_ = std::make_unique<rig::RigClient>(co);
+    client_options_.dds = o.dds;
+    client_options_.trace_take_delay = trace_take_delay;
+    client_ = std::make_unique<rig::RigClient>(client_options_);
     Heal();
   }
+  /// Removes this process's driver participant, for a test whose driver is another process:
+  /// every trace reader on the domain must take the blocks (keep-all), and an idle second
+  /// driver would hold the plant until its 10 s wait ends (docs/icd.md: one driver per rig).
+  void DropDriver() { client_.reset(); }
   rig::RigClient& client() { return *client_; }
   rig::LocalRig& local() { return *local_; }
   int domain() const { return domain_; }
   /// Restarts both nodes (as the campaign rig does after a rig fault) and waits for them.
   void Restart() {
+    if (!client_) client_ = std::make_unique<rig::RigClient>(client_options_);
     local_->Restart();
     Heal();
   }
@@ -86,6 +90,7 @@ class SlowRig {
  private:
   int domain_ = 0;
   std::unique_ptr<rig::LocalRig> local_;
+  rig::RigClientOptions client_options_;
   std::unique_ptr<rig::RigClient> client_;
 };
 
