@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -57,6 +58,10 @@ inline std::string SmallTraceProfile() {
 class SlowRig {
  public:
   explicit SlowRig(std::chrono::microseconds trace_take_delay = std::chrono::microseconds(0)) {
+    // ctest sets FASTRTPS_DEFAULT_PROFILES_FILE to the project profile; Fast DDS keeps the first
+    // definition of a profile name, so its 256-block trace QoS would win over the file given
+    // here (in this process and in the nodes, which inherit the environment).
+    ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
     domain_ = ExtraTestDomain();
     rig::LocalRigOptions o;
     o.plant_exe = CLEARRIG_RIG_PLANT;
