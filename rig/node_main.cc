@@ -6,6 +6,7 @@
 #include <iostream>
 #include <thread>
 
+#include <semaphore.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -13,7 +14,12 @@
 namespace clearrig::rig {
 namespace {
 std::atomic<bool> g_stop{false};
-void OnSignal(int) { g_stop = true; }
+sem_t g_stop_posted;  // posted once per stop request: wakes the watchdog (sem_post is async-signal-safe)
+void RequestStop() {
+  g_stop = true;
+  sem_post(&g_stop_posted);
+}
+void OnSignal(int) { RequestStop(); }
 }  // namespace
 
 int NodeMain(int argc, char** argv, const char* name, const char* description,
@@ -41,6 +47,7 @@ int NodeMain(int argc, char** argv, const char* name, const char* description,
   }
   opt.step_timeout = std::chrono::milliseconds(step_timeout_ms);
   opt.dds.name = opt.name;
+  sem_init(&g_stop_posted, 0, 0);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   if (exit_with_parent) {
@@ -48,7 +55,7 @@ int NodeMain(int argc, char** argv, const char* name, const char* description,
     const pid_t parent = ::getppid();
     std::thread([parent] {
       while (!g_stop) {
-        if (::getppid() != parent) g_stop = true;
+        if (::getppid() != parent) RequestStop();
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
       }
     }).detach();
@@ -58,7 +65,7 @@ int NodeMain(int argc, char** argv, const char* name, const char* description,
   // killed peer's shared-memory port (Fast DDS 2.9, ~1 s per attempt), so a watchdog ends the
   // process 0.8 s after the request whatever it is doing. Nothing of a node's state outlives it.
   std::thread([name] {
-    while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    while (sem_wait(&g_stop_posted) != 0) {}  // EINTR: wait again
     std::this_thread::sleep_for(std::chrono::milliseconds(800));
     std::fprintf(stderr, "%s: still stopping 0.8 s after the request; exiting now\n", name);
     std::_Exit(0);

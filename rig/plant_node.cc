@@ -232,7 +232,7 @@ class PlantNode {
         break;
       }
       status_.step = plant_.step();
-      if (Interrupted(run, lockstep)) {
+      if (Interrupted(run)) {
         code = kFaultAborted;
         msg = "aborted";
         break;
@@ -321,10 +321,9 @@ class PlantNode {
     }
   }
 
-  // Commands are checked every 256 steps in lockstep (thousands of steps per second), every
-  // 16 in real time (16 ms at 1 kHz, 0.16 s at 100 Hz); SIGTERM every step (the loop's top).
-  bool Interrupted(uint64_t run, bool lockstep) {
-    if ((plant_.step() & (lockstep ? 0xffu : 0xfu)) != 0) return false;
+  bool Interrupted(uint64_t run) {
+    // Cheap: commands every 256 steps (SIGTERM is checked every step, at the loop's top).
+    if ((plant_.step() & 0xff) != 0) return false;
     ControlMsg m;
     while (bus_.Take(m)) {
       if (m.command == RunCommand::kShutdown) shutdown_ = true;

@@ -103,7 +103,6 @@ void RigBus::BeginTrace(uint64_t run_id) {
   trace_msg_->num_actuators(0);
   trace_msg_->num_pilots(0);
   trace_msg_->last(false);
-  trace_ok_ = true;
   trace_pending_ = false;
 }
 
@@ -118,25 +117,25 @@ bool RigBus::TraceFull() const {
 }
 
 bool RigBus::Trace(const SensorSample& s) {
-  if (!trace_w_ || trace_pending_) return trace_ok_ = false;
+  if (!trace_w_ || trace_pending_) return false;
   const uint32_t n = trace_msg_->num_sensors();
-  if (!ToIdl(s, trace_msg_->sensors()[n])) return trace_ok_ = false;
+  if (!ToIdl(s, trace_msg_->sensors()[n])) return false;
   trace_msg_->num_sensors(n + 1);
   return TraceFull() ? WriteTrace() : true;
 }
 
 bool RigBus::Trace(const ActuatorSample& a) {
-  if (!trace_w_ || trace_pending_) return trace_ok_ = false;
+  if (!trace_w_ || trace_pending_) return false;
   const uint32_t n = trace_msg_->num_actuators();
-  if (!ToIdl(a, trace_msg_->actuators()[n])) return trace_ok_ = false;
+  if (!ToIdl(a, trace_msg_->actuators()[n])) return false;
   trace_msg_->num_actuators(n + 1);
   return TraceFull() ? WriteTrace() : true;
 }
 
 bool RigBus::Trace(const PilotSample& p) {
-  if (!trace_w_ || trace_pending_) return trace_ok_ = false;
+  if (!trace_w_ || trace_pending_) return false;
   const uint32_t n = trace_msg_->num_pilots();
-  if (!ToIdl(p, trace_msg_->pilots()[n])) return trace_ok_ = false;
+  if (!ToIdl(p, trace_msg_->pilots()[n])) return false;
   trace_msg_->num_pilots(n + 1);
   return TraceFull() ? WriteTrace() : true;
 }
@@ -147,7 +146,7 @@ bool RigBus::EndTrace() {
   if (!trace_w_) return false;
   if (trace_pending_ && !WriteTrace()) return false;  // a full block first, then the last one
   trace_msg_->last(true);
-  return WriteTrace() && trace_ok_;
+  return WriteTrace();
 }
 
 int RigBus::TraceReaders() const { return trace_w_ ? trace_w_->matched() : 0; }

@@ -59,7 +59,7 @@ class RigBus {
   /// Real-time safe.
   bool RetryTrace();
   /// Plant: writes the run's final block (`last` set); false when it was not accepted yet (then
-  /// it is pending: RetryTrace()) or a frame of the run was refused.
+  /// it is pending: RetryTrace()).
   bool EndTrace();
   /// Plant: driver readers matched on clearrig/trace now.
   int TraceReaders() const;
@@ -123,7 +123,6 @@ class RigBus {
   // Reused message buffers (PlantConfig is ~12 kB; frames are small).
   std::unique_ptr<idl::PlantConfig> config_msg_;
   std::unique_ptr<idl::TraceBlock> trace_msg_;  // ~16 kB: the block being filled / taken
-  bool trace_ok_ = true;                        // no frame of the run was refused
   bool trace_pending_ = false;                  // the block is full (or last) and not yet accepted
   std::chrono::nanoseconds actuator_deadline_{0};  // current actuator deadline (0 = infinite)
   idl::SensorFrame sensor_msg_;

@@ -3,7 +3,6 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -16,9 +15,6 @@ RigClient::RigClient(const RigClientOptions& options) : opt_(options) {
   DdsNodeOptions d = options.dds;
   if (d.name == "clearrig") d.name = "clearrig-driver";
   bus_ = std::make_unique<RigBus>(d, BusRole::kDriver);
-  if (const char* hook = std::getenv("CLEARRIG_TEST_TRACE_DELAY_US"); hook != nullptr && *hook != '\0') {
-    opt_.trace_take_delay = std::chrono::microseconds(std::strtoll(hook, nullptr, 10));
-  }
   // Run ids unique per driver session: pid in the high bits, a counter below.
   next_run_ = (static_cast<uint64_t>(::getpid()) << 24) | (MonotonicNs() & 0xfff000ULL);
 }
@@ -201,7 +197,6 @@ Recording RigClient::Fly(RunConfig config) {
   }
   // Plant fault codes 1 SCAS silent, 4 aborted, 5 pilot missing, 6 trace lost, 7 loop stall
   // (rig/rig_nodes.h): no verdict, whatever arrived.
-  if (plant_code == 4) return fault("aborted");
   if (plant_msg == "exiting") return fault("plant exited mid-run");  // its 'aborted' status was replaced
   if (plant_code != 0 && plant_code != 2) return fault(plant_msg);
   const bool diverged = plant_code == 2;
@@ -224,7 +219,9 @@ LocalRig::LocalRig(const LocalRigOptions& options) : opt_(options) {
   scas_ = Start(opt_.scas_exe, "rig-scas");
 }
 
-LocalRig::~LocalRig() {
+LocalRig::~LocalRig() { StopNodes(); }
+
+void LocalRig::StopNodes() {
   // Both at once: each node exits within a second of SIGTERM, so the rig goes down in one.
   scas_.Signal(SIGTERM);
   plant_.Signal(SIGTERM);
@@ -257,10 +254,7 @@ void CleanStaleShm() {
 }  // namespace
 
 void LocalRig::Restart() {
-  scas_.Signal(SIGTERM);
-  plant_.Signal(SIGTERM);
-  scas_.Stop();
-  plant_.Stop();
+  StopNodes();
   CleanStaleShm();
   plant_ = Start(opt_.plant_exe, "rig-plant");
   scas_ = Start(opt_.scas_exe, "rig-scas");

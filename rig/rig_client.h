@@ -20,8 +20,7 @@ struct RigClientOptions {
   std::chrono::milliseconds node_timeout{10000};        ///< wait for both nodes READY
   std::chrono::milliseconds progress_timeout{5000};     ///< longest time without a new trace block or plant step
   const std::atomic<bool>* stop = nullptr;              ///< set (SIGTERM): every wait returns within ~20 ms
-  /// Test hook: sleep this long after each trace block taken (a slow driver). Also set by
-  /// $CLEARRIG_TEST_TRACE_DELAY_US (microseconds) in the process environment.
+  /// Test hook: sleep this long after each trace block taken (a slow driver).
   std::chrono::microseconds trace_take_delay{0};
 };
 
@@ -97,6 +96,7 @@ class LocalRig {
 
  private:
   ChildProcess Start(const std::string& exe, const std::string& name);
+  void StopNodes();  // SIGTERM to both, then wait (SIGKILL after the grace)
   LocalRigOptions opt_;
   ChildProcess plant_, scas_;
 };
