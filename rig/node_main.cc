@@ -61,7 +61,7 @@ int NodeMain(int argc, char** argv, const char* name, const char* description,
     }).detach();
   }
   // SIGTERM contract: the process is gone within 1 s in every state (docs/icd.md). The loops
-  // check the flag at least every 20 ms; tearing the participant down can still block on a
+  // check the flag at least every 50 ms; tearing the participant down can still block on a
   // killed peer's shared-memory port (Fast DDS 2.9, ~1 s per attempt), so a watchdog ends the
   // process 0.8 s after the request whatever it is doing. Nothing of a node's state outlives it.
   std::thread([name] {
