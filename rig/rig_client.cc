@@ -176,6 +176,10 @@ Recording RigClient::Fly(RunConfig config) {
         plant_done = true;
         plant_code = st.fault_code;
         plant_msg = NameOf(st.message);
+        if (plant_msg == "exiting") {  // its final run status was replaced by the exit's
+          plant_code = 4;
+          plant_msg = "plant exited mid-run";
+        }
       }
     }
     if (progressed) last_progress = Clock::now();
@@ -197,7 +201,6 @@ Recording RigClient::Fly(RunConfig config) {
   }
   // Plant fault codes 1 SCAS silent, 4 aborted, 5 pilot missing, 6 trace lost, 7 loop stall
   // (rig/rig_nodes.h): no verdict, whatever arrived.
-  if (plant_msg == "exiting") return fault("plant exited mid-run");  // its 'aborted' status was replaced
   if (plant_code != 0 && plant_code != 2) return fault(plant_msg);
   const bool diverged = plant_code == 2;
   if (!diverged && traced_steps != config.num_steps) {
