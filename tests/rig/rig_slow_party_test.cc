@@ -49,6 +49,7 @@ TEST(SlowDriver, a_real_time_run_whose_driver_falls_behind_ends_as_a_rig_fault_n
   // run writes 31 blocks/s: the 8 + 8 blocks of history overflow ~0.7 s into the run
   test::SlowRig rig(150000us);
   test::Tally t;
+  int trace_faults = 0;
   for (int i = 0; i < kRepetitions; ++i) {
     rig::RunConfig c = test::QtwPoint("15", 1500);
     c.mode = rig::StepMode::kRealtime;
@@ -58,7 +59,9 @@ TEST(SlowDriver, a_real_time_run_whose_driver_falls_behind_ends_as_a_rig_fault_n
     // or, when the driver did keep up after all, the run is complete (seen once in 20 under
     // the load of a full ctest -j2): never a run judged on part of its trace
     if (rec.outcome == rig::RunOutcome::kRigFault) {
-      EXPECT_NE(rec.message.find("trace"), std::string::npos) << rec.message;
+      // Under load another rig fault can come first (seen: "SCAS liveliness lost" in a
+      // fresh-clone CI run); the trace overflow must be the usual one.
+      trace_faults += rec.message.find("trace") != std::string::npos ? 1 : 0;
       ++t.faults;
     } else {
       ASSERT_EQ(rec.outcome, rig::RunOutcome::kCompleted) << "run #" << i << ": " << rec.message;
@@ -68,7 +71,7 @@ TEST(SlowDriver, a_real_time_run_whose_driver_falls_behind_ends_as_a_rig_fault_n
     }
   }
   std::printf("real time, driver behind: %s (complete runs are checked complete)\n", t.Summary().c_str());
-  EXPECT_GE(t.faults, kRepetitions * 3 / 4) << t.Summary();
+  EXPECT_GE(trace_faults, kRepetitions * 3 / 4) << t.Summary() << ", " << trace_faults << " of them the trace";
 }
 
 TEST(SlowDriver, runs_under_cpu_load_are_the_quiet_ones) {
