@@ -1,9 +1,11 @@
 #include "rig/dds_node.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 
 #include <fastdds/dds/log/Log.hpp>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 namespace clearrig::rig {
 
@@ -23,7 +25,7 @@ void ApplyDdsLogLevel() {
 }  // namespace
 
 DdsNode::DdsNode(const DdsNodeOptions& options)
-    : profile_path_(ResolveDdsProfilePath(options.profile_path)) {
+    : profile_path_(ResolveDdsProfilePath(options.profile_path)), shared_memory_(options.shared_memory) {
   ApplyDdsLogLevel();
   auto* factory = dds::DomainParticipantFactory::get_instance();
   // The profile may already be loaded (FASTRTPS_DEFAULT_PROFILES_FILE or an earlier node);
@@ -42,6 +44,25 @@ DdsNode::DdsNode(const DdsNodeOptions& options)
                              (loaded == ReturnCode_t::RETCODE_OK ? "" : " (file failed to load)"));
   }
   qos.name(options.name);
+  if (!shared_memory_) {
+    auto& transports = qos.transport().user_transports;
+    transports.erase(std::remove_if(transports.begin(), transports.end(),
+                                    [](const auto& t) {
+                                      return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) != nullptr;
+                                    }),
+                     transports.end());
+    if (transports.empty()) {
+      throw std::runtime_error("DDS profile '" + options.participant_profile + "' has no transport besides shared memory");
+    }
+  }
+  if (options.lease.count() > 0) {
+    auto& discovery = qos.wire_protocol().builtin.discovery_config;
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(options.lease).count();
+    discovery.leaseDuration = eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000));
+    const auto announce = ns / 4;
+    discovery.leaseDuration_announcementperiod =
+        eprosima::fastrtps::Duration_t(static_cast<int32_t>(announce / 1000000000), static_cast<uint32_t>(announce % 1000000000));
+  }
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options.domain), qos);
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create DDS participant from profile '" +
@@ -79,6 +100,7 @@ dds::DataWriter* DdsNode::CreateWriter(dds::Topic* topic, const std::string& qos
       publisher_->get_datawriter_qos_from_profile(qos_profile, qos) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("no data_writer profile '" + qos_profile + "' in " + profile_path_);
   }
+  if (!shared_memory_) qos.data_sharing().off();
   dds::DataWriter* w = publisher_->create_datawriter(topic, qos);
   if (w == nullptr) throw std::runtime_error("cannot create writer on '" + topic->get_name() + "'");
   return w;
@@ -92,6 +114,7 @@ dds::DataReader* DdsNode::CreateReader(dds::Topic* topic, const std::string& qos
     throw std::runtime_error("no data_reader profile '" + qos_profile + "' in " + profile_path_);
   }
   if (tweak) tweak(qos);
+  if (!shared_memory_) qos.data_sharing().off();
   dds::DataReader* r = subscriber_->create_datareader(topic, qos);
   if (r == nullptr) throw std::runtime_error("cannot create reader on '" + topic->get_name() + "'");
   return r;

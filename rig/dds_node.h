@@ -41,6 +41,12 @@ struct DdsNodeOptions {
   std::string profile_path;                     ///< profile file; empty: ResolveDdsProfilePath()
   std::string participant_profile = kLoopbackProfile;  ///< participant profile name
   std::string name = "clearrig";                ///< participant name (shown in discovery)
+  /// false: no shared-memory transport and no data-sharing, whatever the profile says (the
+  /// driver: a stall of its own must not cost it its ports, docs/icd.md "The driver's link").
+  bool shared_memory = true;
+  /// > 0: the participant lease announced to the others instead of the profile's (announced
+  /// every lease / 4).
+  std::chrono::milliseconds lease{0};
 };
 
 template <class T>
@@ -88,6 +94,7 @@ class DdsNode {
   std::string profile_path_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  bool shared_memory_ = true;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;

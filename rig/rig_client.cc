@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -12,14 +13,25 @@ namespace clearrig::rig {
 using Clock = std::chrono::steady_clock;
 
 RigClient::RigClient(const RigClientOptions& options) : opt_(options) {
-  DdsNodeOptions d = options.dds;
-  if (d.name == "clearrig") d.name = "clearrig-driver";
-  bus_ = std::make_unique<RigBus>(d, BusRole::kDriver);
+  Reconnect();
   // Run ids unique per driver session: pid in the high bits, a counter below.
   next_run_ = (static_cast<uint64_t>(::getpid()) << 24) | (MonotonicNs() & 0xfff000ULL);
 }
 
 RigClient::~RigClient() = default;
+
+void RigClient::Reconnect() {
+  DdsNodeOptions d = opt_.dds;
+  if (d.name == "clearrig") d.name = "clearrig-driver";
+  // The driver's link (docs/icd.md): UDP only, so that a stall of this process (a loaded
+  // workstation, SIGSTOP) or a node killed mid-write cannot leave it with a dead shared-memory
+  // port; a lease that outlives a 3 s stall, so that the plant keeps waiting for it.
+  d.shared_memory = false;
+  if (d.lease.count() == 0) d.lease = kDriverLease;
+  bus_.reset();  // the old participant leaves before the new one joins
+  nodes_.clear();
+  bus_ = std::make_unique<RigBus>(d, BusRole::kDriver);
+}
 
 void RigClient::PollStatus() {
   StatusSample s;
@@ -86,11 +98,24 @@ Recording RigClient::Fly(RunConfig config) {
   bus_->Publish(config);
   // Wait for both nodes READY with this run. The configuration is re-sent every second: a node
   // that (re)joined while discovery was incomplete may have missed it.
-  const auto ready_start = Clock::now();
-  const auto ready_end = ready_start + opt_.node_timeout;
+  auto ready_start = Clock::now();
+  auto ready_end = ready_start + opt_.node_timeout;
   auto last_sent = Clock::now();
+  // Time this process itself did not run (SIGSTOP, a loaded host) is nobody's silence: after
+  // such a gap between two turns of a loop its silence and progress clocks start again.
+  auto last_turn = Clock::now();
+  auto self_stall = [&last_turn] {
+    const auto now = Clock::now();
+    const auto gap = now - last_turn;
+    last_turn = now;
+    return gap > std::chrono::milliseconds(500) ? gap : Clock::duration::zero();
+  };
   for (;;) {
     if (stopped()) return fault("interrupted (stop requested)");
+    if (const auto gap = self_stall(); gap > Clock::duration::zero()) {
+      ready_start = Clock::now();
+      ready_end += gap;
+    }
     if (Clock::now() - last_sent > std::chrono::seconds(1)) {
       bus_->Publish(config);
       last_sent = Clock::now();
@@ -118,7 +143,16 @@ Recording RigClient::Fly(RunConfig config) {
       scas_alive = scas_alive || v.status.kind == NodeKind::kScas;
     }
     if (now - ready_start > std::chrono::seconds(2) && (!plant_alive || !scas_alive)) {
-      return fault(std::string(plant_alive ? "" : "plant ") + (scas_alive ? "" : "scas ") + "silent (no status for 2 s)");
+      std::string last;  // what was last heard of each node
+      for (const auto& [id, v] : nodes_) {
+        char line[160];
+        std::snprintf(line, sizeof(line), "%s%s %u %s '%s' %.1f s ago", last.empty() ? "" : ", ",
+                      v.status.kind == NodeKind::kPlant ? "plant" : "scas", id, NodeStateName(v.status.state),
+                      NameOf(v.status.message).c_str(), std::chrono::duration<double>(now - v.seen).count());
+        last += line;
+      }
+      return fault(std::string(plant_alive ? "" : "plant ") + (scas_alive ? "" : "scas ") + "silent (no status for 2 s; " +
+                   (last.empty() ? "none seen" : last) + ")");
     }
     if (Clock::now() > ready_end) {
       return fault(std::string(plant ? "" : "plant ") + (scas ? "" : "scas ") + "not ready" +
@@ -140,9 +174,10 @@ Recording RigClient::Fly(RunConfig config) {
   bool plant_done = false;
   uint32_t plant_code = 0;
   std::string plant_msg;
+  self_stall();
   for (;;) {
     if (stopped()) return fault("interrupted (stop requested)");
-    bool progressed = false;
+    bool progressed = self_stall() > Clock::duration::zero();
     while (bus_->Take(chunk)) {
       if (chunk.run_id != run) continue;
       if (chunk.seq != next_block) {

@@ -30,6 +30,10 @@ struct NodeView {
   std::chrono::steady_clock::time_point seen;  ///< when it was received
 };
 
+/// The participant lease the driver announces: a driver stopped for up to 3 s is still
+/// matched when it resumes; a dead one holds a lockstep plant at most this long.
+inline constexpr std::chrono::milliseconds kDriverLease{5000};
+
 /// Flies runs on a rig already on the DDS domain. Not copyable; one run at a time.
 class RigClient {
  public:
@@ -54,6 +58,10 @@ class RigClient {
   Recording Fly(RunConfig config);
   /// Asks every node to exit (CMD_SHUTDOWN).
   void ShutdownNodes();
+  /// Replaces the driver's DDS participant with a new one (new GUID, ports, matches) and
+  /// forgets the nodes seen. After nodes were killed and restarted the old participant can
+  /// stay deaf to the new ones for the rest of its life (docs/icd.md "Restarting nodes").
+  void Reconnect();
   /// True once the stop flag of the options is set.
   bool stopped() const { return opt_.stop != nullptr && opt_.stop->load(); }
   /// Last status per node id.

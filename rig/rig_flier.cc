@@ -225,15 +225,23 @@ clearance::ResponseTrace RigFlier::JudgedTrace(const Recording& rec, double star
 }
 
 void RigFlier::Heal() {
-  if (local_ == nullptr) return;  // an attached rig is the lab's to restart
   if (client_.stopped()) return;  // stopping: the nodes go down with the rig
+  const auto timeout = std::chrono::milliseconds(static_cast<long long>(settings_.node_timeout_s * 1000));
+  if (local_ == nullptr) {
+    // An attached rig is the lab's to restart; the driver's own participant is renewed, as
+    // after a local restart: nodes the lab restarts are then found by a fresh participant.
+    client_.Reconnect();
+    client_.WaitForNodes(timeout);
+    return;
+  }
   // After a rig fault both local nodes restart: a surviving plant would still count a dead
   // SCAS's reader as matched (until its participant lease expires) and start runs the new SCAS
-  // never sees; a wedged node would fault the retry as well.
+  // never sees; a wedged node would fault the retry as well. The driver's participant is
+  // renewed too: the old one can stay deaf to restarted nodes for good (docs/icd.md).
   clearance::log::Warn("rig: restarting rig-plant and rig-scas after a rig fault");
   local_->Restart();
-  client_.WaitForNodes(std::chrono::milliseconds(static_cast<long long>(settings_.node_timeout_s * 1000)),
-                       static_cast<uint32_t>(local_->plant().pid()), static_cast<uint32_t>(local_->scas().pid()));
+  client_.Reconnect();
+  client_.WaitForNodes(timeout, static_cast<uint32_t>(local_->plant().pid()), static_cast<uint32_t>(local_->scas().pid()));
 }
 
 clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance::HilPlan& plan) {

@@ -197,18 +197,23 @@
       <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>256</max_samples><max_instances>1</max_instances><max_samples_per_instance>256</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos></topic>
     </data_reader>
 
-    <!-- Config, control, status, progress: data-sharing left at its default (AUTO). Turning
-         it off on the driver's topics sends them through the SHM transport. The long-lived
-         driver caches a node's shared-memory port by number, and a restarted node reuses the
-         number with a new segment. Then the driver kept writing config/control into the dead
-         node's segment: 2 of 3 test_rig runs lost the restarted SCAS ("scas not ready").
-         Data-sharing notifies per reader GUID, which a restart renews (docs/icd.md). -->
+    <!-- Config, control, status, progress: data-sharing left at its default (AUTO) between
+         the nodes. The driver (RigClient) turns shared memory and data-sharing off for its own
+         participant, whatever this file says, and announces a 5 s lease (docs/icd.md "The
+         driver's link"): the long-lived driver cached a node's shared-memory port by number,
+         a restarted node reuses the number with a new segment, and the driver then wrote into
+         the dead segment or stayed deaf for the rest of its life.
+         Heartbeats every 100 ms on config, control and status: a sample lost while its reader
+         was stopped (SIGSTOP, a loaded host) is sent again within 100 ms, and the later ones a
+         reliable reader holds behind it are released (the default period is 3 s, longer than
+         the driver's 2 s silence bound). -->
     <!-- Configuration: the last one is kept for late joiners (a restarted node gets it). -->
     <data_writer profile_name="clearrig/config">
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     </data_writer>
     <data_reader profile_name="clearrig/config">
@@ -225,6 +230,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
       <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
     </data_writer>
     <data_reader profile_name="clearrig/control">
@@ -241,6 +247,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     </data_writer>
     <data_reader profile_name="clearrig/status">

@@ -89,10 +89,14 @@ class RigEnv {
     return out;
   }
   rig::LocalRig& local() { return *local_; }
-  /// After a node crashed, restarts both (as the campaign rig does: a surviving plant keeps
-  /// the dead SCAS's shared-memory port mapped and its DDS matches) and waits for both.
+  /// After a node crashed, restarts both and renews the driver's participant (as the campaign
+  /// rig does: a surviving plant keeps the dead SCAS's shared-memory port mapped and its DDS
+  /// matches; a surviving driver can stay deaf to the restarted nodes) and waits for both.
   void Heal() {
-    if (!local_->plant().running() || !local_->scas().running()) local_->Restart();
+    if (!local_->plant().running() || !local_->scas().running()) {
+      local_->Restart();
+      client_->Reconnect();
+    }
     // By pid: right after a restart the dead nodes' last statuses are still fresh.
     ASSERT_TRUE(client_->WaitForNodes(std::chrono::seconds(15), static_cast<uint32_t>(local_->plant().pid()),
                                       static_cast<uint32_t>(local_->scas().pid())));

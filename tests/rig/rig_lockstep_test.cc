@@ -250,8 +250,12 @@ TEST(RigFault, a_scas_killed_mid_real_time_run_is_caught_by_the_frame_deadline_b
   // attempts; seen in 1 of 40 kills under load, docs/hil.md). The plant's frame loop then stops
   // before 25 deadlines are counted, and the liveliness lease or the driver's progress timeout
   // ends the run: still a rig fault (checked above), but no deadline timing to check.
-  const bool transport_stall =
-      max_gap > 0.2 || (rec.message.find("frame deadlines") == std::string::npos && silence < 0.05);
+  // The stall can also fall after the last frame: the plant's next write (a frame or the fault
+  // status) blocks, so the fault status is stamped long after the last frame (nominal: one
+  // frame period, the loop counts the 25th miss and reports at once; seen: 0.815 s in CI).
+  const double tail_gap = status_ns == 0 ? 0.0 : static_cast<double>(status_ns - static_cast<int64_t>(rec.sensors.back().timestamp_ns)) * 1e-9;
+  const bool transport_stall = max_gap > 0.2 || tail_gap > 0.2 ||
+                               (rec.message.find("frame deadlines") == std::string::npos && silence < 0.05);
   if (transport_stall) {
     std::printf("transport stall after the kill (verdict checked, deadline timing not): %s\n", timeline);
     env.Heal();

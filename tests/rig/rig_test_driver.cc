@@ -33,6 +33,11 @@ int main(int argc, char** argv) {
     std::rename(tmp.c_str(), (dir + "/run-" + std::to_string(i) + ".rec").c_str());
     std::printf("run %d: %s %s\n", i, clearrig::rig::RunOutcomeName(rec.outcome), rec.message.c_str());
     std::fflush(stdout);
+    // As the campaign's rig does on an attached rig (RigFlier::Heal): a fresh participant.
+    if (rec.outcome == clearrig::rig::RunOutcome::kRigFault) {
+      client.Reconnect();
+      client.WaitForNodes(std::chrono::seconds(15));
+    }
   }
   return 0;
 }

@@ -83,8 +83,12 @@ class SlowRig {
   int domain() const { return domain_; }
   /// Restarts both nodes (as the campaign rig does after a rig fault) and waits for them.
   void Restart() {
-    if (!client_) client_ = std::make_unique<rig::RigClient>(client_options_);
     local_->Restart();
+    if (client_) {
+      client_->Reconnect();
+    } else {
+      client_ = std::make_unique<rig::RigClient>(client_options_);
+    }
     Heal();
   }
   void Heal() {
