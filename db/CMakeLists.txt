@@ -9,4 +9,4 @@ add_library(clearrig_db
 )
 clearrig_set_warnings(clearrig_db)
 target_include_directories(clearrig_db PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(clearrig_db PUBLIC SQLite::SQLite3 nlohmann_json::nlohmann_json)
+target_link_libraries(clearrig_db PUBLIC clearance_results SQLite::SQLite3 nlohmann_json::nlohmann_json)

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "clearance/runner/records.h"
+#include "clearance/results/records.h"
 #include "db/sqlite_util.h"
 
 namespace clearrig::db {

@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "clearance/runner/records.h"
+#include "clearance/results/records.h"
 #include "db/codec.h"
 #include "db/json_text.h"
 #include "db/sample_chunks.h"

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "clearance/runner/records.h"
+#include "clearance/results/records.h"
 #include "db/codec.h"
 #include "db/sqlite_util.h"
 

@@ -12,7 +12,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "clearance/runner/result_sink.h"
+#include "clearance/results/result_sink.h"
 #include "db/sqlite_util.h"
 
 namespace clearrig::db {

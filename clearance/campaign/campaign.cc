@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "clearance/campaign/campaign_hash.h"
 #include "clearance/criteria/library.h"
 #include "clearance/campaign/user_model_parse.h"
 #include "clearance/models/model_registry.h"

@@ -12,7 +12,7 @@
 #include "clearance/models/aircraft_model.h"
 #include "clearance/models/scas.h"
 #include "clearance/prob/parameter_space.h"
-#include "clearance/runner/records.h"
+#include "clearance/results/records.h"
 #include "clearance/util/yaml_view.h"
 
 namespace clearance {

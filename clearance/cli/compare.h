@@ -19,7 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "clearance/runner/records.h"
+#include "clearance/results/records.h"
 
 namespace clearance::cli {
 
@@ -79,7 +79,7 @@ struct StoredRun {
   std::string db;           ///< database path it was read from
   std::int64_t id = 0;      ///< campaign id
   std::string name;         ///< campaign name
-  std::string text_hash;    ///< hash of the campaign text (records.h HashCampaignText)
+  std::string text_hash;    ///< hash of the campaign text (campaign/campaign_hash.h)
   std::string text;         ///< full campaign text
   std::string status;       ///< campaign status
   std::string created_utc;  ///< when it was started

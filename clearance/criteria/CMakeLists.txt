@@ -1,3 +1,3 @@
 add_library(clearance_criteria criterion.cc library.cc manoeuvre.cc manoeuvre_criteria.cc frequency_estimate.cc)
 clearrig_core_library(clearance_criteria)
-target_link_libraries(clearance_criteria PUBLIC clearance_util clearance_lti clearance_models clearance_poly)
+target_link_libraries(clearance_criteria PUBLIC clearance_util clearance_results clearance_geometry clearance_lti clearance_models)

@@ -12,8 +12,8 @@
 #include "clearance/criteria/manoeuvre.h"
 #include "clearance/lti/state_space.h"
 #include "clearance/models/scas.h"
-#include "clearance/poly/d_region.h"
-#include "clearance/runner/records.h"
+#include "clearance/geometry/d_region.h"
+#include "clearance/results/records.h"
 
 namespace clearance {
 
@@ -61,7 +61,7 @@ class Criterion {
   /// Verdict on a flown/simulated step trace; only for time_domain() criteria (throws otherwise).
   virtual CriterionVerdict EvaluateTrace(const ResponseTrace& trace) const;
   /// The D region of a d_region criterion (for the polynomial method), else nullptr.
-  virtual const poly::DRegion* d_region() const { return nullptr; }
+  virtual const geometry::DRegion* d_region() const { return nullptr; }
   /// The manoeuvre a time-domain criterion wants: step amplitude (rad) and duration (s).
   virtual double step_amplitude_rad() const { return 0.0; }
   /// Duration of the simulated/flown manoeuvre (s).

@@ -38,18 +38,18 @@ class Base : public Criterion {
 
 class DRegionCriterion final : public Base {
  public:
-  DRegionCriterion(std::string name, poly::DRegion region) : Base(std::move(name)), region_(std::move(region)) {}
+  DRegionCriterion(std::string name, geometry::DRegion region) : Base(std::move(name)), region_(std::move(region)) {}
   std::string type() const override { return "d_region"; }
   std::string margin_unit() const override { return "1/s"; }
   bool needs_loop() const override { return false; }
-  const poly::DRegion* d_region() const override { return &region_; }
+  const geometry::DRegion* d_region() const override { return &region_; }
   CriterionVerdict Evaluate(const LoopPoint& point) const override {
     const double m = region_.WorstMargin(point.poles);
     return {m > 0.0, m};
   }
 
  private:
-  poly::DRegion region_;
+  geometry::DRegion region_;
 };
 
 class ModalCriterion final : public Base {
@@ -243,27 +243,27 @@ const std::vector<std::string>& CriterionTypes() {
   return kTypes;
 }
 
-poly::DRegion ParseDRegion(const YamlView& node) {
+geometry::DRegion ParseDRegion(const YamlView& node) {
   auto primitive = [](const YamlView& p) {
     if (!p.IsMap() || p.Keys().size() != 1)
       throw p.Error("expected one of {half_plane: {sigma}}, {sector: {zeta_min}}, {disk: {radius[, centre]}}, {band: {wn: [lo, hi]}}");
     const std::string kind = p.Keys().front();
     const YamlView v = p.Get(kind);
-    poly::DRegion r;
+    geometry::DRegion r;
     if (kind == "half_plane") {
-      r = poly::DRegion::HalfPlane(v.Double("sigma", 0.0));
+      r = geometry::DRegion::HalfPlane(v.Double("sigma", 0.0));
     } else if (kind == "sector") {
       const double z = v.Double("zeta_min");
       if (z < 0 || z >= 1) throw v.Get("zeta_min").Error("expected 0 <= zeta_min < 1");
-      r = poly::DRegion::Sector(z);
+      r = geometry::DRegion::Sector(z);
     } else if (kind == "disk") {
       const double radius = v.Double("radius");
       if (radius <= 0) throw v.Get("radius").Error("expected radius > 0");
-      r = poly::DRegion::Disk(radius, v.Double("centre", 0.0));
+      r = geometry::DRegion::Disk(radius, v.Double("centre", 0.0));
     } else if (kind == "band") {
       const auto wn = v.Range("wn");
       if (wn.first < 0) throw v.Get("wn").Error("expected 0 <= wn_min < wn_max");
-      r = poly::DRegion::Band(wn.first, wn.second);
+      r = geometry::DRegion::Band(wn.first, wn.second);
     } else {
       const std::string close = ClosestMatch(kind, {"half_plane", "sector", "disk", "band"});
       throw p.Error("unknown D-region primitive '" + kind + "'" + (close.empty() ? "" : " (did you mean '" + close + "'?)"));
@@ -273,14 +273,14 @@ poly::DRegion ParseDRegion(const YamlView& node) {
   };
   if (node.IsSequence()) {
     if (node.Size() == 0) throw node.Error("a D region needs at least one primitive");
-    poly::DRegion region = primitive(node.At(0));
+    geometry::DRegion region = primitive(node.At(0));
     for (std::size_t i = 1; i < node.Size(); ++i) region = region.Intersect(primitive(node.At(i)));
     return region;
   }
   return primitive(node);
 }
 
-CriterionPtr MakeDRegionCriterion(std::string name, poly::DRegion region) {
+CriterionPtr MakeDRegionCriterion(std::string name, geometry::DRegion region) {
   return std::make_shared<DRegionCriterion>(std::move(name), std::move(region));
 }
 CriterionPtr MakeModalCriterion(std::string name, std::vector<ModeWindow> windows) {

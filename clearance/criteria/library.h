@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "clearance/criteria/criterion.h"
-#include "clearance/poly/d_region.h"
+#include "clearance/geometry/d_region.h"
 #include "clearance/util/yaml_view.h"
 
 namespace clearance {
@@ -34,10 +34,10 @@ CriterionPtr ParseCriterion(const YamlView& entry);
 
 /// Parses a D region: a list of primitives (intersection) or a single primitive map.
 /// Throws InputError at the offending node.
-poly::DRegion ParseDRegion(const YamlView& node);
+geometry::DRegion ParseDRegion(const YamlView& node);
 
 /// Criterion: every closed-loop eigenvalue in the D region. Margin: worst pole's margin (1/s).
-CriterionPtr MakeDRegionCriterion(std::string name, poly::DRegion region);
+CriterionPtr MakeDRegionCriterion(std::string name, geometry::DRegion region);
 
 /// Window on one mode's natural frequency and damping (NaN bounds = unbounded).
 struct ModeWindow {

@@ -1,10 +1,9 @@
 # Polynomial (parameter-space D-stability) clearance method, seed 001.
 add_library(clearance_poly
-  d_region.cc
   polynomial_roots.cc
   zero_exclusion.cc
   affine_fit.cc
   polynomial_method.cc
 )
 clearrig_core_library(clearance_poly)
-target_link_libraries(clearance_poly PUBLIC clearance_lti)
+target_link_libraries(clearance_poly PUBLIC clearance_results clearance_geometry clearance_lti)

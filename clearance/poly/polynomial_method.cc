@@ -891,18 +891,6 @@ class Runner {
 
 }  // namespace
 
-const char* ToString(BoxLabel label) {
-  switch (label) {
-    case BoxLabel::kCleared:
-      return "cleared";
-    case BoxLabel::kNotCleared:
-      return "not_cleared";
-    case BoxLabel::kUndetermined:
-      break;
-  }
-  return "undetermined";
-}
-
 void ParameterSpace::Validate() {
   const Eigen::Index k = lower.size();
   if (k < 1 || k > 10) throw std::invalid_argument("ParameterSpace: lower: need 1..10 parameters");

@@ -13,7 +13,8 @@
 
 #include <Eigen/Dense>
 
-#include "clearance/poly/d_region.h"
+#include "clearance/poly/zero_exclusion.h"
+#include "clearance/results/records.h"  // D regions (geometry::, re-exported in poly::)
 
 namespace clearance::poly {
 
@@ -84,10 +85,7 @@ struct PolynomialOptions {
   int max_evaluations = 1000000;       ///< evaluation budget; beyond it points count as undefined
 };
 
-/// Verdict of a box.
-enum class BoxLabel { kCleared, kNotCleared, kUndetermined };
-/// "cleared" | "not_cleared" | "undetermined".
-const char* ToString(BoxLabel label);
+// A box's verdict is the results vocabulary's BoxLabel (clearance/results/records.h).
 
 /// One final box. Plain value type.
 struct ResultBox {

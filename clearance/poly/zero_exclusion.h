@@ -11,9 +11,14 @@
 
 #include <Eigen/Dense>
 
-#include "clearance/poly/d_region.h"
+#include "clearance/geometry/d_region.h"
 
 namespace clearance::poly {
+
+// The method's D regions are the geometry module's (shared with criteria/).
+using geometry::BoundaryPiece;
+using geometry::DPrimitive;
+using geometry::DRegion;
 
 /// p(s(w)) as a complex polynomial in w, ascending powers, for the descending-power real
 /// polynomial p of length degree+1. kLine: p(origin + direction w); kCircle: the homogenised

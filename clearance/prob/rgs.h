@@ -9,7 +9,7 @@
 #include <Eigen/Dense>
 
 #include "clearance/prob/parameter_space.h"
-#include "clearance/runner/records.h"
+#include "clearance/results/records.h"
 
 namespace clearance::prob {
 

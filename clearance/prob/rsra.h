@@ -11,7 +11,7 @@
 #include <Eigen/Dense>
 
 #include "clearance/prob/parameter_space.h"
-#include "clearance/runner/records.h"
+#include "clearance/results/records.h"
 #include "clearance/prob/sample_size.h"
 
 namespace clearance::prob {

@@ -10,7 +10,7 @@
 
 #include <Eigen/Dense>
 
-#include "clearance/runner/records.h"
+#include "clearance/results/records.h"
 
 namespace clearance {
 

@@ -14,7 +14,7 @@
 #include "clearance/campaign/campaign.h"
 #include "clearance/criteria/criterion.h"
 #include "clearance/runner/evaluator.h"
-#include "clearance/runner/records.h"
+#include "clearance/results/records.h"
 
 namespace clearance {
 

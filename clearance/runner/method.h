@@ -12,7 +12,7 @@
 #include "clearance/campaign/campaign.h"
 #include "clearance/runner/evaluator.h"
 #include "clearance/runner/hil.h"
-#include "clearance/runner/result_sink.h"
+#include "clearance/results/result_sink.h"
 
 namespace clearance {
 

@@ -104,8 +104,7 @@ class PolynomialStage final : public Method {
       const Eigen::VectorXd lo = full(b.lower), hi = full(b.upper);
       rec.lo.assign(lo.data(), lo.data() + lo.size());
       rec.hi.assign(hi.data(), hi.data() + hi.size());
-      rec.label = b.label == poly::BoxLabel::kCleared ? BoxLabel::kCleared
-                  : b.label == poly::BoxLabel::kNotCleared ? BoxLabel::kNotCleared : BoxLabel::kUndetermined;
+      rec.label = b.label;
       rec.margin = b.centre_margin;
       rec.fit_error = b.fit_error;
       rec.depth = b.depth;
@@ -121,9 +120,9 @@ class PolynomialStage final : public Method {
     w.Key("validation_evaluations").Int(r.validation_evaluations).Key("validation_failures").Int(r.validation_failures);
     w.Key("validation_interior_evaluations").Int(r.validation_interior_evaluations);
     w.Key("boxes").Int(static_cast<long long>(r.boxes.size())).Key("partition_boxes").Int(r.partition_boxes);
-    w.Key("cleared_fraction").Number(r.Fraction(poly::BoxLabel::kCleared));
-    w.Key("not_cleared_fraction").Number(r.Fraction(poly::BoxLabel::kNotCleared));
-    w.Key("undetermined_fraction").Number(r.Fraction(poly::BoxLabel::kUndetermined));
+    w.Key("cleared_fraction").Number(r.Fraction(BoxLabel::kCleared));
+    w.Key("not_cleared_fraction").Number(r.Fraction(BoxLabel::kNotCleared));
+    w.Key("undetermined_fraction").Number(r.Fraction(BoxLabel::kUndetermined));
     w.Key("budget_exhausted").Bool(r.budget_exhausted);
     // The equivalent full grid at the eps2 resolution (seed 001 compares against it).
     double grid = 1;
@@ -132,13 +131,13 @@ class PolynomialStage final : public Method {
     w.EndObject();
     out.summary_json = w.str();
     out.evaluations = r.evaluations;
-    out.criteria_pass = {{criterion_, r.Fraction(poly::BoxLabel::kCleared) >= 1.0 - 1e-12}};
+    out.criteria_pass = {{criterion_, r.Fraction(BoxLabel::kCleared) >= 1.0 - 1e-12}};
     return out;
   }
 
  private:
   std::vector<int> axes_;
-  poly::DRegion region_;
+  geometry::DRegion region_;
   std::string criterion_;
   poly::PolynomialOptions opt_;
   std::string settings_;

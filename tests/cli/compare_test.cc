@@ -15,7 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "clearance/cli/compare.h"
-#include "clearance/runner/records.h"
+#include "clearance/campaign/campaign_hash.h"
+#include "clearance/results/records.h"
 #include "db/sqlite_store.h"
 
 namespace clearance::cli {

@@ -25,8 +25,9 @@
 
 #include "clearance/campaign/campaign.h"
 #include "clearance/runner/method.h"
-#include "clearance/runner/records.h"
-#include "clearance/runner/result_sink.h"
+#include "clearance/campaign/campaign_hash.h"
+#include "clearance/results/records.h"
+#include "clearance/results/result_sink.h"
 #include "clearance/runner/runner.h"
 #include "clearance/util/log.h"
 #include "db/queries.h"

@@ -17,7 +17,7 @@
 
 namespace {
 
-using clearance::poly::BoxLabel;
+using clearance::BoxLabel;
 using clearance::poly::PolynomialResult;
 using clearance::poly::testing::AnalyticFamily;
 
@@ -143,7 +143,7 @@ BENCHMARK(BM_Grid65)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 AnalyticFamily AircraftMap(const std::string& model_name, const std::string& scas_name,
                            const std::string& x, double x0, double x1, const std::string& y,
                            double y0, double y1,
-                           const clearance::poly::DRegion& region = clearance::poly::DRegion::HalfPlane(0.0),
+                           const clearance::geometry::DRegion& region = clearance::geometry::DRegion::HalfPlane(0.0),
                            const std::string& label = "") {
   auto model = clearance::models::MakeBuiltinModel(model_name);
   auto scas = clearance::models::MakeBuiltinScas(model_name, scas_name);
@@ -175,9 +175,9 @@ std::vector<AnalyticFamily> AircraftMaps() {
           AircraftMap("mh1000", "K1", "flight_speed_mps", 10.0, 40.0, "mass_kg", 1.0, 6.0),
           // The two maps of deploy/campaigns/mh1000-demo.yaml (Table 2 boxes in SI units).
           AircraftMap("mh1000", "K4", "flight_speed_mps", 11.049, 14.9504, "mass_kg", 1.35171, 1.65108,
-                      clearance::poly::DRegion::HalfPlane(0.2).Intersect(clearance::poly::DRegion::Sector(0.1))),
+                      clearance::geometry::DRegion::HalfPlane(0.2).Intersect(clearance::geometry::DRegion::Sector(0.1))),
           AircraftMap("mh1000", "K4", "flight_speed_mps", 11.049, 14.9504, "pitch_inertia_kgm2", 0.0509895, 0.0623674,
-                      clearance::poly::DRegion::HalfPlane(0.2).Intersect(clearance::poly::DRegion::Sector(0.1)))};
+                      clearance::geometry::DRegion::HalfPlane(0.2).Intersect(clearance::geometry::DRegion::Sector(0.1)))};
 }
 
 // Eigenvalues at the corners and centre of an aircraft map (to choose a D region that cuts it).

@@ -14,7 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "clearance/runner/records.h"
+#include "clearance/campaign/campaign_hash.h"
+#include "clearance/results/records.h"
 #include "db/sqlite_store.h"
 #include "web/server.h"
 

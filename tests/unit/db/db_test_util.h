@@ -6,7 +6,8 @@
 #include <filesystem>
 #include <string>
 
-#include "clearance/runner/records.h"
+#include "clearance/campaign/campaign_hash.h"
+#include "clearance/results/records.h"
 
 namespace clearrig::db::testing {
 

@@ -6,7 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "clearance/runner/memory_sink.h"
+#include "clearance/campaign/campaign_hash.h"
+#include "clearance/results/memory_sink.h"
 #include "db/queries.h"
 #include "db/sqlite_store.h"
 #include "tests/unit/db/db_test_util.h"

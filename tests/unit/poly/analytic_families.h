@@ -11,7 +11,7 @@
 
 #include <Eigen/Dense>
 
-#include "clearance/poly/d_region.h"
+#include "clearance/geometry/d_region.h"
 #include "clearance/poly/polynomial_method.h"
 
 namespace clearance::poly::testing {

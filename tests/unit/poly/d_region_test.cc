@@ -1,11 +1,11 @@
-#include "clearance/poly/d_region.h"
+#include "clearance/geometry/d_region.h"
 
 #include <cmath>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
-namespace clearance::poly {
+namespace clearance::geometry {
 namespace {
 
 using C = std::complex<double>;
@@ -81,4 +81,4 @@ TEST(DRegion, InvalidArgumentsThrow) {
 }
 
 }  // namespace
-}  // namespace clearance::poly
+}  // namespace clearance::geometry

@@ -5,7 +5,7 @@
 #include <atomic>
 
 #include "clearance/lti/modal.h"
-#include "clearance/runner/memory_sink.h"
+#include "clearance/results/memory_sink.h"
 #include "clearance/runner/model_evaluator.h"
 #include "clearance/runner/runner.h"
 

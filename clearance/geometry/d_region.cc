@@ -1,4 +1,4 @@
-#include "clearance/poly/d_region.h"
+#include "clearance/geometry/d_region.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace clearance::poly {
+namespace clearance::geometry {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -199,4 +199,4 @@ std::string DRegion::Describe() const {
   return out;
 }
 
-}  // namespace clearance::poly
+}  // namespace clearance::geometry

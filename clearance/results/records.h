@@ -1,6 +1,8 @@
 #pragma once
-// Plain result records the runner and the methods hand to a ResultSink. Pure C++ value types:
-// no storage library is needed to build, copy or compare them. Units are SI unless a name says
+// The results vocabulary, the bottom layer every other target may use (docs/architecture.md):
+// statuses, method kinds, map labels, verdicts and the plain records the runner and the methods
+// hand to a ResultSink, that db/ stores and web/ serves. Pure C++ value types: no storage
+// library is needed to build, copy or compare them. Units are SI unless a name says
 // otherwise; parameter vectors are in the order of StageRecord::parameter_names and criterion
 // vectors in the order of StageRecord::criterion_names.
 
@@ -108,28 +110,11 @@ inline std::optional<HilVerdict> ParseHilVerdict(const std::string& s) {
   return std::nullopt;
 }
 
-/// 64-bit FNV-1a of the campaign text as 16 lower-case hex digits: the resume key
-/// (identical text, seed included, gives the identical hash).
-inline std::string HashCampaignText(const std::string& text) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  static const char kHex[] = "0123456789abcdef";
-  std::string out(16, '0');
-  for (int i = 15; i >= 0; --i) {
-    out[static_cast<std::size_t>(i)] = kHex[h & 0xfu];
-    h >>= 4;
-  }
-  return out;
-}
-
 /// One campaign run. id, created_utc and finished_utc are filled by the sink.
 struct CampaignRecord {
   std::int64_t id = 0;          ///< assigned by the sink (> 0 once stored)
   std::string name;             ///< campaign name from the file
-  std::string text_hash;        ///< HashCampaignText(text): the resume key
+  std::string text_hash;        ///< HashCampaignText(text) (campaign/campaign_hash.h): the resume key
   std::string text;             ///< full campaign text as read
   std::string source_path;      ///< path the campaign was read from ("" for stdin/tests)
   std::uint64_t seed = 0;       ///< campaign random seed

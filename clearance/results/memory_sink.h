@@ -13,8 +13,8 @@
 #include <tuple>
 #include <vector>
 
-#include "clearance/runner/records.h"
-#include "clearance/runner/result_sink.h"
+#include "clearance/results/records.h"
+#include "clearance/results/result_sink.h"
 
 namespace clearance {
 

@@ -1,6 +1,6 @@
 #pragma once
 // The interface the runner writes results through. Implementations: clearrig::db::SqliteStore
-// (db/sqlite_store.h, the real store) and clearance::MemorySink (clearance/runner/memory_sink.h,
+// (db/sqlite_store.h, the real store) and clearance::MemorySink (clearance/results/memory_sink.h,
 // for unit tests). Every Write* call is one batch: an implementation stores it whole or not at
 // all, so a crash loses at most the batch in flight. Implementations are thread-safe (calls are
 // serialized internally). Every method throws std::runtime_error on a storage failure and
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "clearance/runner/records.h"
+#include "clearance/results/records.h"
 
 namespace clearance {
 

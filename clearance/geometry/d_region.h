@@ -9,7 +9,7 @@
 
 #include <Eigen/Dense>
 
-namespace clearance::poly {
+namespace clearance::geometry {
 
 /// One connected piece of a primitive region's boundary, parameterised by a real w such that
 /// p(s(w)) is a polynomial in w for every real polynomial p. Every region here is symmetric about
@@ -121,4 +121,4 @@ class DRegion {
   std::vector<DPrimitive> primitives_;
 };
 
-}  // namespace clearance::poly
+}  // namespace clearance::geometry
