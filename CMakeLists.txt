@@ -17,6 +17,7 @@ option(CLEARRIG_BUILD_BENCH "Build the benchmarks" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(ClearRigWarnings)
+include(ClearRigLayers)
 include(ClearRigSanitizers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -8,3 +8,5 @@ foreach(sub util results geometry lti models mu poly prob criteria campaign runn
     add_subdirectory(${sub})
   endif()
 endforeach()
+# Every core target is defined: give each the include path of what it links.
+clearrig_stage_core_includes()

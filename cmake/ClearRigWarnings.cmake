@@ -9,11 +9,12 @@ endfunction()
 # The pure core may include only Eigen, yaml-cpp, muparser and the standard library.
 # Its targets get a directory of poison headers first on the include path, so an
 # include of SQLite, CivetWeb or Fast DDS in the core fails to compile with a clear #error.
+# Their own include path comes from clearrig_stage_core_includes() (ClearRigLayers.cmake).
 function(clearrig_core_library target)
   clearrig_set_warnings(${target})
   target_include_directories(${target} BEFORE PRIVATE ${PROJECT_SOURCE_DIR}/cmake/core_poison)
-  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(${target} PUBLIC Eigen3::Eigen)
+  set_property(GLOBAL APPEND PROPERTY CLEARRIG_CORE_TARGETS ${target})
 endfunction()
 
 # Register a GoogleTest executable with CTest under a label (unit, rig, web, cli, dds, ...).

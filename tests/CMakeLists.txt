@@ -1,5 +1,7 @@
 # Test tiers: unit/<module> (core only), cli, dds, rig (real processes), web (real server), bench.
 find_package(GTest REQUIRED)
+# Tests and benchmarks may include anything of the tree (the layers bind the product's targets).
+include_directories(${PROJECT_SOURCE_DIR})
 file(GLOB unit_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
 foreach(d ${unit_dirs})
   if(EXISTS ${d}/CMakeLists.txt)

@@ -1,3 +1,3 @@
 # The results vocabulary (statuses, labels, verdicts, records): header-only, the bottom layer.
 add_library(clearance_results INTERFACE)
-target_include_directories(clearance_results INTERFACE ${PROJECT_SOURCE_DIR})
+set_property(GLOBAL APPEND PROPERTY CLEARRIG_CORE_TARGETS clearance_results)
