@@ -109,7 +109,7 @@ nlohmann::json ModelReport(const ModelQuery& q) {
     r["bandwidth"] = nullptr;
   }
   if (!q.weights.empty()) {
-    auto weights = ModelWeights(*model);
+    auto weights = ModelWeights(model);
     if (!weights) throw std::invalid_argument("--weights: model '" + q.model + "' has no weight sets");
     if (std::find(info.weights.begin(), info.weights.end(), q.weights) == info.weights.end())
       throw std::invalid_argument("--weights: unknown weight set '" + q.weights + "' of model '" + q.model + "'");

@@ -8,6 +8,10 @@ ParamVector AircraftModel::OperatingPoint(const std::string& point) const {
   throw std::invalid_argument(name() + ": unknown operating point '" + point + "' (model has none)");
 }
 
+StateSpace AircraftModel::PerformanceWeightAt(const std::string& set, const ParamVector&) const {
+  throw std::logic_error(name() + ": no performance-weight sets (asked for '" + set + "')");
+}
+
 ParamVector AircraftModel::Nominal() const {
   const auto& infos = parameters();
   ParamVector p(static_cast<Eigen::Index>(infos.size()));

@@ -37,6 +37,12 @@ class AircraftModel {
   /// Throws std::invalid_argument naming the point when unknown.
   virtual ParamVector OperatingPoint(const std::string& point) const;
 
+  /// True when the model carries performance-weight sets (QTW: WP0, WP1; seed 002).
+  virtual bool HasPerformanceWeights() const { return false; }
+  /// The performance weight W_S of weight set `set` at p, as a state space. Throws
+  /// std::invalid_argument for an unknown set, std::logic_error when the model has none.
+  virtual StateSpace PerformanceWeightAt(const std::string& set, const ParamVector& p) const;
+
   /// Nominal parameter vector.
   ParamVector Nominal() const;
   /// Index of a parameter; throws std::invalid_argument (listing known names) when unknown.

@@ -313,6 +313,27 @@ PiRateScasConfig QtwScasConfig(const std::string& schedule) {
   return c;
 }
 
+StateSpace QtwModel::PerformanceWeightAt(const std::string& set, const ParamVector& p) const {
+  PerformanceWeight w;
+  if (p(kClean) >= 0.5) {
+    w = QtwWeight(set, "CLEAN");
+  } else {
+    // Design points with weights, by tilt; piecewise-linear in (K_HF, z, p), held outside.
+    static const double kTilts[] = {0, 15, 30, 50, 70};
+    static const char* kNames[] = {"0", "15", "30", "50", "70"};
+    const double tilt = p(kTilt);
+    int hi = 1;
+    while (hi < 4 && kTilts[hi] < tilt) ++hi;
+    const double t = std::clamp((tilt - kTilts[hi - 1]) / (kTilts[hi] - kTilts[hi - 1]), 0.0, 1.0);
+    const auto a = QtwWeight(set, kNames[hi - 1]);
+    const auto b = QtwWeight(set, kNames[hi]);
+    w.k_hf = a.k_hf + t * (b.k_hf - a.k_hf);
+    w.z = a.z + t * (b.z - a.z);
+    w.p = a.p + t * (b.p - a.p);
+  }
+  return WeightStateSpace(w);
+}
+
 PerformanceWeight QtwWeight(const std::string& set, const std::string& point) {
   const QtwData& d = QtwReferenceData();
   auto it = d.weights.find(set);

@@ -86,6 +86,10 @@ class QtwModel final : public AircraftModel {
   StateSpace Linearize(const ParamVector& p) const override;
   std::vector<std::string> OperatingPointNames() const override;
   ParamVector OperatingPoint(const std::string& point) const override;
+  bool HasPerformanceWeights() const override { return true; }
+  /// WP0/WP1 (QtwWeight) interpolated piecewise-linearly in K_HF, z and p along tilt between
+  /// the design points 0..70 deg, held outside them; CLEAN at clean >= 0.5.
+  StateSpace PerformanceWeightAt(const std::string& set, const ParamVector& p) const override;
 
   /// Fixed-size kernel used by Linearize and the fast evaluator: A, B at p[0..kNumParams).
   /// Does no validation (call CheckParams first); real-time safe.

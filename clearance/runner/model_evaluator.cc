@@ -4,33 +4,12 @@
 #include <cmath>
 
 #include "clearance/lti/modal.h"
-#include "clearance/models/qtw_model.h"
 
 namespace clearance {
 
-std::function<StateSpace(const std::string&, const Eigen::VectorXd&)> ModelWeights(const models::AircraftModel& model) {
-  if (model.name() != "qtw") return {};
-  return [](const std::string& set, const Eigen::VectorXd& p) {
-    using models::QtwModel;
-    models::PerformanceWeight w;
-    if (p(QtwModel::kClean) >= 0.5) {
-      w = models::QtwWeight(set, "CLEAN");
-    } else {
-      // Design points with weights, by tilt; piecewise-linear in (K_HF, z, p), held outside.
-      static const double kTilts[] = {0, 15, 30, 50, 70};
-      static const char* kNames[] = {"0", "15", "30", "50", "70"};
-      const double tilt = p(QtwModel::kTilt);
-      int hi = 1;
-      while (hi < 4 && kTilts[hi] < tilt) ++hi;
-      const double t = std::clamp((tilt - kTilts[hi - 1]) / (kTilts[hi] - kTilts[hi - 1]), 0.0, 1.0);
-      const auto a = models::QtwWeight(set, kNames[hi - 1]);
-      const auto b = models::QtwWeight(set, kNames[hi]);
-      w.k_hf = a.k_hf + t * (b.k_hf - a.k_hf);
-      w.z = a.z + t * (b.z - a.z);
-      w.p = a.p + t * (b.p - a.p);
-    }
-    return models::WeightStateSpace(w);
-  };
+std::function<StateSpace(const std::string&, const Eigen::VectorXd&)> ModelWeights(const models::ModelPtr& model) {
+  if (!model || !model->HasPerformanceWeights()) return {};
+  return [model](const std::string& set, const Eigen::VectorXd& p) { return model->PerformanceWeightAt(set, p); };
 }
 
 ModelEvaluator::ModelEvaluator(const CampaignSpec& campaign, std::vector<CriterionPtr> criteria,
@@ -38,7 +17,7 @@ ModelEvaluator::ModelEvaluator(const CampaignSpec& campaign, std::vector<Criteri
     : campaign_(&campaign),
       criteria_(criteria.empty() ? campaign.ModelCriteria() : std::move(criteria)),
       scas_(scas ? std::move(scas) : campaign.scas),
-      weights_(ModelWeights(*campaign.model)) {
+      weights_(ModelWeights(campaign.model)) {
   for (const auto& c : criteria_) {
     names_.push_back(c->name());
     needs_loop_ = needs_loop_ || c->needs_loop();

@@ -12,10 +12,10 @@
 
 namespace clearance {
 
-/// Named performance weight W_S of a model at a full parameter vector, or an empty function
-/// when the model has no weight sets. QTW: WP0/WP1 interpolated piecewise-linearly in K_HF, z
-/// and p along tilt between the design points (CLEAN at clean = 1).
-std::function<StateSpace(const std::string&, const Eigen::VectorXd&)> ModelWeights(const models::AircraftModel& model);
+/// Named performance weight W_S of a model at a full parameter vector
+/// (AircraftModel::PerformanceWeightAt; the function holds the model), or an empty function
+/// when the model has no weight sets.
+std::function<StateSpace(const std::string&, const Eigen::VectorXd&)> ModelWeights(const models::ModelPtr& model);
 
 /// Judges points on the linear closed loop.
 class ModelEvaluator final : public Evaluator {

@@ -194,5 +194,30 @@ TEST(QtwData, WeightsAndBoundsAreAvailable) {
   EXPECT_EQ(b.at("k_flelv").at("CLEAN").max, 57.0);
 }
 
+TEST(QtwModel, performance_weights_are_the_design_points_and_interpolate_linearly_in_tilt_between_them) {
+  const ModelPtr model = MakeBuiltinModel("qtw");
+  ASSERT_TRUE(model->HasPerformanceWeights());
+  // At a design point the weight is that point's (W_S = k_hf (s + z) / (s + p): D = k_hf, A = -p)
+  ParamVector p = model->OperatingPoint("15");
+  StateSpace ws = model->PerformanceWeightAt("WP0", p);
+  const PerformanceWeight w15 = QtwWeight("WP0", "15"), w30 = QtwWeight("WP0", "30");
+  EXPECT_DOUBLE_EQ(ws.d(0, 0), w15.k_hf);
+  EXPECT_DOUBLE_EQ(ws.a(0, 0), -w15.p);
+  // Half-way between 15 and 30 deg: the mean of the two points' K_HF and p
+  p(QtwModel::kTilt) = 22.5;
+  ws = model->PerformanceWeightAt("WP0", p);
+  EXPECT_NEAR(ws.d(0, 0), 0.5 * (w15.k_hf + w30.k_hf), 1e-12);
+  EXPECT_NEAR(ws.a(0, 0), -0.5 * (w15.p + w30.p), 1e-12);
+  // Beyond 70 deg it is held at 70; the clean configuration has its own
+  p(QtwModel::kTilt) = 90.0;
+  EXPECT_DOUBLE_EQ(model->PerformanceWeightAt("WP1", p).d(0, 0), QtwWeight("WP1", "70").k_hf);
+  EXPECT_DOUBLE_EQ(model->PerformanceWeightAt("WP0", model->OperatingPoint("CLEAN")).d(0, 0), 0.815);
+  EXPECT_THROW(model->PerformanceWeightAt("WP9", p), std::invalid_argument);
+  // A model without weight sets says so
+  const ModelPtr mh = MakeBuiltinModel("mh1000");
+  EXPECT_FALSE(mh->HasPerformanceWeights());
+  EXPECT_THROW(mh->PerformanceWeightAt("WP0", mh->Nominal()), std::logic_error);
+}
+
 }  // namespace
 }  // namespace clearance::models
