@@ -1,5 +1,7 @@
 #include "clearance/models/model_registry.h"
 
+#include <algorithm>
+
 #include <memory>
 #include <stdexcept>
 
@@ -28,6 +30,7 @@ std::vector<BuiltinModelInfo> BuiltinModels() {
     for (const auto& [name, unused] : QtwReferenceData().schedules) qtw.scas.push_back(name);
     for (const auto& [name, unused] : QtwReferenceData().weights) qtw.weights.push_back(name);
     qtw.default_scas = "baseline";
+    qtw.studies = {"mu.qtw_robustness"};
     out.push_back(qtw);
   }
   {
@@ -36,7 +39,24 @@ std::vector<BuiltinModelInfo> BuiltinModels() {
     mh.description = Mh1000Model().description();
     for (const auto& [name, unused] : Mh1000ReferenceData().gains) mh.scas.push_back(name);
     mh.default_scas = "K4";
+    mh.studies = {"mu.parametric", "probabilistic.mh1000"};
     out.push_back(mh);
+  }
+  return out;
+}
+
+bool ModelOffers(const std::string& model, const std::string& study) {
+  for (const auto& m : BuiltinModels()) {
+    if (m.name == model) return std::find(m.studies.begin(), m.studies.end(), study) != m.studies.end();
+  }
+  return false;
+}
+
+std::string ModelsOffering(const std::string& study) {
+  std::string out;
+  for (const auto& m : BuiltinModels()) {
+    if (std::find(m.studies.begin(), m.studies.end(), study) == m.studies.end()) continue;
+    out += (out.empty() ? "" : ", ") + m.name;
   }
   return out;
 }

@@ -39,6 +39,8 @@ struct Mh1000ClosedLoop {
 
 /// Criterion names of the evaluator, in verdict order: {"S_RSRA", "S_RPRA"}.
 std::vector<std::string> Mh1000CriterionNames();
+/// The workflow's name in a campaign's probabilistic stage (`workflow: mh1000`).
+inline constexpr const char* kMh1000Workflow = "mh1000";
 
 /// Closed-loop figures at parameter vector pi (model order, SI). Throws std::invalid_argument
 /// when pi has the wrong size; lti exceptions propagate.

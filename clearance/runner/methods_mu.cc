@@ -24,11 +24,12 @@ class MuStage final : public Method {
     const YamlView& n = s.node;
     study_ = n.Get("study").AsEnum({"qtw_robustness", "parametric"});
     if (study_ == "qtw_robustness") {
-      if (c.model_name != "qtw") throw n.Get("study").Error("study qtw_robustness needs model qtw");
+      if (!models::ModelOffers(c.model_name, "mu.qtw_robustness"))
+        throw n.Get("study").Error("study qtw_robustness needs model " + models::ModelsOffering("mu.qtw_robustness"));
       schedules_ = n.Has("schedules") ? n.Get("schedules").AsStrings() : std::vector<std::string>{c.scas_name};
       std::vector<std::string> laws, sets;
       for (const auto& m : models::BuiltinModels())
-        if (m.name == "qtw") laws = m.scas, sets = m.weights;
+        if (m.name == c.model_name) laws = m.scas, sets = m.weights;
       for (std::size_t i = 0; i < schedules_.size(); ++i)
         if (std::find(laws.begin(), laws.end(), schedules_[i]) == laws.end())
           (n.Get("schedules").IsSequence() ? n.Get("schedules").At(i) : n.Get("schedules")).AsEnum(laws);
@@ -37,7 +38,8 @@ class MuStage final : public Method {
         if (std::find(sets.begin(), sets.end(), weights_[i]) == sets.end())
           (n.Get("weights").IsSequence() ? n.Get("weights").At(i) : n.Get("weights")).AsEnum(sets);
     } else {
-      if (c.model_name != "mh1000") throw n.Get("study").Error("study parametric is available for model mh1000");
+      if (!models::ModelOffers(c.model_name, "mu.parametric"))
+        throw n.Get("study").Error("study parametric is available for model " + models::ModelsOffering("mu.parametric"));
       gain_ = n.String("gain", c.scas_name);
       names_ = n.Has("parameters") ? n.Get("parameters").AsStrings() : mu::Mh1000AeroParameters();
       free_ = n.Has("free") ? n.Get("free").AsStrings() : std::vector<std::string>{};

@@ -5,6 +5,7 @@
 #include <mutex>
 
 #include "clearance/models/mh1000_model.h"
+#include "clearance/models/model_registry.h"
 #include "clearance/prob/degradation.h"
 #include "clearance/prob/mh1000_workflow.h"
 #include "clearance/prob/rsra.h"
@@ -25,8 +26,10 @@ class ProbabilisticStage final : public Method {
  public:
   ProbabilisticStage(const StageSpec& s, const CampaignSpec& c) {
     const YamlView& n = s.node;
-    workflow_ = n.Has("workflow") ? n.Get("workflow").AsEnum({"rsra", "mh1000"}) : "rsra";
-    if (workflow_ == "mh1000" && c.model_name != "mh1000") throw n.Get("workflow").Error("workflow mh1000 needs model mh1000");
+    workflow_ = n.Has("workflow") ? n.Get("workflow").AsEnum({"rsra", prob::kMh1000Workflow}) : "rsra";
+    if (workflow_ == prob::kMh1000Workflow && !models::ModelOffers(c.model_name, "probabilistic.mh1000"))
+      throw n.Get("workflow").Error(std::string("workflow ") + prob::kMh1000Workflow + " needs model " +
+                                    models::ModelsOffering("probabilistic.mh1000"));
     if (n.Has("samples")) {
       samples_.fixed_n = n.Int("samples", 0, 1, 100000000);
     } else {
@@ -56,7 +59,7 @@ class ProbabilisticStage final : public Method {
       if (rhos_.empty()) throw d->Get("rho").Error("expected at least one rho");
       d->Finish();
     }
-    if (workflow_ == "mh1000") {
+    if (workflow_ == prob::kMh1000Workflow) {
       wf_.seed = c.seed;
       wf_.samples = samples_;
       wf_.confidence = c.confidence;
@@ -79,11 +82,11 @@ class ProbabilisticStage final : public Method {
   std::int64_t PlannedEvaluations() const override { return workflow_ == "rsra" ? n_ * static_cast<std::int64_t>(1 + rhos_.size()) : 0; }
   std::string SettingsJson() const override { return settings_; }
   std::vector<std::string> StageCriteria(const CampaignSpec& c) const override {
-    return workflow_ == "mh1000" ? prob::Mh1000CriterionNames() : c.ModelCriterionNames();
+    return workflow_ == prob::kMh1000Workflow ? prob::Mh1000CriterionNames() : c.ModelCriterionNames();
   }
 
   StageOutcome Run(StageContext& ctx) override {
-    return workflow_ == "mh1000" ? RunWorkflow(ctx) : RunRsraStage(ctx);
+    return workflow_ == prob::kMh1000Workflow ? RunWorkflow(ctx) : RunRsraStage(ctx);
   }
 
  private:

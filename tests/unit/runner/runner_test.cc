@@ -151,4 +151,23 @@ TEST(Runner, PolynomialStageSettingsAreCheckedWhereTheyAreWritten) {
   }
 }
 
+TEST(Runner, StudiesThatNeedAModelsOwnDataAreRefusedForAnotherModelWithTheOfferingModel) {
+  auto with = [](const std::string& stage) { return ParseCampaign(std::string(kGrid) + "  - " + stage + "\n", "studies.yaml"); };
+  // GIVEN the QTW campaign: its own study is accepted
+  EXPECT_NO_THROW(BuildMethods(with("{name: rob, method: mu, study: qtw_robustness}")));
+  // WHEN an MH1000 study or workflow is asked for THEN the error names the line and the model that offers it
+  for (const auto& [stage, message] :
+       {std::pair<std::string, std::string>{"{name: lft, method: mu, study: parametric}", "study parametric is available for model mh1000"},
+        {"{name: mc, method: probabilistic, workflow: mh1000, samples: 10}", "workflow mh1000 needs model mh1000"}}) {
+    try {
+      BuildMethods(with(stage));
+      ADD_FAILURE() << stage << " accepted";
+    } catch (const std::exception& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("studies.yaml:13:"), std::string::npos) << what;
+      EXPECT_NE(what.find(message), std::string::npos) << what;
+    }
+  }
+}
+
 }  // namespace clearance
