@@ -57,11 +57,8 @@ DdsNode::DdsNode(const DdsNodeOptions& options)
   }
   if (options.lease.count() > 0) {
     auto& discovery = qos.wire_protocol().builtin.discovery_config;
-    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(options.lease).count();
-    discovery.leaseDuration = eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000));
-    const auto announce = ns / 4;
-    discovery.leaseDuration_announcementperiod =
-        eprosima::fastrtps::Duration_t(static_cast<int32_t>(announce / 1000000000), static_cast<uint32_t>(announce % 1000000000));
+    discovery.leaseDuration = DdsDuration(options.lease);
+    discovery.leaseDuration_announcementperiod = DdsDuration(options.lease / 4);
   }
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options.domain), qos);
   if (participant_ == nullptr) {

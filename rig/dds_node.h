@@ -28,8 +28,8 @@
 
 namespace clearrig::rig {
 
-/// A deadline period as a DDS duration (`period` <= 0: infinite).
-inline eprosima::fastrtps::Duration_t DeadlineDuration(std::chrono::nanoseconds period) {
+/// A period (deadline, lease) as a DDS duration (`period` <= 0: infinite).
+inline eprosima::fastrtps::Duration_t DdsDuration(std::chrono::nanoseconds period) {
   if (period.count() <= 0) return eprosima::fastrtps::c_TimeInfinite;
   const auto ns = period.count();
   return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000));
@@ -92,9 +92,9 @@ class DdsNode {
       const std::function<void(eprosima::fastdds::dds::DataReaderQos&)>& tweak = {});
 
   std::string profile_path_;
+  bool shared_memory_ = true;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
-  bool shared_memory_ = true;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
@@ -120,7 +120,7 @@ class Writer {
   /// Sets the offered deadline period (`period` <= 0: infinite). Returns false when refused.
   bool SetDeadline(std::chrono::nanoseconds period) {
     auto q = writer_->get_qos();
-    q.deadline().period = DeadlineDuration(period);
+    q.deadline().period = DdsDuration(period);
     return writer_->set_qos(q) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
   /// Times a reader was not matched because of incompatible QoS (offered vs requested).

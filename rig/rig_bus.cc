@@ -256,7 +256,7 @@ bool RigBus::SetActuatorDeadline(std::chrono::nanoseconds period) {
     if (period.count() <= 0) return true;
     try {
       deadline_r_ = node_->MakeReader<idl::ActuatorFrame>([period](eprosima::fastdds::dds::DataReaderQos& q) {
-        q.deadline().period = DeadlineDuration(period);
+        q.deadline().period = DdsDuration(period);
         q.reliability().kind = eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS;  // counts, never asks
         q.history().kind = eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS;            // never taken:
         q.history().depth = 1;                                                        // one sample held

@@ -60,7 +60,7 @@ class RigClient {
   void ShutdownNodes();
   /// Replaces the driver's DDS participant with a new one (new GUID, ports, matches) and
   /// forgets the nodes seen. After nodes were killed and restarted the old participant can
-  /// stay deaf to the new ones for the rest of its life (docs/icd.md "Restarting nodes").
+  /// stay deaf to the new ones for the rest of its life (docs/icd.md "The driver's link").
   void Reconnect();
   /// True once the stop flag of the options is set.
   bool stopped() const { return opt_.stop != nullptr && opt_.stop->load(); }

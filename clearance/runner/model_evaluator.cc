@@ -1,6 +1,5 @@
 #include "clearance/runner/model_evaluator.h"
 
-#include <algorithm>
 #include <cmath>
 
 #include "clearance/lti/modal.h"
