@@ -5,6 +5,7 @@ add_library(clearrig_db
   schema.cc
   sample_chunks.cc
   sqlite_store.cc
+  rows.cc
   queries.cc
 )
 clearrig_set_warnings(clearrig_db)

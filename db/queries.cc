@@ -10,6 +10,7 @@
 #include "clearance/results/records.h"
 #include "db/codec.h"
 #include "db/json_text.h"
+#include "db/rows.h"
 #include "db/sample_chunks.h"
 #include "db/schema.h"
 
@@ -37,23 +38,6 @@ json ParseStored(const std::string& text) {
   return j.is_discarded() ? json(text) : j;
 }
 
-std::vector<double> DoublesFromJson(const std::string& text) {
-  std::vector<double> out;
-  json j = ParseStored(text);
-  if (!j.is_array()) return out;
-  for (const auto& e : j)
-    out.push_back(e.is_number() ? e.get<double>() : std::numeric_limits<double>::quiet_NaN());
-  return out;
-}
-
-std::vector<std::string> NamesFromJson(const std::string& text) {
-  json j = ParseStored(text);
-  std::vector<std::string> out;
-  if (j.is_array())
-    for (const auto& e : j) out.push_back(e.is_string() ? e.get<std::string>() : e.dump());
-  return out;
-}
-
 void CheckPage(std::int64_t limit, std::int64_t offset) {
   if (limit < 0 || limit > kMaxLimit)
     throw BadQuery("limit must be between 0 and " + std::to_string(kMaxLimit) + ", got " +
@@ -67,6 +51,24 @@ double At(const std::vector<double>& v, std::size_t k) {
 
 json Page(json items, std::int64_t total, std::int64_t limit, std::int64_t offset) {
   return json{{"items", std::move(items)}, {"total", total}, {"limit", limit}, {"offset", offset}};
+}
+
+/// The fields a campaign list item and a campaign document share.
+json CampaignJson(const CampaignRow& r) {
+  const std::int64_t done = r.progress_done, all = r.progress_total;
+  return {{"id", r.id},
+          {"name", r.name},
+          {"status", r.status},
+          {"seed", r.seed},
+          {"source_path", r.source_path},
+          {"text_hash", r.text_hash},
+          {"created_utc", r.created_utc},
+          {"finished_utc", r.finished_utc ? json(*r.finished_utc) : json(nullptr)},
+          {"progress",
+           {{"done", done},
+            {"total", all},
+            {"fraction", all > 0 ? json(static_cast<double>(done) / static_cast<double>(all))
+                                 : json(nullptr)}}}};
 }
 
 std::int64_t Count(Connection& c, const std::string& sql, std::int64_t id) {
@@ -150,11 +152,11 @@ std::optional<Reader::StageInfo> Reader::LoadStage(std::int64_t campaign_id,
   st.id = s.Int(0);
   st.campaign_id = s.Int(1);
   st.method = s.Text(2);
-  st.parameters = NamesFromJson(s.Text(3));
-  st.nominal = DoublesFromJson(s.Text(4));
-  st.lo = DoublesFromJson(s.Text(5));
-  st.hi = DoublesFromJson(s.Text(6));
-  st.criteria = NamesFromJson(s.Text(7));
+  st.parameters = StoredNames(s.Text(3));
+  st.nominal = StoredDoubles(s.Text(4));
+  st.lo = StoredDoubles(s.Text(5));
+  st.hi = StoredDoubles(s.Text(6));
+  st.criteria = StoredNames(s.Text(7));
   s.Reset();
   return st;
 }
@@ -163,33 +165,12 @@ json Reader::ListCampaigns(std::int64_t limit, std::int64_t offset) {
   CheckPage(limit, offset);
   std::lock_guard<std::mutex> lock(mu_);
   ReadTransaction tx(conn_);
-  Statement& c = conn_.Use("SELECT count(*) FROM campaigns");
-  c.Step();
-  const std::int64_t total = c.Int(0);
-  c.Reset();
-  Statement& s = conn_.Use(
-      "SELECT id, name, status, seed, source_path, text_hash, created_utc, finished_utc, "
-      "progress_done, progress_total, (SELECT count(*) FROM stages WHERE campaign_id = "
-      "campaigns.id) FROM campaigns ORDER BY id DESC LIMIT ?1 OFFSET ?2");
-  s.Bind(1, limit).Bind(2, offset);
+  const std::int64_t total = CountCampaigns(conn_);
   json items = json::array();
-  while (s.Step()) {
-    const std::int64_t done = s.Int(8), all = s.Int(9);
-    items.push_back({{"id", s.Int(0)},
-                     {"name", s.Text(1)},
-                     {"status", s.Text(2)},
-                     {"seed", static_cast<std::uint64_t>(s.Int(3))},
-                     {"source_path", s.Text(4)},
-                     {"text_hash", s.Text(5)},
-                     {"created_utc", s.Text(6)},
-                     {"finished_utc", s.IsNull(7) ? json(nullptr) : json(s.Text(7))},
-                     {"progress",
-                      {{"done", done},
-                       {"total", all},
-                       {"fraction", all > 0 ? json(static_cast<double>(done) /
-                                                   static_cast<double>(all))
-                                            : json(nullptr)}}},
-                     {"stage_count", s.Int(10)}});
+  for (const CampaignRow& r : ReadCampaigns(conn_, limit, offset)) {
+    json item = CampaignJson(r);
+    item["stage_count"] = r.stage_count;
+    items.push_back(std::move(item));
   }
   return Page(std::move(items), total, limit, offset);
 }
@@ -197,70 +178,35 @@ json Reader::ListCampaigns(std::int64_t limit, std::int64_t offset) {
 std::optional<json> Reader::Campaign(std::int64_t campaign_id) {
   std::lock_guard<std::mutex> lock(mu_);
   ReadTransaction tx(conn_);
-  Statement& c = conn_.Use(
-      "SELECT id, name, status, seed, source_path, text_hash, text, created_utc, finished_utc, "
-      "progress_done, progress_total FROM campaigns WHERE id = ?1");
-  c.Bind(1, campaign_id);
-  if (!c.Step()) {
-    c.Reset();
-    return std::nullopt;
-  }
-  const std::int64_t done = c.Int(9), all = c.Int(10);
-  json out = {{"id", c.Int(0)},
-              {"name", c.Text(1)},
-              {"status", c.Text(2)},
-              {"seed", static_cast<std::uint64_t>(c.Int(3))},
-              {"source_path", c.Text(4)},
-              {"text_hash", c.Text(5)},
-              {"text", c.Text(6)},
-              {"created_utc", c.Text(7)},
-              {"finished_utc", c.IsNull(8) ? json(nullptr) : json(c.Text(8))},
-              {"progress",
-               {{"done", done},
-                {"total", all},
-                {"fraction", all > 0 ? json(static_cast<double>(done) / static_cast<double>(all))
-                                     : json(nullptr)}}}};
-  c.Reset();
-  Statement& s = conn_.Use(
-      "SELECT id, idx, name, method, settings, parameters, parameter_nominal, parameter_lo, "
-      "parameter_hi, criteria, status, summary, evaluations, "
-      "(SELECT coalesce(sum(n), 0) FROM sample_chunks WHERE stage_id = stages.id), "
-      "(SELECT coalesce(sum(failing), 0) FROM sample_chunks WHERE stage_id = stages.id), "
-      "(SELECT count(*) FROM boxes WHERE stage_id = stages.id), "
-      "(SELECT count(*) FROM probabilities WHERE stage_id = stages.id), "
-      "(SELECT count(*) FROM mu_points WHERE stage_id = stages.id), "
-      "(SELECT count(*) FROM hil_runs WHERE stage_id = stages.id) "
-      "FROM stages WHERE campaign_id = ?1 ORDER BY idx");
-  s.Bind(1, campaign_id);
+  const std::optional<CampaignRow> c = ReadCampaign(conn_, campaign_id);
+  if (!c) return std::nullopt;
+  json out = CampaignJson(*c);
+  out["text"] = c->text;
   json stages = json::array();
-  while (s.Step()) {
-    const auto names = NamesFromJson(s.Text(5));
-    const auto nominal = DoublesFromJson(s.Text(6));
-    const auto lo = DoublesFromJson(s.Text(7));
-    const auto hi = DoublesFromJson(s.Text(8));
+  for (const StageRow& st : ReadStages(conn_, campaign_id)) {
     json params = json::array();
-    for (std::size_t k = 0; k < names.size(); ++k)
-      params.push_back({{"name", names[k]},
-                        {"nominal", Num(At(nominal, k))},
-                        {"lo", Num(At(lo, k))},
-                        {"hi", Num(At(hi, k))}});
-    stages.push_back({{"id", s.Int(0)},
-                      {"index", s.Int(1)},
-                      {"name", s.Text(2)},
-                      {"method", s.Text(3)},
-                      {"settings", ParseStored(s.Text(4))},
+    for (std::size_t k = 0; k < st.parameters.size(); ++k)
+      params.push_back({{"name", st.parameters[k]},
+                        {"nominal", Num(st.nominal[k])},
+                        {"lo", Num(st.lo[k])},
+                        {"hi", Num(st.hi[k])}});
+    stages.push_back({{"id", st.id},
+                      {"index", st.index},
+                      {"name", st.name},
+                      {"method", st.method},
+                      {"settings", ParseStored(st.settings)},
                       {"parameters", std::move(params)},
-                      {"criteria", NamesFromJson(s.Text(9))},
-                      {"status", s.Text(10)},
-                      {"summary", ParseStored(s.Text(11))},
-                      {"evaluation_count", s.Int(12)},
+                      {"criteria", st.criteria},
+                      {"status", st.status},
+                      {"summary", ParseStored(st.summary)},
+                      {"evaluation_count", st.evaluations},
                       {"counts",
-                       {{"samples", s.Int(13)},
-                        {"failing_samples", s.Int(14)},
-                        {"boxes", s.Int(15)},
-                        {"probabilities", s.Int(16)},
-                        {"mu_points", s.Int(17)},
-                        {"hil_runs", s.Int(18)}}}});
+                       {{"samples", st.counts.samples},
+                        {"failing_samples", st.counts.failing_samples},
+                        {"boxes", st.counts.boxes},
+                        {"probabilities", st.counts.probabilities},
+                        {"mu_points", st.counts.mu_points},
+                        {"hil_runs", st.counts.hil_runs}}}});
   }
   out["stages"] = std::move(stages);
   return out;
@@ -539,16 +485,12 @@ std::optional<json> Reader::Probabilities(std::int64_t campaign_id, std::int64_t
   std::lock_guard<std::mutex> lock(mu_);
   ReadTransaction tx(conn_);
   if (!LoadStage(campaign_id, stage_id)) return std::nullopt;
-  Statement& s = conn_.Use(
-      "SELECT candidate, criterion, rho, n, passes, p_hat, ci_lo, ci_hi, confidence, "
-      "chernoff_eps FROM probabilities WHERE stage_id = ?1 ORDER BY candidate, criterion, rho");
-  s.Bind(1, stage_id);
   json items = json::array(), curves = json::array();
-  while (s.Step()) {
-    json e = {{"candidate", s.Text(0)}, {"criterion", s.Text(1)}, {"rho", Num(s.Real(2))},
-              {"n", s.Int(3)},          {"passes", s.Int(4)},     {"p_hat", Num(s.Real(5))},
-              {"ci_lo", Num(s.Real(6))}, {"ci_hi", Num(s.Real(7))},
-              {"confidence", Num(s.Real(8))}, {"chernoff_eps", Num(s.Real(9))}};
+  for (const clearance::ProbabilityRecord& r : ReadProbabilities(conn_, stage_id)) {
+    json e = {{"candidate", r.candidate}, {"criterion", r.criterion}, {"rho", Num(r.rho)},
+              {"n", r.n},                 {"passes", r.passes},       {"p_hat", Num(r.p_hat)},
+              {"ci_lo", Num(r.ci_lo)},    {"ci_hi", Num(r.ci_hi)},
+              {"confidence", Num(r.confidence)}, {"chernoff_eps", Num(r.chernoff_eps)}};
     if (curves.empty() || curves.back()["candidate"] != e["candidate"] ||
         curves.back()["criterion"] != e["criterion"])
       curves.push_back({{"candidate", e["candidate"]},
@@ -602,41 +544,37 @@ std::optional<json> Reader::Mu(std::int64_t campaign_id, std::int64_t stage_id) 
   std::lock_guard<std::mutex> lock(mu_);
   ReadTransaction tx(conn_);
   if (!LoadStage(campaign_id, stage_id)) return std::nullopt;
-  struct Pt {
-    double w, up, lo;
-  };
+  const std::vector<MuPointRow> rows = ReadMuPoints(conn_, stage_id);
   std::vector<std::string> order;
-  std::map<std::string, std::map<std::string, std::vector<Pt>>> data;
-  Statement& s = conn_.Use(
-      "SELECT design_point, curve, frequency_rad_s, upper, lower FROM mu_points WHERE "
-      "stage_id = ?1 ORDER BY id");
-  s.Bind(1, stage_id);
-  while (s.Step()) {
-    const std::string dp = s.Text(0);
-    if (!data.count(dp)) order.push_back(dp);
-    data[dp][s.Text(1)].push_back({s.Real(2), s.Real(3), s.Real(4)});
+  std::map<std::string, std::map<std::string, std::vector<const MuPointRow*>>> data;
+  for (const MuPointRow& p : rows) {
+    if (!data.count(p.design_point)) order.push_back(p.design_point);
+    data[p.design_point][p.curve].push_back(&p);
   }
+  std::map<std::string, json> peaks;
+  for (const MuPeak& p : MuPeaks(rows))
+    peaks[p.design_point][p.curve] = {{"upper", p.upper}, {"lower", Num(p.lower)},
+                                      {"frequency_rad_s", p.frequency_rad_s}};
   json points = json::array();
   for (const auto& dp : order) {
-    json curves = json::object(), peaks = json::object();
+    json curves = json::object();
     for (auto& kv : data[dp]) {
       auto& pts = kv.second;
-      std::sort(pts.begin(), pts.end(), [](const Pt& a, const Pt& b) { return a.w < b.w; });
+      std::sort(pts.begin(), pts.end(), [](const MuPointRow* a, const MuPointRow* b) {
+        return a->frequency_rad_s < b->frequency_rad_s;
+      });
       json w = json::array(), up = json::array(), lo = json::array();
-      const Pt* peak = nullptr;
-      for (const auto& p : pts) {
-        w.push_back(Num(p.w));
-        up.push_back(Num(p.up));
-        lo.push_back(Num(p.lo));
-        if (std::isfinite(p.up) && (!peak || p.up > peak->up)) peak = &p;
+      for (const MuPointRow* p : pts) {
+        w.push_back(Num(p->frequency_rad_s));
+        up.push_back(Num(p->upper));
+        lo.push_back(Num(p->lower));
       }
       curves[kv.first] = {{"frequency_rad_s", std::move(w)}, {"upper", std::move(up)},
                           {"lower", std::move(lo)}};
-      if (peak)
-        peaks[kv.first] = {{"upper", peak->up}, {"lower", Num(peak->lo)},
-                           {"frequency_rad_s", peak->w}};
     }
-    points.push_back({{"name", dp}, {"curves", std::move(curves)}, {"peaks", std::move(peaks)}});
+    points.push_back({{"name", dp},
+                      {"curves", std::move(curves)},
+                      {"peaks", peaks.count(dp) ? peaks[dp] : json::object()}});
   }
   return json{{"campaign_id", campaign_id}, {"stage_id", stage_id},
               {"design_points", std::move(points)}};
@@ -649,28 +587,20 @@ std::optional<json> Reader::HilRuns(std::int64_t campaign_id, std::int64_t stage
   ReadTransaction tx(conn_);
   auto st = LoadStage(campaign_id, stage_id);
   if (!st) return std::nullopt;
-  const std::int64_t total =
-      Count(conn_, "SELECT count(*) FROM hil_runs WHERE stage_id = ?1", stage_id);
-  Statement& s = conn_.Use(
-      "SELECT id, point_index, point_label, params, verdict, margin, model_pass, model_margin, "
-      "fault FROM hil_runs WHERE stage_id = ?1 ORDER BY point_index LIMIT ?2 OFFSET ?3");
-  s.Bind(1, stage_id).Bind(2, limit).Bind(3, offset);
+  const std::int64_t total = CountHilRuns(conn_, stage_id);
   json items = json::array();
-  while (s.Step()) {
-    const std::string verdict = s.Text(4);
-    const bool model_pass = s.Int(6) != 0;
-    items.push_back({{"id", s.Int(0)},
-                     {"point_index", s.Int(1)},
-                     {"point_label", s.Text(2)},
-                     {"params", ParamsObject(st->parameters, s.Doubles(3))},
-                     {"verdict", verdict},
-                     {"margin", Num(s.Real(5))},
-                     {"model", {{"pass", model_pass}, {"margin", Num(s.Real(7))}}},
-                     {"agreement", verdict == "rig_fault"
+  for (const HilRunRow& r : ReadHilRuns(conn_, stage_id, limit, offset))
+    items.push_back({{"id", r.id},
+                     {"point_index", r.point_index},
+                     {"point_label", r.label},
+                     {"params", ParamsObject(st->parameters, r.params)},
+                     {"verdict", r.verdict},
+                     {"margin", Num(r.margin)},
+                     {"model", {{"pass", r.model_pass}, {"margin", Num(r.model_margin)}}},
+                     {"agreement", r.verdict == "rig_fault"
                                        ? json(nullptr)
-                                       : json((verdict == "pass") == model_pass)},
-                     {"fault", s.Text(8)}});
-  }
+                                       : json((r.verdict == "pass") == r.model_pass)},
+                     {"fault", r.fault}});
   json out = Page(std::move(items), total, limit, offset);
   out["campaign_id"] = campaign_id;
   out["stage_id"] = stage_id;
@@ -692,14 +622,14 @@ std::optional<json> Reader::HilRun(std::int64_t run_id) {
   }
   const std::string verdict = s.Text(6);
   const bool model_pass = s.Int(9) != 0;
-  const auto channels = NamesFromJson(s.Text(13));
-  const auto criteria = NamesFromJson(s.Text(15));
+  const auto channels = StoredNames(s.Text(13));
+  const auto criteria = StoredNames(s.Text(15));
   json out = {{"id", s.Int(0)},
               {"stage_id", s.Int(1)},
               {"campaign_id", s.Int(2)},
               {"point_index", s.Int(3)},
               {"point_label", s.Text(4)},
-              {"params", ParamsObject(NamesFromJson(s.Text(14)), s.Doubles(5))},
+              {"params", ParamsObject(StoredNames(s.Text(14)), s.Doubles(5))},
               {"verdict", verdict},
               {"margin", Num(s.Real(7))},
               {"verdicts", VerdictsArray(criteria, DecodeVerdicts(s.Bytes(8)))},

@@ -5,9 +5,11 @@
 #include <nlohmann/json.hpp>
 
 #include "clearance/cli/command.h"
-#include "clearance/cli/compare.h"
+#include "clearance/compare/compare.h"
 
 namespace clearance::cli {
+
+using compare::CompareOptions;
 
 void RegisterCompareCommand(CLI::App& app) {
   AddCommand(app, "compare",
@@ -43,15 +45,15 @@ void RegisterCompareCommand(CLI::App& app) {
                    ->check(CLI::Range(0, 100000))
                    ->capture_default_str();
                return [a]() -> int {
-                 const StoredRun base = LoadRun(ParseRunRef(a->baseline));
-                 const StoredRun cand = LoadRun(ParseRunRef(a->candidate));
-                 const nlohmann::json report = CompareRuns(base, cand, a->options);
+                 const compare::StoredRun base = compare::LoadRun(compare::ParseRunRef(a->baseline));
+                 const compare::StoredRun cand = compare::LoadRun(compare::ParseRunRef(a->candidate));
+                 const nlohmann::json report = compare::CompareRuns(base, cand, a->options);
                  if (a->json)
                    std::cout << report.dump(2) << std::endl;
                  else
-                   std::cout << FormatCompareReport(report) << std::flush;
-                 const int rc = CompareExitCode(report, a->fail);
-                 if (rc == kExitBadInput)
+                   std::cout << compare::FormatCompareReport(report) << std::flush;
+                 const int rc = compare::CompareExitCode(report, a->fail);
+                 if (rc == compare::kCompareNotComparable)
                    std::cerr << "clearance: compare: " << report["campaign"]["message"].get<std::string>() << "\n";
                  return rc;
                };

@@ -1,10 +1,6 @@
 #pragma once
-// JUnit XML report of a campaign run (`clearance run --junit FILE`), for CI servers: one
-// <testsuite> per stage, one <testcase> per criterion of the stage and, for HIL stages, one per
-// flown point. A failing case says which points (or boxes, or design points) failed, by what
-// margin and where (the worst few, with parameter values and units). Stages the run did not
-// reach are <skipped>; an interrupted or failed stage gives <error> cases. The format follows
-// the Ant/Jenkins JUnit schema (tests/cli/junit.xsd checks it).
+// `clearance run --junit FILE`: stage times from the runner's progress and the run handed to the
+// JUnit report of the comparison library (clearance/compare/junit.h, which says what it holds).
 
 #include <chrono>
 #include <map>
@@ -12,17 +8,13 @@
 #include <string>
 
 #include "clearance/campaign/campaign.h"
+#include "clearance/compare/junit.h"
 #include "clearance/runner/method.h"
 #include "clearance/runner/runner.h"
 
 namespace clearance::cli {
 
-/// Wall-clock times of one run, for the report. Plain data.
-struct JUnitTimings {
-  std::map<std::string, double> stage_seconds;  ///< seconds per stage, by stage name (missing: 0)
-  double total_seconds = 0.0;                   ///< whole run (s)
-  std::string started_utc;                      ///< ISO 8601 UTC start ("" = now)
-};
+using compare::JUnitTimings;
 
 /// Measures stage times from the runner's progress reports: a stage lasts from the end of the
 /// previous one (its last report) to its own last report; the last stage ends at Finish().
@@ -47,18 +39,13 @@ class StageClock {
   std::map<std::string, Clock::time_point> last_report_;
 };
 
-/// The JUnit XML text of a run whose results are stored in `db_path` (read back for the failing
-/// points, boxes, mu peaks and HIL runs). Throws what the store's readers throw.
-std::string JUnitXml(const CampaignSpec& spec, const RunResult& result,
-                     const JUnitTimings& timings, const std::string& db_path);
+/// What the JUnit report needs of a campaign and the runner's result (compare/junit.h).
+compare::JUnitRun JUnitRunOf(const CampaignSpec& spec, const RunResult& result);
 
-/// Writes JUnitXml(...) to `path` (replaced atomically: written beside it, then renamed).
-/// Throws std::runtime_error when the file cannot be written.
+/// Writes the JUnit XML of the run (compare::JUnitXml, results read back from `db_path`) to
+/// `path`, replaced atomically: written beside it, then renamed. Throws std::runtime_error when
+/// the file cannot be written.
 void WriteJUnit(const std::string& path, const CampaignSpec& spec, const RunResult& result,
                 const JUnitTimings& timings, const std::string& db_path);
-
-/// `text` escaped for XML character data and attribute values (&, <, >, ", ', and characters
-/// XML 1.0 forbids replaced by '?').
-std::string XmlEscape(const std::string& text);
 
 }  // namespace clearance::cli

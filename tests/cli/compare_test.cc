@@ -14,12 +14,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "clearance/cli/compare.h"
+#include "clearance/compare/compare.h"
 #include "clearance/campaign/campaign_hash.h"
 #include "clearance/results/records.h"
 #include "db/sqlite_store.h"
 
-namespace clearance::cli {
+namespace clearance::compare {
 namespace {
 
 using nlohmann::json;
@@ -623,4 +623,4 @@ TEST_F(GateCli, IdenticalRunsPassDetunedFailsDifferentIsNotComparable) {
 #endif
 
 }  // namespace
-}  // namespace clearance::cli
+}  // namespace clearance::compare

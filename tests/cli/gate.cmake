@@ -2,10 +2,11 @@
 # baselines of tests/regression/. Included from tests/cli/CMakeLists.txt.
 set(gate_cli_dir ${PROJECT_SOURCE_DIR}/clearance/cli)
 
-# compare.cc on databases filled through the store; its end-to-end part runs the executable.
+# The comparison library on databases filled through the store; its end-to-end part runs the
+# executable.
 clearrig_add_gtest(test_compare cli
-  SOURCES ${CMAKE_CURRENT_LIST_DIR}/compare_test.cc ${gate_cli_dir}/compare.cc
-  LIBS clearrig_db yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json TIMEOUT 600)
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/compare_test.cc
+  LIBS clearrig_compare clearrig_db yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json TIMEOUT 600)
 target_include_directories(test_compare PRIVATE ${PROJECT_SOURCE_DIR})
 option(CLEARRIG_GATE_E2E "Run the end-to-end gate tests with the clearance executable" ON)
 if(TARGET clearance AND CLEARRIG_GATE_E2E)
@@ -18,8 +19,8 @@ endif()
 if(TARGET clearance_runner AND TARGET clearance_campaign)
   find_program(CLEARRIG_XMLLINT xmllint)
   clearrig_add_gtest(test_junit cli
-    SOURCES ${CMAKE_CURRENT_LIST_DIR}/junit_test.cc ${gate_cli_dir}/junit.cc ${gate_cli_dir}/compare.cc
-    LIBS clearance_runner clearance_campaign clearrig_db yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/junit_test.cc ${gate_cli_dir}/junit.cc
+    LIBS clearrig_compare clearance_runner clearance_campaign clearrig_db yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json
     TIMEOUT 600)
   target_include_directories(test_junit PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(test_junit PRIVATE

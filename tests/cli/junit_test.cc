@@ -86,7 +86,7 @@ TEST(JUnit, SchemaRejectsMalformedReports) {
 }
 
 TEST(JUnit, EscapesMarkupAndForbiddenCharacters) {
-  EXPECT_EQ(XmlEscape("a<b & \"c\" 'd'>\x01\n"), "a&lt;b &amp; &quot;c&quot; &apos;d&apos;&gt;?&#10;");
+  EXPECT_EQ(compare::XmlEscape("a<b & \"c\" 'd'>\x01\n"), "a&lt;b &amp; &quot;c&quot; &apos;d&apos;&gt;?&#10;");
 }
 
 TEST(JUnit, GridRunCasesPerCriterionWithWorstNodesAndTimes) {
