@@ -11,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -99,6 +100,15 @@ class Reader {
   /// nullopt if unknown. Throws BadQuery for a bad limit/offset.
   std::optional<nlohmann::json> HilRuns(std::int64_t campaign_id, std::int64_t stage_id,
                                         std::int64_t limit, std::int64_t offset);
+
+  /// Runs `f(connection)` in one read transaction, serialized with this Reader's other calls:
+  /// the typed read side (db/rows.h) for libraries that read whole stored runs (compare/).
+  template <typename F>
+  auto Snapshot(F&& f) -> decltype(f(std::declval<Connection&>())) {
+    std::lock_guard<std::mutex> lock(mu_);
+    ReadTransaction tx(conn_);
+    return f(conn_);
+  }
 
   /// One HIL run with its trace in columns: trace{channels:[...], step:[...], time_s:[...],
   /// values:{channel:[...]}}, model verdict and agreement; nullopt if unknown.

@@ -21,4 +21,4 @@ clearrig_set_warnings(clearrig_web)
 target_include_directories(clearrig_web PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(clearrig_web PRIVATE CLEARRIG_VERSION="${CLEARRIG_VERSION}")
 target_link_libraries(clearrig_web PUBLIC nlohmann_json::nlohmann_json
-                      PRIVATE clearrig_db civetweb::civetweb Threads::Threads)
+                      PRIVATE clearrig_compare clearrig_db civetweb::civetweb Threads::Threads)

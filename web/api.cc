@@ -235,6 +235,28 @@ Response Api::RouteApi(const std::vector<std::string>& s, const Request& request
     doc["version"] = version_;
     return JsonResponse(doc);
   }
+  if (n == 1 && s[0] == "compare") {
+    q.CheckAllowed({"base", "cand", "tolerance_area", "tolerance_probability", "allow_different",
+                    "max_listed"});
+    const std::int64_t base = ParseId(q.Required("base"), "base");
+    const std::int64_t cand = ParseId(q.Required("cand"), "cand");
+    CompareSettings cs;
+    const auto fraction = [&](const char* name, double* out) {
+      if (!q.Has(name)) return;
+      *out = ParseFinite(q.Required(name), name);
+      if (*out < 0.0 || *out > 1.0)
+        throw HttpError(400, "bad_parameter", std::string(name) + ": expected a fraction in [0, 1]");
+    };
+    fraction("tolerance_area", &cs.tolerance_area);
+    fraction("tolerance_probability", &cs.tolerance_probability);
+    const std::string allow = q.Optional("allow_different", "false");
+    if (allow != "true" && allow != "false")
+      throw HttpError(400, "bad_parameter", "allow_different: expected true or false");
+    cs.allow_different = allow == "true";
+    if (q.Has("max_listed"))
+      cs.max_listed = static_cast<int>(ParseCount(q.Required("max_listed"), 0, 100000, "max_listed"));
+    return JsonResponse(data_.Compare(base, cand, cs));
+  }
   if (n >= 1 && s[0] == "campaigns") {
     if (n == 1) {
       q.CheckAllowed({"limit", "offset"});
@@ -317,6 +339,11 @@ Response Api::RouteApi(const std::vector<std::string>& s, const Request& request
     return JsonResponse(Unwrap(data_.HilRun(id), "hil run " + std::to_string(id)));
   }
   NotFound("endpoint");
+}
+
+json DataSource::Compare(std::int64_t /*baseline*/, std::int64_t /*candidate*/,
+                        const CompareSettings& /*settings*/) {
+  throw HttpError(404, "not_found", "this data source holds no stored runs to compare");
 }
 
 }  // namespace clearrig::web

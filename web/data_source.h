@@ -14,6 +14,14 @@
 
 namespace clearrig::web {
 
+/// Settings of GET /api/v1/compare (those of `clearance compare`).
+struct CompareSettings {
+  double tolerance_area = 0.0;         ///< lost cleared fraction of a stage box tolerated (0..1)
+  double tolerance_probability = 0.0;  ///< significant probability drop tolerated (0..1)
+  bool allow_different = false;        ///< compare matching stages of different campaigns
+  int max_listed = 10;                 ///< changed points/boxes listed per criterion
+};
+
 /// Read-only access to stored clearance results, one call per endpoint.
 class DataSource {
  public:
@@ -65,6 +73,11 @@ class DataSource {
                                                 std::int64_t limit, std::int64_t offset) = 0;
   /// One HIL run with its trace.
   virtual std::optional<nlohmann::json> HilRun(std::int64_t id) = 0;
+  /// The comparison report of campaign `candidate` against campaign `baseline` (the document
+  /// of `clearance compare DB:BASE DB:CAND --json`). Throws HttpError 404 naming an unknown
+  /// id. The default (a source without stored runs) answers 404.
+  virtual nlohmann::json Compare(std::int64_t baseline, std::int64_t candidate,
+                                 const CompareSettings& settings);
 };
 
 }  // namespace clearrig::web

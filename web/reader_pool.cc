@@ -4,7 +4,10 @@
 #include <mutex>
 #include <vector>
 
+#include "clearance/compare/compare.h"
 #include "db/queries.h"
+#include "db/rows.h"
+#include "web/http_error.h"
 
 namespace clearrig::web {
 namespace {
@@ -64,6 +67,23 @@ class ReaderPool final : public DataSource {
   }
   std::optional<json> HilRun(std::int64_t id) override {
     return With([&](db::Reader& r) { return r.HilRun(id); });
+  }
+  json Compare(std::int64_t baseline, std::int64_t candidate,
+               const CompareSettings& settings) override {
+    return With([&](db::Reader& r) {
+      return r.Snapshot([&](db::Connection& c) {
+        for (const std::int64_t id : {baseline, candidate})
+          if (!db::ReadCampaign(c, id))
+            throw HttpError(404, "not_found", "campaign " + std::to_string(id) + " not found");
+        clearance::compare::CompareOptions o;
+        o.tolerance_area = settings.tolerance_area;
+        o.tolerance_probability = settings.tolerance_probability;
+        o.allow_different = settings.allow_different;
+        o.max_listed = settings.max_listed;
+        return clearance::compare::CompareRuns(clearance::compare::LoadRun(c, baseline, path_),
+                                               clearance::compare::LoadRun(c, candidate, path_), o);
+      });
+    });
   }
 
  private:
