@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "db/codec.h"
+
 namespace clearrig::db {
 
 namespace {
@@ -217,6 +219,86 @@ std::vector<MuPeak> MuPeaks(const std::vector<MuPointRow>& points) {
         out.push_back({dp, kv.first, kv.second->upper, kv.second->lower,
                        kv.second->frequency_rad_s});
   return out;
+}
+
+double BoxView::Lo(std::size_t k) const { return GetF64(lo + 8 * k); }
+double BoxView::Hi(std::size_t k) const { return GetF64(hi + 8 * k); }
+
+std::optional<StageKey> ReadStageKey(Connection& c, std::int64_t campaign_id,
+                                     std::int64_t stage_id) {
+  Statement& s = c.Use(
+      "SELECT id, campaign_id, method, parameters, parameter_nominal, parameter_lo, "
+      "parameter_hi, criteria FROM stages WHERE id = ?1 AND campaign_id = ?2");
+  s.Bind(1, stage_id).Bind(2, campaign_id);
+  if (!s.Step()) {
+    s.Reset();
+    return std::nullopt;
+  }
+  StageKey st;
+  st.id = s.Int(0);
+  st.campaign_id = s.Int(1);
+  st.method = s.Text(2);
+  st.parameters = StoredNames(s.Text(3));
+  st.nominal = StoredDoubles(s.Text(4));
+  st.lo = StoredDoubles(s.Text(5));
+  st.hi = StoredDoubles(s.Text(6));
+  st.criteria = StoredNames(s.Text(7));
+  s.Reset();
+  return st;
+}
+
+std::int64_t CountBoxes(Connection& c, std::int64_t stage_id) {
+  return CountWhere(c, "SELECT count(*) FROM boxes WHERE stage_id = ?1", stage_id);
+}
+
+std::optional<HilRunDetail> ReadHilRunDetail(Connection& c, std::int64_t run_id) {
+  Statement& s = c.Use(
+      "SELECT r.id, r.stage_id, s.campaign_id, r.point_index, r.point_label, r.params, "
+      "r.verdict, r.margin, r.verdicts, r.model_pass, r.model_margin, r.fault, r.details, "
+      "r.channels, s.parameters, s.criteria FROM hil_runs r JOIN stages s ON s.id = r.stage_id "
+      "WHERE r.id = ?1");
+  s.Bind(1, run_id);
+  if (!s.Step()) {
+    s.Reset();
+    return std::nullopt;
+  }
+  HilRunDetail d;
+  d.run.id = s.Int(0);
+  d.stage_id = s.Int(1);
+  d.campaign_id = s.Int(2);
+  d.run.point_index = s.Int(3);
+  d.run.label = s.Text(4);
+  d.run.params = s.Doubles(5);
+  d.run.verdict = s.Text(6);
+  d.run.margin = s.Real(7);
+  d.verdicts = DecodeVerdicts(s.Bytes(8));
+  d.run.model_pass = s.Int(9) != 0;
+  d.run.model_margin = s.Real(10);
+  d.run.fault = s.Text(11);
+  d.details = s.Text(12);
+  d.channels = StoredNames(s.Text(13));
+  d.parameters = StoredNames(s.Text(14));
+  d.criteria = StoredNames(s.Text(15));
+  s.Reset();
+  return d;
+}
+
+std::optional<std::string> CompletedStageTag(Connection& c, std::int64_t campaign_id,
+                                             std::int64_t stage_id) {
+  Statement& s = c.Use(
+      "SELECT c.status, s.status, c.text_hash, c.created_utc, c.finished_utc, s.evaluations, "
+      "(SELECT count(*) FROM boxes WHERE stage_id = s.id), "
+      "(SELECT coalesce(sum(n), 0) FROM sample_chunks WHERE stage_id = s.id) "
+      "FROM stages s JOIN campaigns c ON c.id = s.campaign_id WHERE s.id = ?1 AND "
+      "s.campaign_id = ?2");
+  s.Bind(1, stage_id).Bind(2, campaign_id);
+  std::optional<std::string> tag;
+  if (s.Step() && s.Text(0) == "completed" && s.Text(1) == "completed")
+    tag = std::to_string(campaign_id) + "/" + std::to_string(stage_id) + "/" + s.Text(2) + "/" +
+          s.Text(3) + "/" + s.Text(4) + "/" + std::to_string(s.Int(5)) + "/" +
+          std::to_string(s.Int(6)) + "/" + std::to_string(s.Int(7));
+  s.Reset();
+  return tag;
 }
 
 std::int64_t CountHilRuns(Connection& c, std::int64_t stage_id) {

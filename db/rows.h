@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "clearance/results/records.h"
@@ -96,6 +97,43 @@ std::vector<std::string> StoredNames(const std::string& json_text);
 /// A stored JSON array of numbers as doubles (a non-number element is NaN).
 std::vector<double> StoredDoubles(const std::string& json_text);
 
+/// The stage fields every per-stage read needs (no counts: cheap).
+struct StageKey {
+  std::int64_t id = 0;
+  std::int64_t campaign_id = 0;
+  std::string method;
+  std::vector<std::string> parameters;
+  std::vector<double> nominal, lo, hi;
+  std::vector<std::string> criteria;
+};
+
+/// One stored map box, read in place from its row (valid only inside the ForEachBoxView
+/// callback): bounds are np little-endian float64 each.
+struct BoxView {
+  std::int64_t index = 0;
+  std::string_view label;
+  double margin = 0.0;
+  double fit_error = 0.0;
+  std::int64_t depth = 0;
+  const unsigned char* lo = nullptr;
+  const unsigned char* hi = nullptr;
+  std::size_t np = 0;  ///< bound count of this row (0 when lo and hi differ in size)
+  double Lo(std::size_t k) const;
+  double Hi(std::size_t k) const;
+};
+
+/// One HIL run with what its document shows besides the trace.
+struct HilRunDetail {
+  HilRunRow run;
+  std::int64_t stage_id = 0;
+  std::int64_t campaign_id = 0;
+  std::vector<clearance::CriterionVerdict> verdicts;  ///< per criterion, stage criterion order
+  std::string details;                                ///< the rig's JSON object, stored text
+  std::vector<std::string> channels;                  ///< trace channel names
+  std::vector<std::string> parameters;                ///< stage parameter names
+  std::vector<std::string> criteria;                  ///< stage criterion names
+};
+
 /// Number of campaigns stored.
 std::int64_t CountCampaigns(Connection& c);
 /// A page of campaigns, newest first (without their texts).
@@ -113,10 +151,59 @@ std::vector<MuPointRow> ReadMuPoints(Connection& c, std::int64_t stage_id);
 /// The peak of every (design point, curve) of `points`: design points in first-stored order,
 /// curves by name; a curve with no finite upper value has no peak.
 std::vector<MuPeak> MuPeaks(const std::vector<MuPointRow>& points);
+/// The key of stage `stage_id` if it belongs to campaign `campaign_id`, else nullopt.
+std::optional<StageKey> ReadStageKey(Connection& c, std::int64_t campaign_id, std::int64_t stage_id);
+/// Number of map boxes of a stage.
+std::int64_t CountBoxes(Connection& c, std::int64_t stage_id);
+/// Calls f(const BoxView&) for every map box of a stage, ascending index. Throws DbError on a
+/// bounds blob that is not a whole number of float64.
+template <typename F>
+void ForEachBoxView(Connection& c, std::int64_t stage_id, F&& f);
+
 /// Number of HIL runs of a stage.
 std::int64_t CountHilRuns(Connection& c, std::int64_t stage_id);
 /// A page of a stage's HIL runs, ascending point index.
 std::vector<HilRunRow> ReadHilRuns(Connection& c, std::int64_t stage_id, std::int64_t limit,
                                    std::int64_t offset);
+
+/// One HIL run without its trace; nullopt if unknown.
+std::optional<HilRunDetail> ReadHilRunDetail(Connection& c, std::int64_t run_id);
+/// Calls f(step, time_s, values) for every stored trace sample of a run, ascending step.
+template <typename F>
+void ForEachTraceSample(Connection& c, std::int64_t run_id, F&& f) {
+  Statement& t = c.Use("SELECT step, time_s, vals FROM hil_trace WHERE run_id = ?1 ORDER BY step");
+  t.Bind(1, run_id);
+  while (t.Step()) f(t.Int(0), t.Real(1), t.Doubles(2));
+}
+
+/// A token naming the final contents of a stage that can no longer change (stage and campaign
+/// completed; it covers the campaign's identity and the stored row counts); nullopt while
+/// either may still be written, or when the stage is unknown.
+std::optional<std::string> CompletedStageTag(Connection& c, std::int64_t campaign_id,
+                                             std::int64_t stage_id);
+
+template <typename F>
+void ForEachBoxView(Connection& c, std::int64_t stage_id, F&& f) {
+  Statement& s = c.Use(
+      "SELECT idx, label, margin, fit_error, depth, lo, hi FROM boxes WHERE stage_id = ?1 "
+      "ORDER BY idx");
+  s.Bind(1, stage_id);
+  while (s.Step()) {
+    BoxView b;
+    std::size_t lo_bytes = 0, hi_bytes = 0;
+    b.lo = s.Blob(5, &lo_bytes);
+    b.hi = s.Blob(6, &hi_bytes);
+    if (lo_bytes % 8 != 0 || hi_bytes % 8 != 0)
+      throw DbError("corrupt float64 blob of " +
+                    std::to_string(lo_bytes % 8 != 0 ? lo_bytes : hi_bytes) + " bytes");
+    b.np = lo_bytes == hi_bytes ? lo_bytes / 8 : 0;
+    b.index = s.Int(0);
+    b.label = s.TextView(1);
+    b.margin = s.Real(2);
+    b.fit_error = s.Real(3);
+    b.depth = s.Int(4);
+    f(static_cast<const BoxView&>(b));
+  }
+}
 
 }  // namespace clearrig::db

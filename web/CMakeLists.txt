@@ -16,9 +16,9 @@ add_custom_command(
   COMMENT "Embedding dashboard assets"
   VERBATIM)
 
-add_library(clearrig_web api.cc query.cc server.cc reader_pool.cc ${web_assets_cc})
+add_library(clearrig_web api.cc query.cc server.cc json_reader.cc reader_pool.cc ${web_assets_cc})
 clearrig_set_warnings(clearrig_web)
 target_include_directories(clearrig_web PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(clearrig_web PRIVATE CLEARRIG_VERSION="${CLEARRIG_VERSION}")
 target_link_libraries(clearrig_web PUBLIC nlohmann_json::nlohmann_json
-                      PRIVATE clearrig_compare clearrig_db civetweb::civetweb Threads::Threads)
+                      PRIVATE clearrig_compare clearrig_db clearance_geometry civetweb::civetweb Threads::Threads)

@@ -1,6 +1,6 @@
 #pragma once
 // What the JSON API reads. The real implementation is ReaderPool (web/reader_pool.h) over
-// clearrig::db::Reader; tests may substitute a fake to exercise error paths. Every method returns
+// JsonReader (web/json_reader.h); tests may substitute a fake to exercise error paths. Every method returns
 // the JSON document of one endpoint; std::nullopt means "unknown id" (404). Methods may throw
 // HttpError (400/404), std::invalid_argument (bad name -> 400) or anything else (-> 500).
 // Implementations must be safe to call from several server threads at once.

@@ -5,9 +5,9 @@
 #include <vector>
 
 #include "clearance/compare/compare.h"
-#include "db/queries.h"
 #include "db/rows.h"
 #include "web/http_error.h"
+#include "web/json_reader.h"
 
 namespace clearrig::web {
 namespace {
@@ -21,56 +21,56 @@ class ReaderPool final : public DataSource {
  public:
   ReaderPool(std::string path, std::size_t max_readers)
       : path_(std::move(path)), max_readers_(max_readers < 1 ? 1 : max_readers) {
-    idle_.push_back(std::make_unique<db::Reader>(path_));
+    idle_.push_back(std::make_unique<JsonReader>(path_));
     opened_ = 1;
   }
 
   json Health() override {
-    json page = With([&](db::Reader& r) { return r.ListCampaigns(1, 0); });
+    json page = With([&](JsonReader& r) { return r.ListCampaigns(1, 0); });
     return {{"status", "ok"}, {"campaigns", page.value("total", 0)}};
   }
   json ListCampaigns(std::int64_t limit, std::int64_t offset) override {
-    return With([&](db::Reader& r) { return r.ListCampaigns(limit, offset); });
+    return With([&](JsonReader& r) { return r.ListCampaigns(limit, offset); });
   }
   std::optional<json> Campaign(std::int64_t id) override {
-    return With([&](db::Reader& r) { return r.Campaign(id); });
+    return With([&](JsonReader& r) { return r.Campaign(id); });
   }
   std::optional<json> MapSlice(std::int64_t campaign, std::int64_t stage, const std::string& x,
                                const std::string& y, const std::map<std::string, double>& at,
                                std::int64_t limit, std::int64_t offset) override {
-    return With([&](db::Reader& r) { return r.MapSlice(campaign, stage, x, y, at, limit, offset); });
+    return With([&](JsonReader& r) { return r.MapSlice(campaign, stage, x, y, at, limit, offset); });
   }
   std::optional<std::string> MapSliceText(std::int64_t campaign, std::int64_t stage,
                                           const std::string& x, const std::string& y,
                                           const std::map<std::string, double>& at,
                                           std::int64_t limit, std::int64_t offset) override {
     return With(
-        [&](db::Reader& r) { return r.MapSliceText(campaign, stage, x, y, at, limit, offset); });
+        [&](JsonReader& r) { return r.MapSliceText(campaign, stage, x, y, at, limit, offset); });
   }
   std::optional<std::string> CompletedStageTag(std::int64_t campaign, std::int64_t stage) override {
-    return With([&](db::Reader& r) { return r.CompletedStageTag(campaign, stage); });
+    return With([&](JsonReader& r) { return r.CompletedStageTag(campaign, stage); });
   }
   std::optional<json> Probabilities(std::int64_t campaign, std::int64_t stage) override {
-    return With([&](db::Reader& r) { return r.Probabilities(campaign, stage); });
+    return With([&](JsonReader& r) { return r.Probabilities(campaign, stage); });
   }
   std::optional<json> Samples(std::int64_t campaign, std::int64_t stage, const std::string& verdict,
                               std::int64_t limit, std::int64_t offset) override {
-    const db::VerdictFilter filter = db::ParseVerdictFilter(verdict);
-    return With([&](db::Reader& r) { return r.Samples(campaign, stage, filter, limit, offset); });
+    const VerdictFilter filter = ParseVerdictFilter(verdict);
+    return With([&](JsonReader& r) { return r.Samples(campaign, stage, filter, limit, offset); });
   }
   std::optional<json> Mu(std::int64_t campaign, std::int64_t stage) override {
-    return With([&](db::Reader& r) { return r.Mu(campaign, stage); });
+    return With([&](JsonReader& r) { return r.Mu(campaign, stage); });
   }
   std::optional<json> HilRuns(std::int64_t campaign, std::int64_t stage, std::int64_t limit,
                               std::int64_t offset) override {
-    return With([&](db::Reader& r) { return r.HilRuns(campaign, stage, limit, offset); });
+    return With([&](JsonReader& r) { return r.HilRuns(campaign, stage, limit, offset); });
   }
   std::optional<json> HilRun(std::int64_t id) override {
-    return With([&](db::Reader& r) { return r.HilRun(id); });
+    return With([&](JsonReader& r) { return r.HilRun(id); });
   }
   json Compare(std::int64_t baseline, std::int64_t candidate,
                const CompareSettings& settings) override {
-    return With([&](db::Reader& r) {
+    return With([&](JsonReader& r) {
       return r.Snapshot([&](db::Connection& c) {
         for (const std::int64_t id : {baseline, candidate})
           if (!db::ReadCampaign(c, id))
@@ -88,21 +88,21 @@ class ReaderPool final : public DataSource {
 
  private:
   template <typename F>
-  auto With(F&& f) -> decltype(f(std::declval<db::Reader&>())) {
-    std::unique_ptr<db::Reader> reader = Acquire();
+  auto With(F&& f) -> decltype(f(std::declval<JsonReader&>())) {
+    std::unique_ptr<JsonReader> reader = Acquire();
     struct Return {
       ReaderPool* pool;
-      std::unique_ptr<db::Reader>& r;
+      std::unique_ptr<JsonReader>& r;
       ~Return() { pool->Release(std::move(r)); }
     } give_back{this, reader};
     return f(*reader);
   }
 
-  std::unique_ptr<db::Reader> Acquire() {
+  std::unique_ptr<JsonReader> Acquire() {
     std::unique_lock<std::mutex> lock(mu_);
     for (;;) {
       if (!idle_.empty()) {
-        std::unique_ptr<db::Reader> r = std::move(idle_.back());
+        std::unique_ptr<JsonReader> r = std::move(idle_.back());
         idle_.pop_back();
         return r;
       }
@@ -110,7 +110,7 @@ class ReaderPool final : public DataSource {
         ++opened_;
         lock.unlock();
         try {
-          return std::make_unique<db::Reader>(path_);
+          return std::make_unique<JsonReader>(path_);
         } catch (...) {
           lock.lock();
           --opened_;
@@ -121,7 +121,7 @@ class ReaderPool final : public DataSource {
     }
   }
 
-  void Release(std::unique_ptr<db::Reader> r) {
+  void Release(std::unique_ptr<JsonReader> r) {
     if (!r) return;
     {
       std::lock_guard<std::mutex> lock(mu_);
@@ -134,7 +134,7 @@ class ReaderPool final : public DataSource {
   const std::size_t max_readers_;
   std::mutex mu_;
   std::condition_variable cv_;
-  std::vector<std::unique_ptr<db::Reader>> idle_;
+  std::vector<std::unique_ptr<JsonReader>> idle_;
   std::size_t opened_ = 0;
 };
 

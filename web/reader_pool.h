@@ -1,5 +1,5 @@
 #pragma once
-// DataSource over clearrig::db::Reader: a small pool of read-only SQLite connections (one per
+// DataSource over JsonReader (web/json_reader.h): a small pool of read-only SQLite connections (one per
 // concurrent request, at most `max_readers`), so server threads never share a connection.
 
 #include <cstddef>

@@ -10,7 +10,7 @@ endif()
 # Every example campaign of deploy/campaigns/ through the real executable (issue 4). A campaign
 # with a hil stage starts the local rig, so the rig executables must be built too.
 clearrig_add_gtest(test_cli_campaigns cli SOURCES deploy_campaigns_test.cc
-  LIBS clearrig_db yaml-cpp nlohmann_json::nlohmann_json TIMEOUT 240)
+  LIBS clearrig_web clearrig_db yaml-cpp nlohmann_json::nlohmann_json TIMEOUT 240)
 target_include_directories(test_cli_campaigns PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_cli_campaigns PRIVATE CLEARANCE_EXE="$<TARGET_FILE:clearance>"
   CLEARRIG_SOURCE="${PROJECT_SOURCE_DIR}")
@@ -24,7 +24,7 @@ endforeach()
 # A grid on a user model checked against its closed-form stable region, and `run --serve`
 # watched over HTTP while it runs.
 clearrig_add_gtest(test_cli_user cli SOURCES user_model_grid_test.cc run_serve_test.cc
-  LIBS clearrig_db nlohmann_json::nlohmann_json TIMEOUT 240)
+  LIBS clearrig_web clearrig_db nlohmann_json::nlohmann_json TIMEOUT 240)
 target_include_directories(test_cli_user PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_cli_user PRIVATE CLEARANCE_EXE="$<TARGET_FILE:clearance>")
 add_dependencies(test_cli_user clearance)

@@ -10,7 +10,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "db/queries.h"
+#include "web/json_reader.h"
 #include "tests/cli/cli_test_util.h"
 
 namespace clearance::test {
@@ -40,7 +40,7 @@ TEST(DeployCampaigns, EveryExampleRunsToCompletion) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
 
     const std::size_t stages_in_file = YAML::LoadFile(file.string())["stages"].size();
-    clearrig::db::Reader reader(db);
+    clearrig::web::JsonReader reader(db);
     const auto list = reader.ListCampaigns(10, 0);
     ASSERT_EQ(list["items"].size(), 1u);
     const auto campaign = reader.Campaign(list["items"][0]["id"].get<std::int64_t>());

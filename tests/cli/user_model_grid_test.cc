@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "db/queries.h"
+#include "web/json_reader.h"
 #include "tests/cli/cli_test_util.h"
 
 namespace clearance::test {
@@ -67,7 +67,7 @@ TEST(UserModelGrid, EveryStoredCellMatchesTheRouthHurwitzRegion) {
   const CommandResult r = RunClearance("run " + file + " --db " + db + " --quiet --jobs 2", t.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
 
-  clearrig::db::Reader reader(db);
+  clearrig::web::JsonReader reader(db);
   const auto list = reader.ListCampaigns(10, 0);
   ASSERT_EQ(list["items"].size(), 1u);
   const std::int64_t cid = list["items"][0]["id"];
@@ -78,7 +78,7 @@ TEST(UserModelGrid, EveryStoredCellMatchesTheRouthHurwitzRegion) {
   const auto& stage = (*campaign)["stages"][0];
   EXPECT_EQ(stage["status"], "completed");
   const std::int64_t sid = stage["id"];
-  const auto samples = reader.Samples(cid, sid, clearrig::db::VerdictFilter::kAll, clearrig::db::kMaxLimit, 0);
+  const auto samples = reader.Samples(cid, sid, clearrig::web::VerdictFilter::kAll, clearrig::web::kMaxLimit, 0);
   ASSERT_TRUE(samples);
   ASSERT_EQ((*samples)["total"], kPoints * kPoints);
   ASSERT_EQ((*samples)["items"].size(), static_cast<std::size_t>(kPoints * kPoints));
@@ -126,7 +126,7 @@ TEST(UserModelGrid, EveryStoredCellMatchesTheRouthHurwitzRegion) {
   EXPECT_GT(closest, 1e-6);
 
   // The map the dashboard draws (cells of the same grid) agrees with the samples.
-  const auto map = reader.MapSlice(cid, sid, "a", "b", {}, clearrig::db::kMaxLimit, 0);
+  const auto map = reader.MapSlice(cid, sid, "a", "b", {}, clearrig::web::kMaxLimit, 0);
   ASSERT_TRUE(map);
   EXPECT_EQ((*map)["kind"], "cells");
   ASSERT_EQ((*map)["items"].size(), expected_pass.size());

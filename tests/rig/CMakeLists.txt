@@ -12,7 +12,7 @@ add_dependencies(test_rig rig-plant rig-scas)
 # its own DDS domain next to test_rig's.
 clearrig_add_gtest(test_rig_campaign rig
   SOURCES rig_flier_test.cc rig_campaign_cli_test.cc rig_manoeuvre_test.cc
-  LIBS clearrig_rig_campaign clearance_campaign clearrig_db SQLite::SQLite3 nlohmann_json::nlohmann_json
+  LIBS clearrig_rig_campaign clearance_campaign clearrig_web clearrig_db SQLite::SQLite3 nlohmann_json::nlohmann_json
   TIMEOUT 300)
 target_compile_definitions(test_rig_campaign PRIVATE CLEARRIG_RIG_PLANT="$<TARGET_FILE:rig-plant>"
                                                      CLEARRIG_RIG_SCAS="$<TARGET_FILE:rig-scas>"

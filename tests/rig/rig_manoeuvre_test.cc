@@ -18,7 +18,7 @@
 #include "clearance/lti/freq_response.h"
 #include "clearance/runner/hil.h"
 #include "clearance/util/error.h"
-#include "db/queries.h"
+#include "web/json_reader.h"
 #include "rig/recording.h"
 #include "rig/rig_flier.h"
 #include "tests/rig/campaign_rig_fixture.h"
@@ -263,7 +263,7 @@ TEST(RigManoeuvreCli, a_campaign_stores_each_manoeuvre_with_verdicts_model_verdi
   yaml.replace(yaml.find("    manoeuvres:\n"), std::string("    manoeuvres:\n").size(), "    manoeuvres:\n      - pitch_step\n");
   const auto [code, err] = RunCampaign(yaml, "ok.yaml", db);
   ASSERT_EQ(code, 0) << err;
-  db::Reader reader(db);
+  web::JsonReader reader(db);
   const auto runs = reader.HilRuns(1, 1, 10, 0);
   ASSERT_TRUE(runs.has_value());
   ASSERT_EQ((*runs)["items"].size(), 1u);

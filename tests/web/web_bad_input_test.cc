@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "db/queries.h"
 #include "db/sqlite_store.h"
 #include "tests/web/fake_data_source.h"
 #include "tests/web/http_client.h"

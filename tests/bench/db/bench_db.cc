@@ -30,7 +30,7 @@
 #include "clearance/results/result_sink.h"
 #include "clearance/runner/runner.h"
 #include "clearance/util/log.h"
-#include "db/queries.h"
+#include "web/json_reader.h"
 #include "db/sqlite_store.h"
 
 namespace {
@@ -147,9 +147,9 @@ void BM_ReaderWorstSamples(benchmark::State& state) {
     }
   }
   {
-    clearrig::db::Reader reader(path);
+    clearrig::web::JsonReader reader(path);
     for (auto _ : state) {
-      auto page = reader.Samples(1, sid, clearrig::db::VerdictFilter::kFail, state.range(0), 0);
+      auto page = reader.Samples(1, sid, clearrig::web::VerdictFilter::kFail, state.range(0), 0);
       benchmark::DoNotOptimize(page);
     }
   }
@@ -190,9 +190,9 @@ void BM_ReaderMapSlice10000Boxes(benchmark::State& state) {
     store.WriteBoxes(sid, boxes);
   }
   {
-    clearrig::db::Reader reader(path);
+    clearrig::web::JsonReader reader(path);
     for (auto _ : state) {
-      auto map = reader.MapSlice(cid, sid, "x", "y", {}, clearrig::db::kMaxLimit, 0);
+      auto map = reader.MapSlice(cid, sid, "x", "y", {}, clearrig::web::kMaxLimit, 0);
       benchmark::DoNotOptimize(map);
       if (state.range(0)) benchmark::DoNotOptimize(map->dump());
     }
@@ -301,7 +301,7 @@ class DiscardSink final : public clearance::ResultSink {
 
 // Counts the verdicts stored in the stage's sample chunks (what a reader would find).
 std::int64_t StoredVerdicts(const std::string& path) {
-  clearrig::db::Reader reader(path);
+  clearrig::web::JsonReader reader(path);
   const auto c = reader.Campaign(1);
   if (!c) return -1;
   std::int64_t n = 0;

@@ -3,6 +3,5 @@ clearrig_add_gtest(test_db db
     store_test.cc
     migration_test.cc
     crash_test.cc
-    json_text_test.cc
-  LIBS clearrig_db
+  LIBS clearrig_db clearrig_web
   TIMEOUT 120)

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "db/queries.h"
+#include "web/json_reader.h"
 #include "db/schema.h"
 #include "db/sqlite_store.h"
 #include "tests/unit/db/db_test_util.h"
@@ -87,7 +88,7 @@ TEST(MigrationTest, version_1_file_is_upgraded_keeping_its_data) {
   }
   EXPECT_EQ(RawUserVersion(path), kSchemaVersion);
 
-  Reader reader(path);
+  web::JsonReader reader(path);
   auto c = reader.Campaign(1);
   ASSERT_TRUE(c);
   EXPECT_EQ((*c)["name"], "old");
@@ -97,7 +98,7 @@ TEST(MigrationTest, version_1_file_is_upgraded_keeping_its_data) {
   EXPECT_TRUE((*c)["stages"][0]["parameters"][0]["nominal"].is_null());
   EXPECT_EQ((*c)["stages"][0]["counts"]["samples"], 2);
   EXPECT_EQ((*c)["stages"][0]["counts"]["boxes"], 1);
-  auto s = reader.Samples(1, 1, VerdictFilter::kAll, 10, 0);
+  auto s = reader.Samples(1, 1, web::VerdictFilter::kAll, 10, 0);
   EXPECT_EQ((*s)["items"][1]["params"]["a"], 2.0);
   // no nominal stored for a 2-parameter stage is fine: there is nothing to slice
   auto map = reader.MapSlice(1, 1, "a", "b", {}, 10, 0);

@@ -1,4 +1,4 @@
-// Round trips of every record type through SqliteStore and the Reader JSON, pagination, bad
+// Round trips of every record type through SqliteStore and the API documents (web::JsonReader), pagination, bad
 // queries, and the resume queries.
 
 #include <cmath>
@@ -9,6 +9,7 @@
 #include "clearance/campaign/campaign_hash.h"
 #include "clearance/results/memory_sink.h"
 #include "db/queries.h"
+#include "web/json_reader.h"
 #include "db/sqlite_store.h"
 #include "tests/unit/db/db_test_util.h"
 
@@ -16,6 +17,11 @@ namespace clearrig::db {
 namespace {
 
 using nlohmann::json;
+using web::BadQuery;
+using web::kMaxLimit;
+using web::ParseVerdictFilter;
+using web::VerdictFilter;
+using Reader = web::JsonReader;  // the documents the API serves, from the typed read side
 using clearance::BoxLabel;
 using clearance::BoxRecord;
 using clearance::CampaignStatus;

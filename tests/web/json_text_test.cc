@@ -10,9 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "db/json_text.h"
+#include "web/json_text.h"
 
-namespace clearrig::db {
+namespace clearrig::web {
 namespace {
 
 std::string Number(double v) {
@@ -60,4 +60,4 @@ TEST(JsonText, integers_and_strings_match_nlohmann_dump) {
 }
 
 }  // namespace
-}  // namespace clearrig::db
+}  // namespace clearrig::web

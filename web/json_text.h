@@ -1,6 +1,6 @@
 #pragma once
 // Appends JSON text straight to a std::string, for responses too large to build as a
-// nlohmann::json document first (internal to db/). The text reads like nlohmann::json::dump():
+// nlohmann::json document first (internal to web/). The text reads like nlohmann::json::dump():
 // numbers are the shortest decimal that round-trips (std::to_chars) laid out as dump lays them
 // out ("1.0", "0.0001", "1e-05", "1e+16"), non-finite numbers are null, and strings are escaped
 // as dump escapes them (the rare string that needs escaping goes through nlohmann itself).
@@ -15,7 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace clearrig::db {
+namespace clearrig::web {
 
 /// Appends the integer v.
 inline void AppendInt(std::string& out, std::int64_t v) {
@@ -94,4 +94,4 @@ inline void AppendString(std::string& out, std::string_view s) {
   out += '"';
 }
 
-}  // namespace clearrig::db
+}  // namespace clearrig::web

@@ -1,0 +1,1 @@
+clearrig_add_gtest(test_geometry unit SOURCES map_slice_test.cc LIBS clearance_geometry)
