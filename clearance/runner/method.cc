@@ -2,51 +2,22 @@
 
 #include <algorithm>
 #include <future>
-#include <map>
-#include <mutex>
 
 #include "clearance/runner/methods.h"
 #include "clearance/util/parallel.h"
 
 namespace clearance {
-namespace {
-
-std::map<MethodKind, MethodFactory>& Registry() {
-  static std::map<MethodKind, MethodFactory> registry;
-  return registry;
-}
-std::mutex& RegistryMutex() {
-  static std::mutex m;
-  return m;
-}
-
-}  // namespace
-
-
-void RegisterMethod(MethodKind kind, MethodFactory factory) {
-  std::lock_guard<std::mutex> lock(RegistryMutex());
-  Registry()[kind] = std::move(factory);
-}
-
 std::vector<MethodPtr> BuildMethods(const CampaignSpec& campaign) {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    RegisterBuiltinMethods();
-    RegisterPolynomialMethod();
-    RegisterProbabilisticMethod();
-    RegisterMuMethod();
-    RegisterHilMethod();
-  });
   std::vector<MethodPtr> out;
   for (const StageSpec& s : campaign.stages) {
-    MethodFactory f;
-    {
-      std::lock_guard<std::mutex> lock(RegistryMutex());
-      auto it = Registry().find(s.kind);
-      if (it != Registry().end()) f = it->second;
+    switch (s.kind) {
+      case MethodKind::kNominal: out.push_back(MakeNominalMethod(s, campaign)); break;
+      case MethodKind::kGrid: out.push_back(MakeGridMethod(s, campaign)); break;
+      case MethodKind::kProbabilistic: out.push_back(MakeProbabilisticMethod(s, campaign)); break;
+      case MethodKind::kPolynomial: out.push_back(MakePolynomialMethod(s, campaign)); break;
+      case MethodKind::kMu: out.push_back(MakeMuMethod(s, campaign)); break;
+      case MethodKind::kHil: out.push_back(MakeHilMethod(s, campaign)); break;
     }
-    if (!f) throw s.node.Get("method").Error(std::string("method '") + ToString(s.kind) + "' is not available in this build");
-    out.push_back(f(s, campaign));
   }
   return out;
 }

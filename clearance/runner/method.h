@@ -88,13 +88,8 @@ class Method {
 
 using MethodPtr = std::unique_ptr<Method>;
 
-/// Builds a stage's method from its spec. Throws InputError at the stage's node.
-using MethodFactory = std::function<MethodPtr(const StageSpec& stage, const CampaignSpec& campaign)>;
-
-/// Registers the factory of a method family (the runner registers nominal and grid; the
-/// probabilistic, polynomial, mu and hil adapters register themselves through this too).
-void RegisterMethod(MethodKind kind, MethodFactory factory);
-/// Builds every stage's method in order, validating all settings. Throws InputError.
+/// Builds every stage's method in order (the factory of methods.h its MethodKind names),
+/// validating all settings. Throws InputError at the offending stage's node.
 std::vector<MethodPtr> BuildMethods(const CampaignSpec& campaign);
 
 /// Evaluates sample indices [0, total) through `point(index)` -> uncertain vector, in batches

@@ -162,9 +162,11 @@ class GridMethod final : public Method {
 
 }  // namespace
 
-void RegisterBuiltinMethods() {
-  RegisterMethod(MethodKind::kNominal, [](const StageSpec& s, const CampaignSpec&) { return std::make_unique<NominalMethod>(s); });
-  RegisterMethod(MethodKind::kGrid, [](const StageSpec& s, const CampaignSpec& c) { return std::make_unique<GridMethod>(s, c); });
+MethodPtr MakeNominalMethod(const StageSpec& s, const CampaignSpec&) {
+  return std::make_unique<NominalMethod>(s);
+}
+MethodPtr MakeGridMethod(const StageSpec& s, const CampaignSpec& c) {
+  return std::make_unique<GridMethod>(s, c);
 }
 
 }  // namespace clearance

@@ -178,8 +178,8 @@ class HilStage final : public Method {
 
 }  // namespace
 
-void RegisterHilMethod() {
-  RegisterMethod(MethodKind::kHil, [](const StageSpec& s, const CampaignSpec& c) { return std::make_unique<HilStage>(s, c); });
+MethodPtr MakeHilMethod(const StageSpec& s, const CampaignSpec& c) {
+  return std::make_unique<HilStage>(s, c);
 }
 
 }  // namespace clearance

@@ -150,8 +150,8 @@ class MuStage final : public Method {
 
 }  // namespace
 
-void RegisterMuMethod() {
-  RegisterMethod(MethodKind::kMu, [](const StageSpec& s, const CampaignSpec& c) { return std::make_unique<MuStage>(s, c); });
+MethodPtr MakeMuMethod(const StageSpec& s, const CampaignSpec& c) {
+  return std::make_unique<MuStage>(s, c);
 }
 
 }  // namespace clearance

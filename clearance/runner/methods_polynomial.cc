@@ -145,10 +145,8 @@ class PolynomialStage final : public Method {
 
 }  // namespace
 
-void RegisterPolynomialMethod() {
-  RegisterMethod(MethodKind::kPolynomial, [](const StageSpec& s, const CampaignSpec& c) {
-    return std::make_unique<PolynomialStage>(s, c);
-  });
+MethodPtr MakePolynomialMethod(const StageSpec& s, const CampaignSpec& c) {
+  return std::make_unique<PolynomialStage>(s, c);
 }
 
 }  // namespace clearance

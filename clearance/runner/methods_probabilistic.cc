@@ -218,10 +218,8 @@ class ProbabilisticStage final : public Method {
 
 }  // namespace
 
-void RegisterProbabilisticMethod() {
-  RegisterMethod(MethodKind::kProbabilistic, [](const StageSpec& s, const CampaignSpec& c) {
-    return std::make_unique<ProbabilisticStage>(s, c);
-  });
+MethodPtr MakeProbabilisticMethod(const StageSpec& s, const CampaignSpec& c) {
+  return std::make_unique<ProbabilisticStage>(s, c);
 }
 
 }  // namespace clearance
