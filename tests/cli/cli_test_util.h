@@ -11,6 +11,8 @@
 #include <fstream>
 #include <string>
 
+#include "tests/support/temp_dir.h"
+
 namespace clearance::test {
 
 /// Path of the built `clearance` executable (CLEARANCE_EXE, set by CMake).
@@ -39,24 +41,6 @@ inline CommandResult RunClearance(const std::string& args, const std::string& tm
   return r;
 }
 
-/// A fresh temporary directory removed at scope exit.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "clearrig-XXXXXX").string();
-    path_ = mkdtemp(tmpl.data());
-  }
-  ~TempDir() { std::filesystem::remove_all(path_); }
-  const std::string& path() const { return path_; }
-  /// Writes `text` to `name` inside the directory; returns its path.
-  std::string Write(const std::string& name, const std::string& text) const {
-    const std::string p = path_ + "/" + name;
-    std::ofstream(p) << text;
-    return p;
-  }
-
- private:
-  std::string path_;
-};
+using TempDir = clearrig::test_support::TempDir;
 
 }  // namespace clearance::test

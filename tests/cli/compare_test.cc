@@ -18,6 +18,7 @@
 #include "clearance/campaign/campaign_hash.h"
 #include "clearance/results/records.h"
 #include "db/sqlite_store.h"
+#include "tests/support/temp_dir.h"
 
 namespace clearance::compare {
 namespace {
@@ -38,18 +39,7 @@ stages:
   - {name: grid, method: grid, axes: [x, y], points: 10}
 )";
 
-class TempDir {
- public:
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "clearrig-compare-test-XXXXXX").string();
-    path_ = mkdtemp(t.data());
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string File(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
+using TempDir = clearrig::test_support::TempDir;
 
 /// One stage to store: its record plus what to write into it.
 struct StageFill {

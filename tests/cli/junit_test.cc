@@ -13,6 +13,7 @@
 #include <string>
 
 #include "clearance/cli/junit.h"
+#include "tests/support/temp_dir.h"
 #include "clearance/lti/modal.h"
 #include "clearance/runner/runner.h"
 #include "db/sqlite_store.h"
@@ -37,18 +38,7 @@ stages:
   - {name: grid-fine, method: grid, axes: [tilt_deg, M_w_scale], points: 12}
 )";
 
-class TempDir {
- public:
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "clearrig-junit-test-XXXXXX").string();
-    path_ = mkdtemp(t.data());
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string File(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
+using TempDir = clearrig::test_support::TempDir;
 
 /// xmllint --schema exit code for `file` (0 = valid); the messages go to `log`.
 int Validate(const std::string& file, const std::string& log) {

@@ -14,30 +14,11 @@
 #include "clearance/campaign/campaign_hash.h"
 #include "clearance/results/records.h"
 #include "db/sqlite_store.h"
+#include "tests/support/temp_dir.h"
 
 namespace clearrig::web::testing {
 
-/// A fresh directory under $TMPDIR (or /tmp), removed with its contents on destruction.
-class TempDir {
- public:
-  TempDir() {
-    const char* base = std::getenv("TMPDIR");
-    std::string tmpl = std::string(base && *base ? base : "/tmp") + "/clearrig-web-XXXXXX";
-    if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  /// path/name inside the directory.
-  std::string File(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
+using TempDir = clearrig::test_support::TempDir;
 
 /// Ids of what FillDemo() stored.
 struct DemoIds {
