@@ -25,6 +25,7 @@ add_library(clearrig_rig
   dds_profile.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_profile.cc
   dds_node.cc
+  lab_network.cc
   dds_locators.cc
   dds_self_check.cc
   rig_bus.cc

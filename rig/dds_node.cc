@@ -55,6 +55,9 @@ DdsNode::DdsNode(const DdsNodeOptions& options)
       throw std::runtime_error("DDS profile '" + options.participant_profile + "' has no transport besides shared memory");
     }
   }
+  const LabNetwork net = options.network ? *options.network : LabNetworkFromEnvironment();
+  ApplyLabNetwork(net, qos);
+  network_description_ = DescribeLabNetwork(net, options.participant_profile) + ", file " + profile_path_;
   if (options.lease.count() > 0) {
     auto& discovery = qos.wire_protocol().builtin.discovery_config;
     discovery.leaseDuration = DdsDuration(options.lease);

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -24,6 +25,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "rig/dds_profile.h"
+#include "rig/lab_network.h"
 #include "rig/topics.h"
 
 namespace clearrig::rig {
@@ -47,6 +49,9 @@ struct DdsNodeOptions {
   /// > 0: the participant lease announced to the others instead of the profile's (announced
   /// every lease / 4).
   std::chrono::milliseconds lease{0};
+  /// Lab network settings (rig/lab_network.h); unset: from the environment
+  /// (LabNetworkFromEnvironment, the loopback profile as loaded when nothing is set).
+  std::optional<LabNetwork> network{};
 };
 
 template <class T>
@@ -81,6 +86,8 @@ class DdsNode {
   eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
   /// The profile file that was loaded.
   const std::string& profile_path() const { return profile_path_; }
+  /// Which profile, discovery and interface this participant uses (one line, for the logs).
+  const std::string& network_description() const { return network_description_; }
 
  private:
   eprosima::fastdds::dds::Topic* GetTopic(const std::string& topic,
@@ -92,6 +99,7 @@ class DdsNode {
       const std::function<void(eprosima::fastdds::dds::DataReaderQos&)>& tweak = {});
 
   std::string profile_path_;
+  std::string network_description_;
   bool shared_memory_ = true;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;

@@ -11,6 +11,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "rig/lab_network.h"
+
 namespace clearrig::rig {
 namespace {
 std::atomic<bool> g_stop{false};
@@ -39,6 +41,13 @@ int NodeMain(int argc, char** argv, const char* name, const char* description,
   app.add_option("--step-timeout-ms", step_timeout_ms, "lockstep: longest wait for an answer (ms)")
       ->check(CLI::Range(10, 600000));
   app.add_option("--idle-exit-s", opt.idle_exit_s, "exit after this long without commands (0 = never)");
+  std::string discovery_server, lab_peers, lab_interface;
+  app.add_option("--discovery-server", discovery_server,
+                 "lab: Fast DDS discovery servers IP:PORT[;IP:PORT] (else $CLEARRIG_DISCOVERY_SERVER)");
+  app.add_option("--lab-peers", lab_peers,
+                 "lab: static discovery, the other hosts' IP[,IP] (else $CLEARRIG_LAB_PEERS)");
+  app.add_option("--lab-interface", lab_interface,
+                 "lab: this host's lab address; UDP binds to it (else $CLEARRIG_LAB_INTERFACE)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -46,6 +55,14 @@ int NodeMain(int argc, char** argv, const char* name, const char* description,
     return rc == 0 ? 0 : 2;
   }
   opt.step_timeout = std::chrono::milliseconds(step_timeout_ms);
+  try {
+    ExportLabNetwork(discovery_server, lab_peers, lab_interface);
+    std::fprintf(stderr, "%s: DDS %s\n", name,
+                 DescribeLabNetwork(LabNetworkFromEnvironment(), opt.dds.participant_profile).c_str());
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+    return 2;
+  }
   opt.dds.name = opt.name;
   sem_init(&g_stop_posted, 0, 0);
   std::signal(SIGINT, OnSignal);

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "clearance/util/log.h"
+
 namespace clearrig::rig {
 
 using Clock = std::chrono::steady_clock;
@@ -31,6 +33,7 @@ void RigClient::Reconnect() {
   bus_.reset();  // the old participant leaves before the new one joins
   nodes_.clear();
   bus_ = std::make_unique<RigBus>(d, BusRole::kDriver);
+  clearance::log::Info("rig driver: DDS " + bus_->node().network_description());
 }
 
 void RigClient::PollStatus() {
