@@ -1,15 +1,13 @@
 #include "clearance/prob/rgs.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
-#include <mutex>
+#include <optional>
 #include <stdexcept>
-#include <thread>
 
 #include "clearance/prob/random.h"
 #include "clearance/prob/sample_size.h"
+#include "clearance/util/parallel.h"
 
 namespace clearance::prob {
 namespace {
@@ -43,42 +41,27 @@ RgsResult RunRgs(const GainBox& box, const RgsOptions& options, const GainCriter
   if (options.fixed_n < 0) throw std::invalid_argument("rgs: n must be > 0");
   if (!factory) throw std::invalid_argument("rgs: no criterion");
   const std::int64_t n = options.fixed_n > 0 ? options.fixed_n : LogOverLogSampleSize(options.epsilon, options.delta);
-  const std::int64_t n_chunks = (n + kChunk - 1) / kChunk;
-  const int workers = static_cast<int>(std::min<std::int64_t>(options.jobs, n_chunks));
+  const int workers = ParallelWorkers(0, n, options.jobs, kChunk);
+  // Per worker: its own criterion (made once in its thread) and its successes; the
+  // successes are sorted by sample index below, so the chunk-to-worker assignment never shows.
+  std::vector<std::optional<GainCriterion>> crits(static_cast<std::size_t>(workers));
   std::vector<std::vector<RgsSuccess>> found(static_cast<std::size_t>(workers));
-  std::atomic<std::int64_t> next{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-
-  auto work = [&](int w) {
-    try {
-      GainCriterion crit = factory();
-      Eigen::MatrixXd k(box.lo.rows(), box.lo.cols());
-      for (;;) {
-        const std::int64_t chunk = next.fetch_add(1);
-        if (chunk >= n_chunks || failed.load(std::memory_order_relaxed)) break;
-        const std::int64_t end = std::min(n, (chunk + 1) * kChunk);
-        for (std::int64_t j = chunk * kChunk; j < end; ++j) {
-          box.Sample(options.seed, static_cast<std::uint64_t>(j), &k);
-          const CriterionVerdict v = crit(k);
-          if (v.pass) found[static_cast<std::size_t>(w)].push_back({static_cast<std::uint64_t>(j), k, v.margin});
-        }
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      failed = true;
+  std::vector<Eigen::MatrixXd> gains(static_cast<std::size_t>(workers));
+  const auto start = [&](int w) {
+    crits[static_cast<std::size_t>(w)] = factory();
+    gains[static_cast<std::size_t>(w)].resize(box.lo.rows(), box.lo.cols());
+  };
+  const auto body = [&](int w, std::int64_t lo, std::int64_t hi) {
+    const auto wi = static_cast<std::size_t>(w);
+    const GainCriterion& crit = *crits[wi];
+    Eigen::MatrixXd& k = gains[wi];
+    for (std::int64_t j = lo; j < hi; ++j) {
+      box.Sample(options.seed, static_cast<std::uint64_t>(j), &k);
+      const CriterionVerdict v = crit(k);
+      if (v.pass) found[wi].push_back({static_cast<std::uint64_t>(j), k, v.margin});
     }
   };
-  if (workers == 1) {
-    work(0);
-  } else {
-    std::vector<std::thread> threads;
-    for (int w = 0; w < workers; ++w) threads.emplace_back(work, w);
-    for (std::thread& t : threads) t.join();
-  }
-  if (error) std::rethrow_exception(error);
+  ParallelForChunks(0, n, options.jobs, kChunk, body, start);
   RgsResult result;
   result.num_samples = n;
   for (auto& f : found) {

@@ -1,13 +1,13 @@
 #include "clearance/prob/rsra.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
-#include <thread>
+
+#include "clearance/util/parallel.h"
 
 namespace clearance::prob {
 namespace {
@@ -103,83 +103,72 @@ RsraResult RunRsra(const ParameterSpace& space, const RsraOptions& options, cons
                                 : options.samples.fixed_n == 0 ? options.samples.delta
                                                                : 1.0 - options.confidence;
   const std::size_t n_crit = options.criteria.size();
-  const std::int64_t n_chunks = (n + kChunk - 1) / kChunk;
-  const int workers = static_cast<int>(std::min<std::int64_t>(options.jobs, n_chunks));
+  const int workers = ParallelWorkers(0, n, options.jobs, kChunk);
 
+  // Per worker: its own evaluator (made once in its thread), scratch and accumulator.
+  // Counts add up and worst cases are kept in a total order, so the merge below does not
+  // depend on which worker evaluated which chunk.
+  struct WorkerState {
+    std::optional<SampleEvaluator> eval;
+    Eigen::VectorXd pi;
+    std::vector<CriterionVerdict> verdicts;
+  };
   std::vector<Accumulator> acc(static_cast<std::size_t>(workers), Accumulator(n_crit, options.keep_worst));
-  std::atomic<std::int64_t> next_chunk{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  std::mutex error_mutex;
+  std::vector<WorkerState> state(static_cast<std::size_t>(workers));
   std::mutex sink_mutex;
 
-  auto work = [&](int w) {
-    try {
-      SampleEvaluator eval = factory();
-      Accumulator& a = acc[static_cast<std::size_t>(w)];
-      Eigen::VectorXd pi(space.size());
-      std::vector<CriterionVerdict> verdicts(n_crit);
-      std::vector<SampleRecord> records;
-      for (;;) {
-        const std::int64_t chunk = next_chunk.fetch_add(1);
-        if (chunk >= n_chunks || failed.load(std::memory_order_relaxed)) break;
-        const std::int64_t end = std::min(n, (chunk + 1) * kChunk);
-        if (options.on_samples) records.clear();
-        for (std::int64_t j = chunk * kChunk; j < end; ++j) {
-          const std::uint64_t index = options.first_index + static_cast<std::uint64_t>(j);
-          space.Draw(options.seed, index, &pi);
-          eval(pi, verdicts);
-          bool all = true;
-          double all_margin = std::numeric_limits<double>::infinity();
-          for (std::size_t c = 0; c < n_crit; ++c) {
-            const double m = OrderableMargin(verdicts[c].margin);
-            a.min_margin[c] = std::min(a.min_margin[c], m);
-            all_margin = std::min(all_margin, m);
-            if (verdicts[c].pass) {
-              ++a.passes[c];
-            } else {
-              all = false;
-              a.worst[c].Offer(index, m, pi);
-            }
-          }
-          a.all_min_margin = std::min(a.all_min_margin, all_margin);
-          if (all) {
-            ++a.all_passes;
-          } else {
-            a.all_worst.Offer(index, all_margin, pi);
-          }
-          if (options.on_samples) {
-            SampleRecord rec;
-            rec.index = static_cast<std::int64_t>(index);
-            rec.params.assign(pi.data(), pi.data() + pi.size());
-            rec.verdicts = verdicts;
-            rec.pass = all;
-            rec.min_margin = all_margin;
-            records.push_back(std::move(rec));
-          }
-        }
-        if (options.on_samples) {
-          std::lock_guard<std::mutex> lock(sink_mutex);
-          options.on_samples(std::move(records));
-          records = {};
+  const auto start = [&](int w) {
+    WorkerState& ws = state[static_cast<std::size_t>(w)];
+    ws.eval = factory();
+    ws.pi.resize(space.size());
+    ws.verdicts.resize(n_crit);
+  };
+  const auto body = [&](int w, std::int64_t lo, std::int64_t hi) {
+    WorkerState& ws = state[static_cast<std::size_t>(w)];
+    const SampleEvaluator& eval = *ws.eval;
+    Accumulator& a = acc[static_cast<std::size_t>(w)];
+    Eigen::VectorXd& pi = ws.pi;
+    std::vector<CriterionVerdict>& verdicts = ws.verdicts;
+    std::vector<SampleRecord> records;
+    for (std::int64_t j = lo; j < hi; ++j) {
+      const std::uint64_t index = options.first_index + static_cast<std::uint64_t>(j);
+      space.Draw(options.seed, index, &pi);
+      eval(pi, verdicts);
+      bool all = true;
+      double all_margin = std::numeric_limits<double>::infinity();
+      for (std::size_t c = 0; c < n_crit; ++c) {
+        const double m = OrderableMargin(verdicts[c].margin);
+        a.min_margin[c] = std::min(a.min_margin[c], m);
+        all_margin = std::min(all_margin, m);
+        if (verdicts[c].pass) {
+          ++a.passes[c];
+        } else {
+          all = false;
+          a.worst[c].Offer(index, m, pi);
         }
       }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      failed = true;
+      a.all_min_margin = std::min(a.all_min_margin, all_margin);
+      if (all) {
+        ++a.all_passes;
+      } else {
+        a.all_worst.Offer(index, all_margin, pi);
+      }
+      if (options.on_samples) {
+        SampleRecord rec;
+        rec.index = static_cast<std::int64_t>(index);
+        rec.params.assign(pi.data(), pi.data() + pi.size());
+        rec.verdicts = verdicts;
+        rec.pass = all;
+        rec.min_margin = all_margin;
+        records.push_back(std::move(rec));
+      }
+    }
+    if (options.on_samples) {
+      std::lock_guard<std::mutex> lock(sink_mutex);
+      options.on_samples(std::move(records));
     }
   };
-
-  if (workers == 1) {
-    work(0);
-  } else {
-    std::vector<std::thread> threads;
-    threads.reserve(static_cast<std::size_t>(workers));
-    for (int w = 0; w < workers; ++w) threads.emplace_back(work, w);
-    for (std::thread& t : threads) t.join();
-  }
-  if (error) std::rethrow_exception(error);
+  ParallelForChunks(0, n, options.jobs, kChunk, body, start);
   for (int w = 1; w < workers; ++w) acc[0].Merge(acc[static_cast<std::size_t>(w)]);
 
   RsraResult result;
