@@ -2,6 +2,8 @@
 add_library(clearance_mu
   block_structure.cc
   mu_bounds.cc
+  mu_upper_bound.cc
+  mu_lower_bound.cc
   sweep.cc
   skewed_mu.cc
   weight_fit.cc
