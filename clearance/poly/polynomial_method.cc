@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "clearance/geometry/map_slice.h"
 #include "clearance/poly/detail/box_fits.h"
 #include "clearance/poly/detail/box_grid.h"
 #include "clearance/poly/detail/box_outcomes.h"
@@ -121,15 +122,18 @@ std::vector<ResultBox> PolynomialResult::Slice(int axis_x, int axis_y,
     throw std::out_of_range("PolynomialResult::Slice: bad axis");
   }
   if (at.size() != k) throw std::invalid_argument("PolynomialResult::Slice: at has the wrong size");
+  // Half-open faces: each value of a partition's box lies in exactly one box (map_slice.h).
+  std::vector<std::size_t> others;
+  for (int i = 0; i < k; ++i)
+    if (i != axis_x && i != axis_y) others.push_back(static_cast<std::size_t>(i));
+  const std::vector<double> values(at.data(), at.data() + k);
   std::vector<ResultBox> out;
   for (const auto& b : boxes) {
-    bool in = true;
-    for (int i = 0; i < k && in; ++i) {
-      if (i == axis_x || i == axis_y) continue;
-      const bool top = b.upper[i] >= space.upper[i];
-      in = at[i] >= b.lower[i] && (at[i] < b.upper[i] || (top && at[i] <= b.upper[i]));
-    }
-    if (in) out.push_back(b);
+    const auto lo = [&](std::size_t i) { return b.lower[static_cast<Eigen::Index>(i)]; };
+    const auto hi = [&](std::size_t i) { return b.upper[static_cast<Eigen::Index>(i)]; };
+    const auto top = [&](std::size_t i) { return space.upper[static_cast<Eigen::Index>(i)]; };
+    if (geometry::HoldsSlice(others, values, lo, hi, geometry::Faces::kHalfOpen, top))
+      out.push_back(b);
   }
   return out;
 }
