@@ -1,6 +1,7 @@
 #include "rig/plant_emulator.h"
 
 #include "clearance/criteria/manoeuvre.h"
+#include "clearance/util/random.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,18 +33,11 @@ double ManoeuvreCommand(const Manoeuvre& m, double t_s) noexcept {
   return clearance::ManoeuvreCommand(spec, t_s - m.start_s);
 }
 
-namespace {
-uint64_t SplitMix(uint64_t z) noexcept {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-}  // namespace
-
 double NormalVariate(uint64_t seed, uint64_t k, uint64_t channel) noexcept {
-  const uint64_t base = SplitMix(seed ^ SplitMix(k * 64 + channel));
-  const uint64_t a = SplitMix(base), b = SplitMix(base + 1);
+  // Box-Muller on two SplitMix64 draws of (seed, step, channel) (clearance/util/random.h).
+  using clearance::SplitMix64;
+  const uint64_t base = SplitMix64(seed ^ SplitMix64(k * 64 + channel));
+  const uint64_t a = SplitMix64(base), b = SplitMix64(base + 1);
   const double u1 = (static_cast<double>(a >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
   const double u2 = static_cast<double>(b >> 11) * 0x1.0p-53;          // [0, 1)
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);

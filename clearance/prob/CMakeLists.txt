@@ -18,6 +18,7 @@ add_library(clearance_prob ${prob_sources})
 clearrig_core_library(clearance_prob)
 find_package(Threads REQUIRED)
 target_link_libraries(clearance_prob PUBLIC clearance_results clearance_lti Threads::Threads)
+target_link_libraries(clearance_prob PUBLIC clearance_util)  # random.h: the one mixer, clearance/util/random.h
 if(TARGET clearance_models)
   target_link_libraries(clearance_prob PUBLIC clearance_models)
 endif()

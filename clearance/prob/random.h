@@ -5,15 +5,12 @@
 
 #include <cstdint>
 
+#include "clearance/util/random.h"
+
 namespace clearance::prob {
 
-/// SplitMix64 finalizer (Steele, Lea & Flood 2014): a bijective 64-bit mixing function.
-inline std::uint64_t Mix64(std::uint64_t z) {
-  z += 0x9E3779B97F4A7C15ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
+/// SplitMix64 (clearance/util/random.h): a bijective 64-bit mixing function.
+inline std::uint64_t Mix64(std::uint64_t z) { return SplitMix64(z); }
 
 /// 64 random bits for (seed, index, stream): three chained SplitMix64 rounds.
 inline std::uint64_t CounterBits(std::uint64_t seed, std::uint64_t index, std::uint64_t stream) {
