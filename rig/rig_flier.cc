@@ -17,111 +17,30 @@
 namespace clearrig::rig {
 
 using clearance::InputError;
-using clearance::YamlView;
 
 namespace {
 
-const std::vector<std::string>& FaultNames() {
-  static const std::vector<std::string> kNames = {"sensor_freeze", "sensor_dropout", "sensor_bias_step",
-                                                  "actuator_stuck", "actuator_loss", "frame_drop", "frame_delay"};
-  return kNames;
-}
-
-bool IsSensorFault(FaultKind k) {
-  return k == FaultKind::kSensorFreeze || k == FaultKind::kSensorDropout || k == FaultKind::kSensorBiasStep;
-}
-bool IsActuatorFault(FaultKind k) { return k == FaultKind::kActuatorStuck || k == FaultKind::kActuatorLoss; }
+using clearance::IsActuatorFault;
+using clearance::IsSensorFault;
 
 uint64_t ToStep(double t_s, double rate_hz) { return static_cast<uint64_t>(std::llround(t_s * rate_hz)); }
 
 }  // namespace
 
-const char* FaultKindName(FaultKind k) {
-  const auto i = static_cast<std::size_t>(k);
-  return i >= 1 && i <= FaultNames().size() ? FaultNames()[i - 1].c_str() : "none";
-}
+// The campaign's bounds and fault codes are the rig's (the IDL's).
+static_assert(clearance::kRigMaxFaults == kMaxFaults && clearance::kRigMaxSensorDelay == kMaxSensorDelay);
+static_assert(static_cast<uint32_t>(clearance::RigFaultKind::kSensorFreeze) == static_cast<uint32_t>(FaultKind::kSensorFreeze) &&
+              static_cast<uint32_t>(clearance::RigFaultKind::kSensorDropout) == static_cast<uint32_t>(FaultKind::kSensorDropout) &&
+              static_cast<uint32_t>(clearance::RigFaultKind::kSensorBiasStep) == static_cast<uint32_t>(FaultKind::kSensorBiasStep) &&
+              static_cast<uint32_t>(clearance::RigFaultKind::kActuatorStuck) == static_cast<uint32_t>(FaultKind::kActuatorStuck) &&
+              static_cast<uint32_t>(clearance::RigFaultKind::kActuatorLoss) == static_cast<uint32_t>(FaultKind::kActuatorLoss) &&
+              static_cast<uint32_t>(clearance::RigFaultKind::kFrameDrop) == static_cast<uint32_t>(FaultKind::kFrameDrop) &&
+              static_cast<uint32_t>(clearance::RigFaultKind::kFrameDelay) == static_cast<uint32_t>(FaultKind::kFrameDelay));
 
-RigSettings ParseRigSettings(const YamlView& rig) {
-  RigSettings s;
-  if (!rig.node().IsDefined() || rig.node().IsNull()) return s;
-  if (!rig.IsMap()) throw rig.Error("expected a map of rig settings (see docs/campaign.md)");
-  s.node = rig;
-  s.attach = rig.Has("mode") && rig.Get("mode").AsEnum({"local", "attach"}) == "attach";
-  s.domain = static_cast<int>(rig.Int("domain", -1, 0, 232));
-  s.step = rig.Has("step") && rig.Get("step").AsEnum({"lockstep", "realtime"}) == "realtime" ? StepMode::kRealtime
-                                                                                             : StepMode::kLockstep;
-  s.plant_rate_hz = rig.Double("plant_rate_hz", 1000.0);
-  if (!(s.plant_rate_hz >= 10.0 && s.plant_rate_hz <= 20000.0)) throw rig.Get("plant_rate_hz").Error("expected 10 <= plant_rate_hz <= 20000");
-  s.frame_divider = static_cast<int>(rig.Int("frame_divider", 1, 1, 1000));
-  s.start_s = rig.Double("start_s", 0.5);
-  if (!(s.start_s >= 0.0 && s.start_s <= 60.0)) throw rig.Get("start_s").Error("expected 0 <= start_s <= 60");
-  s.duration_s = rig.Double("duration_s", 0.0);
-  if (!(s.duration_s >= 0.0 && s.duration_s <= 3600.0)) throw rig.Get("duration_s").Error("expected 0 <= duration_s <= 3600 (0: longest criterion)");
-  s.noise_seed = static_cast<std::uint64_t>(rig.Int("noise_seed", 1, 0, std::numeric_limits<long long>::max()));
-  s.trace_samples = static_cast<int>(rig.Int("trace_samples", 400, 10, 20000));
-  s.node_timeout_s = rig.Double("node_timeout_s", 15.0);
-  if (!(s.node_timeout_s > 0.0 && s.node_timeout_s <= 600.0)) throw rig.Get("node_timeout_s").Error("expected 0 < node_timeout_s <= 600");
-  s.progress_timeout_s = rig.Double("progress_timeout_s", 5.0);
-  if (!(s.progress_timeout_s > 0.0 && s.progress_timeout_s <= 600.0)) throw rig.Get("progress_timeout_s").Error("expected 0 < progress_timeout_s <= 600");
-  s.realtime_priority = rig.Bool("realtime_priority", false);
-  if (auto sensors = rig.Find("sensors")) {
-    if (!sensors->IsMap()) throw sensors->Error("expected a map: plant output name -> {noise_std, bias, quantum, delay_steps}");
-    for (const std::string& ch : sensors->Keys()) {
-      const YamlView v = sensors->Get(ch);
-      SensorModel m;
-      m.noise_std = v.Double("noise_std", 0.0);
-      if (!(m.noise_std >= 0.0)) throw v.Get("noise_std").Error("expected noise_std >= 0");
-      m.bias = v.Double("bias", 0.0);
-      m.quantum = v.Double("quantum", 0.0);
-      if (!(m.quantum >= 0.0)) throw v.Get("quantum").Error("expected quantum >= 0");
-      m.delay_steps = static_cast<int>(v.Int("delay_steps", 0, 0, kMaxSensorDelay));
-      v.Finish();
-      s.sensors[ch] = m;
-    }
-  }
-  if (auto acts = rig.Find("actuators")) {
-    if (!acts->IsMap()) throw acts->Error("expected a map: plant input name -> {min_pct, max_pct, rate_limit}");
-    for (const std::string& ch : acts->Keys()) {
-      const YamlView v = acts->Get(ch);
-      ActuatorModel m;
-      m.min_pct = v.Double("min_pct", -100.0);
-      m.max_pct = v.Double("max_pct", 100.0);
-      if (!(m.min_pct < m.max_pct)) throw v.Error("expected min_pct < max_pct");
-      m.rate_limit = v.Double("rate_limit", 0.0);
-      if (!(m.rate_limit >= 0.0)) throw v.Get("rate_limit").Error("expected rate_limit >= 0 (%/s; 0 = none)");
-      v.Finish();
-      s.actuators[ch] = m;
-    }
-  }
-  if (auto faults = rig.Find("faults")) {
-    if (!faults->IsSequence()) throw faults->Error("expected a list of faults");
-    if (faults->Size() > static_cast<std::size_t>(kMaxFaults)) throw faults->Error("at most " + std::to_string(kMaxFaults) + " faults per run");
-    for (std::size_t i = 0; i < faults->Size(); ++i) {
-      const YamlView f = faults->At(i);
-      FaultSetting fs;
-      const std::string kind = f.Get("kind").AsEnum(FaultNames());
-      fs.kind = static_cast<FaultKind>(std::find(FaultNames().begin(), FaultNames().end(), kind) - FaultNames().begin() + 1);
-      if (IsSensorFault(fs.kind) || IsActuatorFault(fs.kind)) {
-        fs.channel = f.String("channel");
-        fs.channel_node = f.Get("channel");
-      }
-      fs.start_s = f.Double("start_s", 0.0);
-      if (!(fs.start_s >= 0.0)) throw f.Get("start_s").Error("expected start_s >= 0");
-      fs.end_s = f.Double("end_s", 0.0);
-      if (fs.end_s != 0.0 && !(fs.end_s > fs.start_s)) throw f.Get("end_s").Error("expected end_s > start_s (or 0: never ends)");
-      const bool needs_value = fs.kind == FaultKind::kSensorBiasStep || fs.kind == FaultKind::kActuatorLoss ||
-                               fs.kind == FaultKind::kFrameDelay;
-      fs.value = needs_value ? f.Double("value") : f.Double("value", 0.0);
-      if (fs.kind == FaultKind::kActuatorLoss && !(fs.value >= 0.0 && fs.value <= 1.0))
-        throw f.Get("value").Error("actuator_loss: expected an effectiveness factor in [0, 1]");
-      if (fs.kind == FaultKind::kFrameDelay && !(fs.value >= 1.0 && fs.value <= kMaxSensorDelay && fs.value == std::floor(fs.value)))
-        throw f.Get("value").Error("frame_delay: expected a whole number of plant steps in [1, " + std::to_string(kMaxSensorDelay) + "]");
-      f.Finish();
-      s.faults.push_back(fs);
-    }
-  }
-  rig.Finish();
-  return s;
+FaultKind ToFaultKind(clearance::RigFaultKind k) { return static_cast<FaultKind>(static_cast<uint32_t>(k)); }
+
+StepMode ToStepMode(clearance::RigStepMode m) {
+  return m == clearance::RigStepMode::kRealtime ? StepMode::kRealtime : StepMode::kLockstep;
 }
 
 RigFlier::RigFlier(const clearance::CampaignSpec& spec, RigSettings settings, RigClient& client, LocalRig* local)
@@ -173,7 +92,7 @@ RunConfig RigFlier::ConfigFor(const Eigen::VectorXd& u, double amplitude_rad, do
 RunConfig RigFlier::ConfigFor(const Eigen::VectorXd& u, const clearance::ManoeuvreSpec& man) const {
   const Eigen::VectorXd p = spec_.ToModel(u);
   RunConfig c = PointConfig(*spec_.model, *law_, p, "hil");
-  c.mode = settings_.step;
+  c.mode = ToStepMode(settings_.step);
   c.plant_rate_hz = settings_.plant_rate_hz;
   c.frame_divider = settings_.frame_divider;
   const bool step = man.kind == clearance::ManoeuvreKind::kPitchStep;
@@ -188,12 +107,14 @@ RunConfig RigFlier::ConfigFor(const Eigen::VectorXd& u, const clearance::Manoeuv
   c.manoeuvre.f0_hz = man.f0_hz;
   c.manoeuvre.f1_hz = man.f1_hz;
   c.sensors.assign(static_cast<std::size_t>(c.model.num_outputs()), SensorModel{});
-  for (const auto& [name, m] : settings_.sensors) c.sensors[static_cast<std::size_t>(c.model.OutputIndex(name))] = m;
+  for (const auto& [name, m] : settings_.sensors)
+    c.sensors[static_cast<std::size_t>(c.model.OutputIndex(name))] = SensorModel{m.noise_std, m.bias, m.quantum, m.delay_steps};
   c.actuators.assign(static_cast<std::size_t>(c.model.num_inputs()), ActuatorModel{});
-  for (const auto& [name, m] : settings_.actuators) c.actuators[static_cast<std::size_t>(c.model.InputIndex(name))] = m;
+  for (const auto& [name, m] : settings_.actuators)
+    c.actuators[static_cast<std::size_t>(c.model.InputIndex(name))] = ActuatorModel{m.min_pct, m.max_pct, m.rate_limit};
   for (const auto& f : settings_.faults) {
     FaultSpec fs;
-    fs.kind = f.kind;
+    fs.kind = ToFaultKind(f.kind);
     fs.channel = IsSensorFault(f.kind) ? c.model.OutputIndex(f.channel) : IsActuatorFault(f.kind) ? c.model.InputIndex(f.channel) : 0;
     fs.start_step = ToStep(f.start_s, c.plant_rate_hz);
     fs.end_step = f.end_s > 0 ? ToStep(f.end_s, c.plant_rate_hz) : 0;
@@ -247,8 +168,7 @@ void RigFlier::Heal() {
 clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance::HilPlan& plan) {
   using clearance::HilVerdict;
   clearance::HilRunRecord out;
-  out.verdicts.assign(plan.criteria.size(), clearance::CriterionVerdict{false, -1.0});
-  std::vector<bool> judged(plan.criteria.size(), false);
+  clearance::WorstOverRuns worst(plan.criteria.size());  // the core's HIL aggregation rule
   out.margin = std::numeric_limits<double>::infinity();
   const clearance::StateSpace model = clearance::ModelCommandResponse(spec_, u);  // the sweep criteria compare with it
   clearance::JsonWriter runs;
@@ -273,7 +193,6 @@ clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance:
       out.verdict = HilVerdict::kRigFault;
       out.fault = rec.message;
       out.margin = std::numeric_limits<double>::quiet_NaN();
-      out.verdicts.clear();
       Heal();
       flown.push_back(std::move(rec));
       break;
@@ -286,9 +205,7 @@ clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance:
     for (std::size_t k = 0; k < r.criteria.size(); ++k) {
       const std::size_t ci = r.criteria[k];
       runs.Key(plan.criteria[ci]->name()).BeginObject().Key("pass").Bool(v[k].pass).Key("margin").Number(v[k].margin).EndObject();
-      clearance::CriterionVerdict& worst = out.verdicts[ci];  // the worst over the runs judging the criterion
-      worst = judged[ci] ? clearance::CriterionVerdict{worst.pass && v[k].pass, std::min(worst.margin, v[k].margin)} : v[k];
-      judged[ci] = true;
+      worst.Add(ci, v[k]);  // the worst over the runs judging the criterion
       failed = failed || !v[k].pass;
     }
     runs.EndObject().Key("metrics").Raw(metrics).EndObject();
@@ -296,6 +213,7 @@ clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance:
   }
   runs.EndArray();
   if (!faulted) {
+    out.verdicts = worst.verdicts();
     out.verdict = failed ? HilVerdict::kFail : HilVerdict::kPass;
     for (const auto& v : out.verdicts) out.margin = std::min(out.margin, v.margin);
   }
@@ -329,12 +247,12 @@ clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance:
     step0 += c.num_steps;
   }
   clearance::JsonWriter d;
-  d.BeginObject().Key("mode").String(settings_.step == StepMode::kLockstep ? "lockstep" : "realtime");
+  d.BeginObject().Key("mode").String(settings_.step == clearance::RigStepMode::kLockstep ? "lockstep" : "realtime");
   d.Key("plant_rate_hz").Number(settings_.plant_rate_hz).Key("frame_divider").Int(settings_.frame_divider);
   d.Key("start_s").Number(settings_.start_s).Key("trace_from_s").Numbers(trace_from_s);
   d.Key("faults").BeginArray();
   for (const auto& f : settings_.faults) {
-    d.BeginObject().Key("kind").String(FaultKindName(f.kind)).Key("channel").String(f.channel);
+    d.BeginObject().Key("kind").String(clearance::RigFaultKindName(f.kind)).Key("channel").String(f.channel);
     d.Key("start_s").Number(f.start_s).Key("end_s").Number(f.end_s).Key("value").Number(f.value).EndObject();
   }
   d.EndArray().Key("runs").Raw(runs.str()).Key("nodes").BeginArray();
@@ -360,7 +278,7 @@ CampaignRig::CampaignRig(const clearance::CampaignSpec& spec, RigSettings settin
     domain_ = options.domain;
   } else if (settings.domain >= 0) {
     domain_ = settings.domain;
-  } else if (settings.attach) {
+  } else if (settings.attach()) {
     domain_ = 0;
   } else {
     lease_ = DomainLease::Acquire();  // a domain no other local rig on this host uses
@@ -376,7 +294,7 @@ CampaignRig::CampaignRig(const clearance::CampaignSpec& spec, RigSettings settin
   co.stop = options.stop;
   client_ = std::make_unique<RigClient>(co);
   flier_ = std::make_unique<RigFlier>(spec, settings, *client_, nullptr);  // validates before any node starts
-  if (!settings.attach) {
+  if (!settings.attach()) {
     LocalRigOptions lo;
     lo.plant_exe = options.plant_exe.empty() ? DefaultNodeExe("rig-plant") : options.plant_exe;
     lo.scas_exe = options.scas_exe.empty() ? DefaultNodeExe("rig-scas") : options.scas_exe;
@@ -389,8 +307,8 @@ CampaignRig::CampaignRig(const clearance::CampaignSpec& spec, RigSettings settin
   if (!up && client_->stopped()) throw std::runtime_error("rig: interrupted while waiting for rig-plant and rig-scas");
   if (!up)
     throw std::runtime_error("rig: rig-plant and rig-scas did not appear on DDS domain " + std::to_string(domain_) + " within " +
-                             std::to_string(settings.node_timeout_s) + " s" + (settings.attach ? " (mode: attach)" : ""));
-  clearance::log::Info(std::string("rig: ") + (settings.attach ? "attached to the rig" : "local rig-plant and rig-scas up") +
+                             std::to_string(settings.node_timeout_s) + " s" + (settings.attach() ? " (mode: attach)" : ""));
+  clearance::log::Info(std::string("rig: ") + (settings.attach() ? "attached to the rig" : "local rig-plant and rig-scas up") +
                        " on DDS domain " + std::to_string(domain_));
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The rig behind the runner's `hil` stages: the campaign's `rig:` section, RigFlier (flies one
+// The rig behind the runner's `hil` stages: RigFlier (flies one
 // uncertain point on rig-plant + rig-scas over DDS and judges each run's criteria on the
 // recorded traces through the core's hil plan) and CampaignRig (a local rig started for the
 // campaign, or an attached one).
@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "clearance/campaign/campaign.h"
+#include "clearance/campaign/rig_section.h"
 #include "clearance/models/pi_rate_scas.h"
 #include "clearance/runner/hil.h"
 #include "clearance/util/yaml_view.h"
@@ -19,43 +20,14 @@
 
 namespace clearrig::rig {
 
-/// One fault of the campaign's `rig.faults` list (times in seconds from run start).
-struct FaultSetting {
-  FaultKind kind = FaultKind::kNone;
-  std::string channel;      ///< plant output (sensor faults) or input (actuator faults); "" otherwise
-  double start_s = 0.0;     ///< onset (s)
-  double end_s = 0.0;       ///< end (s); 0 = never ends
-  double value = 0.0;       ///< bias (channel unit) | loss factor | delay (plant steps)
-  std::optional<clearance::YamlView> channel_node;  ///< for located errors
-};
+/// The campaign's `rig:` section, parsed and validated with the campaign
+/// (clearance/campaign/rig_section.h); the flier maps it onto RunConfig.
+using RigSettings = clearance::RigSection;
 
-/// The campaign's `rig:` section (docs/campaign.md). Plain struct.
-struct RigSettings {
-  bool attach = false;              ///< attach to a rig on the domain instead of starting one
-  int domain = -1;                  ///< DDS domain; -1: local rig a free leased id (DomainLease), attach 0
-  StepMode step = StepMode::kLockstep;
-  double plant_rate_hz = 1000.0;    ///< plant integration rate (Hz)
-  int frame_divider = 1;            ///< sensor frame (SCAS rate) every N plant steps
-  double start_s = 0.5;             ///< manoeuvre start (s from run start)
-  double duration_s = 0.0;          ///< flown after the start; 0 = longest criterion duration
-  std::uint64_t noise_seed = 1;     ///< sensor noise seed
-  std::map<std::string, SensorModel> sensors;      ///< by plant output name
-  std::map<std::string, ActuatorModel> actuators;  ///< by plant input name
-  std::vector<FaultSetting> faults;
-  int trace_samples = 400;          ///< stored trace length (downsampled)
-  double node_timeout_s = 15.0;     ///< wait for both nodes READY
-  double progress_timeout_s = 5.0;  ///< longest time without frames
-  bool realtime_priority = false;   ///< local nodes try SCHED_FIFO + mlockall
-  std::optional<clearance::YamlView> node;  ///< the section (for located errors)
-};
-
-/// Parses the `rig:` section (an absent section gives the defaults). Throws
-/// clearance::InputError naming file:line:column and the field.
-RigSettings ParseRigSettings(const clearance::YamlView& rig);
-
-/// Short names of the fault kinds: sensor_freeze, sensor_dropout, sensor_bias_step,
-/// actuator_stuck, actuator_loss, frame_drop, frame_delay.
-const char* FaultKindName(FaultKind k);
+/// The rig's fault kind of a campaign fault kind (equal values, checked at compile time).
+FaultKind ToFaultKind(clearance::RigFaultKind k);
+/// The rig's step mode of the campaign's.
+StepMode ToStepMode(clearance::RigStepMode m);
 
 /// Flies campaign points on a rig: the point's plant and gains (PointConfig), each manoeuvre of
 /// the stage's plan (pitch steps, doublets, sweeps; clearance::HilPlan), the campaign's

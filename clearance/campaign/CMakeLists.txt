@@ -1,3 +1,3 @@
-add_library(clearance_campaign campaign.cc user_model_parse.cc)
+add_library(clearance_campaign campaign.cc rig_section.cc user_model_parse.cc)
 clearrig_core_library(clearance_campaign)
 target_link_libraries(clearance_campaign PUBLIC clearance_results clearance_criteria clearance_models clearance_prob clearance_util)

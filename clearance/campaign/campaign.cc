@@ -303,8 +303,9 @@ CampaignSpec ParseCampaign(const std::string& text, const std::string& file) {
     st.kind = *ParseMethodKind(s.Get("method").AsEnum(kMethods));
     c.stages.push_back(st);
   }
-  if (auto rig = root.Find("rig")) c.rig = *rig;
+  const std::optional<YamlView> rig = root.Find("rig");
   root.Finish();
+  if (rig) c.rig = ParseRigSection(*rig);  // after the root's keys: a top-level typo is reported first, as before
   return c;
 }
 

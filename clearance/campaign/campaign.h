@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include "clearance/campaign/rig_section.h"
 #include "clearance/criteria/criterion.h"
 #include "clearance/models/aircraft_model.h"
 #include "clearance/models/scas.h"
@@ -44,7 +45,7 @@ struct CampaignSpec {
   std::vector<std::string> units;  ///< unit of each uncertain parameter
   std::vector<CriterionPtr> criteria;  ///< the clearance criteria
   std::vector<StageSpec> stages;       ///< the method stages, in order
-  YamlView rig{YAML::Node(), ""};      ///< the `rig:` section (empty node when absent)
+  RigSection rig;                      ///< the `rig:` section, parsed (defaults when absent)
   std::string command_input;    ///< closed-loop command input used by time-domain criteria
   std::string response_output;  ///< closed-loop attitude output
   std::string error_output;     ///< closed-loop tracking-error output ("" when none)

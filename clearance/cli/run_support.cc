@@ -18,8 +18,7 @@ void AddCommonRunOptions(CLI::App* cmd, RunArgs* a) {
 
 RigSession StartRigIfNeeded(const CampaignSpec& spec, const std::vector<MethodPtr>& methods, const RunArgs& a,
                             const std::atomic<bool>* stop) {
-  // The rig section is validated whether or not a stage flies (a typo must not wait for the rig).
-  clearrig::rig::RigSettings settings = clearrig::rig::ParseRigSettings(spec.rig);
+  // The rig section was validated with the campaign, whether or not a stage flies.
   bool needed = false;
   for (const auto& m : methods) needed = needed || m->needs_rig();
   if (!needed) return {};
@@ -27,7 +26,7 @@ RigSession StartRigIfNeeded(const CampaignSpec& spec, const std::vector<MethodPt
   o.profile_path = a.dds_profile;
   o.domain = a.domain;
   o.stop = stop;
-  auto rig = std::make_shared<clearrig::rig::CampaignRig>(spec, std::move(settings), o);
+  auto rig = std::make_shared<clearrig::rig::CampaignRig>(spec, spec.rig, o);
   RigSession s;
   s.flier = std::shared_ptr<PointFlier>(rig, &rig->flier());
   s.handle = rig;

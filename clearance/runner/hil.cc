@@ -107,8 +107,7 @@ Evaluation EvaluatePlanOnModel(const HilPlan& plan, const CampaignSpec& campaign
   point.response_output = campaign.response_output;
   point.error_output = campaign.error_output;
   Evaluation e;
-  e.verdicts.assign(plan.criteria.size(), CriterionVerdict{false, -1.0});
-  std::vector<bool> first(plan.criteria.size(), true);
+  WorstOverRuns worst(plan.criteria.size());
   JsonWriter w;
   w.BeginArray();
   for (const HilPlanRun& r : plan.runs) {
@@ -118,9 +117,7 @@ Evaluation EvaluatePlanOnModel(const HilPlan& plan, const CampaignSpec& campaign
       std::string metrics;
       CriterionVerdict v = c.EvaluateManoeuvreOnModel(point, r.manoeuvre, &metrics);
       if (std::isnan(v.margin)) v = {false, -1e300};
-      CriterionVerdict& worst = e.verdicts[ci];  // the worst over the runs judging this criterion
-      worst = first[ci] ? v : CriterionVerdict{worst.pass && v.pass, std::min(worst.margin, v.margin)};
-      first[ci] = false;
+      worst.Add(ci, v);  // the worst over the runs judging this criterion
       w.Key(c.name()).BeginObject().Key("pass").Bool(v.pass).Key("margin").Number(v.margin);
       w.Key("metrics").Raw(metrics).EndObject();
     }
@@ -128,6 +125,7 @@ Evaluation EvaluatePlanOnModel(const HilPlan& plan, const CampaignSpec& campaign
   }
   w.EndArray();
   if (runs_json != nullptr) *runs_json = w.str();
+  e.verdicts = worst.verdicts();
   Summarize(&e);
   return e;
 }

@@ -5,6 +5,7 @@
 // (rig/), which configures rig-plant, waits for both nodes, flies each manoeuvre over DDS and
 // judges the recorded trace with JudgeFlownRun. The core never sees DDS.
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -50,6 +51,28 @@ StateSpace ModelCommandResponse(const CampaignSpec& campaign, const Eigen::Vecto
 /// point. `metrics_json` (optional) receives {"criterion": {metrics...}, ...}.
 std::vector<CriterionVerdict> JudgeFlownRun(const HilPlan& plan, std::size_t run, const ResponseTrace& trace,
                                             const StateSpace& model, std::string* metrics_json);
+
+/// The HIL aggregation rule, one for the rig and the linear model: a criterion judged by
+/// several runs of a point keeps its worst verdict over those runs (it passes only when every
+/// run passes; its margin is the smallest, std::min order so a NaN margin stays where it was).
+/// A criterion no run judged keeps {fail, -1}. Not thread-safe; copyable value type.
+class WorstOverRuns {
+ public:
+  /// Aggregates `criteria` criteria (HilPlan::criteria order).
+  explicit WorstOverRuns(std::size_t criteria) : verdicts_(criteria, CriterionVerdict{false, -1.0}), judged_(criteria, false) {}
+  /// Adds run verdict `v` of criterion `criterion` (< criteria). Throws std::out_of_range.
+  void Add(std::size_t criterion, const CriterionVerdict& v) {
+    CriterionVerdict& worst = verdicts_.at(criterion);
+    worst = judged_[criterion] ? CriterionVerdict{worst.pass && v.pass, std::min(worst.margin, v.margin)} : v;
+    judged_[criterion] = true;
+  }
+  /// The worst verdict of each criterion so far.
+  const std::vector<CriterionVerdict>& verdicts() const { return verdicts_; }
+
+ private:
+  std::vector<CriterionVerdict> verdicts_;
+  std::vector<bool> judged_;
+};
 
 /// The plan flown on the linear model at u: one verdict per plan criterion (the worst over the
 /// runs judging it; pitch steps as Criterion::Evaluate, doublets and sweeps simulated at the

@@ -29,7 +29,7 @@ struct SuiteRig {
   /// Parses `text` (named `file` in errors) and starts its rig; throws as ParseCampaign / CampaignRig.
   void Start(const std::string& text, const std::string& file) {
     spec = std::make_unique<clearance::CampaignSpec>(clearance::ParseCampaign(text, file));
-    rig = std::make_unique<rig::CampaignRig>(*spec, rig::ParseRigSettings(spec->rig), TestRigNodes());
+    rig = std::make_unique<rig::CampaignRig>(*spec, spec->rig, TestRigNodes());
   }
   void Reset() {
     rig.reset();

@@ -48,39 +48,13 @@ stages:
 
 std::string WithRig(const std::string& rig) { return std::string(kCampaign) + "rig:\n" + rig; }
 
-TEST(RigSettings, bad_rig_sections_name_the_field_and_line) {
-  struct Case { std::string rig, expect; };
-  const std::vector<Case> cases = {
-      {"  plant_rate: 100\n", "unknown key 'plant_rate'"},
-      {"  mode: remote\n", "mode"},
-      {"  plant_rate_hz: 5\n", "plant_rate_hz"},
-      {"  faults: [{kind: sensor_frezee, channel: theta}]\n", "sensor_frezee"},
-      {"  faults: [{kind: actuator_loss, channel: d_flelv_CP, value: 1.5}]\n", "[0, 1]"},
-      {"  faults: [{kind: sensor_bias_step, channel: theta}]\n", "value"},
-      {"  faults: [{kind: frame_delay, value: 2.5}]\n", "whole number"},
-      {"  faults: [{kind: sensor_freeze, channel: theta, start_s: 2, end_s: 1}]\n", "end_s"},
-      {"  sensors: {theta: {noise_std: -1}}\n", "noise_std"},
-  };
-  for (const auto& c : cases) {
-    const clearance::CampaignSpec spec = clearance::ParseCampaign(WithRig(c.rig), "bad.yaml");
-    try {
-      (void)rig::ParseRigSettings(spec.rig);
-      ADD_FAILURE() << "accepted: " << c.rig;
-    } catch (const clearance::InputError& e) {
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find("bad.yaml:"), std::string::npos) << msg;
-      EXPECT_NE(msg.find(c.expect), std::string::npos) << msg;
-      const int rig_line = static_cast<int>(std::count(kCampaign, kCampaign + std::strlen(kCampaign), '\n')) + 1;
-      EXPECT_GT(e.line(), rig_line) << msg;  // inside the rig section
-    }
-  }
-}
+// The section itself is parsed with the campaign (tests/unit/campaign/rig_section_test.cc).
 
 TEST(RigSettings, a_channel_that_is_not_on_the_plant_is_refused_before_any_node_starts) {
   const clearance::CampaignSpec spec = clearance::ParseCampaign(
       WithRig("  faults: [{kind: sensor_freeze, channel: alpha}]\n"), "bad.yaml");
   try {
-    rig::CampaignRig r(spec, rig::ParseRigSettings(spec.rig), test::TestRigNodes());
+    rig::CampaignRig r(spec, spec.rig, test::TestRigNodes());
     ADD_FAILURE() << "accepted a fault on a missing channel";
   } catch (const clearance::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("'alpha' is not a plant output"), std::string::npos) << e.what();
@@ -144,7 +118,7 @@ TEST(RigFlierFaults, a_stuck_elevator_from_the_campaign_fails_the_pitch_step_tha
       WithRig("  plant_rate_hz: 200\n  faults:\n    - {kind: actuator_stuck, channel: d_flelv_CP, start_s: 0}\n"
               "    - {kind: actuator_stuck, channel: d_pwelv_CP, start_s: 0}\n"),
       "stuck.yaml");
-  rig::CampaignRig a(clean, rig::ParseRigSettings(clean.rig), test::TestRigNodes());
+  rig::CampaignRig a(clean, clean.rig, test::TestRigNodes());
   const clearance::HilRunRecord ok = a.flier().Fly(clean.space.Nominal());
   ASSERT_EQ(ok.verdict, clearance::HilVerdict::kPass) << ok.fault << " margins " << ok.verdicts.at(0).margin << " " << ok.verdicts.at(1).margin;
   // The same rig nodes fly the faulted campaign (the faults travel in the run configuration).
@@ -152,7 +126,7 @@ TEST(RigFlierFaults, a_stuck_elevator_from_the_campaign_fails_the_pitch_step_tha
   co.dds.domain = a.domain();
   rig::RigClient client(co);
   ASSERT_TRUE(client.WaitForNodes(std::chrono::seconds(10)));
-  rig::RigFlier f(stuck, rig::ParseRigSettings(stuck.rig), client, nullptr);
+  rig::RigFlier f(stuck, stuck.rig, client, nullptr);
   const rig::RunConfig c = f.ConfigFor(stuck.space.Nominal(), 0.05, 35.0);
   ASSERT_EQ(c.faults.size(), 2u);
   EXPECT_EQ(c.faults[0].kind, rig::FaultKind::kActuatorStuck);

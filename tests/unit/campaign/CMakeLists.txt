@@ -1,1 +1,1 @@
-clearrig_add_gtest(test_campaign unit SOURCES campaign_parse_test.cc LIBS clearance_campaign)
+clearrig_add_gtest(test_campaign unit SOURCES campaign_parse_test.cc rig_section_test.cc LIBS clearance_campaign)

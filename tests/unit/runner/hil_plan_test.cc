@@ -1,6 +1,8 @@
 // hil plans: which runs a stage flies and which criteria judge them; the plan on the linear model.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 #include "clearance/runner/hil.h"
 #include "clearance/runner/method.h"
 #include "clearance/runner/methods.h"
@@ -118,6 +120,35 @@ TEST(HilPlan, pitch_steps_on_the_model_give_the_model_evaluator_verdicts) {
     EXPECT_EQ(plan.verdicts[i].margin, direct.verdicts[i].margin);
   }
   EXPECT_EQ(plan.min_margin, direct.min_margin);
+}
+
+TEST(WorstOverRuns, a_criterion_keeps_its_worst_verdict_over_the_runs_that_judge_it) {
+  // GIVEN three criteria, WHEN two runs judge criterion 0 and one run criterion 1,
+  // THEN 0 fails with the smaller margin, 1 keeps its run's verdict, 2 (never judged) is {fail, -1}.
+  WorstOverRuns w(3);
+  w.Add(0, CriterionVerdict{true, 0.4});
+  w.Add(1, CriterionVerdict{true, 0.7});
+  w.Add(0, CriterionVerdict{false, -0.2});
+  w.Add(0, CriterionVerdict{true, 0.9});
+  ASSERT_EQ(w.verdicts().size(), 3u);
+  EXPECT_FALSE(w.verdicts()[0].pass);
+  EXPECT_EQ(w.verdicts()[0].margin, -0.2);
+  EXPECT_TRUE(w.verdicts()[1].pass);
+  EXPECT_EQ(w.verdicts()[1].margin, 0.7);
+  EXPECT_FALSE(w.verdicts()[2].pass);
+  EXPECT_EQ(w.verdicts()[2].margin, -1.0);
+  EXPECT_THROW(w.Add(3, CriterionVerdict{true, 1.0}), std::out_of_range);
+}
+
+TEST(WorstOverRuns, the_first_run_is_taken_as_is_even_when_it_passes_with_a_margin_below_minus_one) {
+  // The initial {fail, -1} is a placeholder, not a run: it must not cap the first verdict.
+  WorstOverRuns w(1);
+  w.Add(0, CriterionVerdict{true, 2.5});
+  EXPECT_TRUE(w.verdicts()[0].pass);
+  EXPECT_EQ(w.verdicts()[0].margin, 2.5);
+  WorstOverRuns v(1);
+  v.Add(0, CriterionVerdict{false, -1e300});
+  EXPECT_EQ(v.verdicts()[0].margin, -1e300);
 }
 
 }  // namespace
