@@ -30,7 +30,8 @@ add_library(clearrig_rig
   rig_bus.cc
   plant_node.cc
   scas_node.cc
-  rig_client.cc)
+  rig_client.cc
+  inprocess_rig.cc)
 clearrig_set_warnings(clearrig_rig)
 target_include_directories(clearrig_rig PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(clearrig_rig PRIVATE CLEARRIG_DDS_PROFILE_PATH="${CLEARRIG_DDS_PROFILE}"

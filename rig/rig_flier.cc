@@ -12,6 +12,7 @@
 #include "clearance/util/error.h"
 #include "clearance/util/json_writer.h"
 #include "clearance/util/log.h"
+#include "rig/inprocess_rig.h"
 #include "rig/test_point.h"
 
 namespace clearrig::rig {
@@ -43,8 +44,8 @@ StepMode ToStepMode(clearance::RigStepMode m) {
   return m == clearance::RigStepMode::kRealtime ? StepMode::kRealtime : StepMode::kLockstep;
 }
 
-RigFlier::RigFlier(const clearance::CampaignSpec& spec, RigSettings settings, RigClient& client, LocalRig* local)
-    : spec_(spec), settings_(std::move(settings)), client_(client), local_(local) {
+RigFlier::RigFlier(const clearance::CampaignSpec& spec, RigSettings settings, RunPort& port)
+    : spec_(spec), settings_(std::move(settings)), port_(port) {
   law_ = dynamic_cast<const clearance::models::PiRateScas*>(spec_.scas.get());
   if (law_ == nullptr)
     throw InputError(spec_.file, 0, 0, "scas", "the rig flies PI+rate laws (rig-scas); '" + spec_.scas_name + "' is not one");
@@ -145,9 +146,9 @@ clearance::ResponseTrace RigFlier::JudgedTrace(const Recording& rec, double star
   return t;
 }
 
-void RigFlier::Heal() {
+void DdsRunPort::Heal() {
   if (client_.stopped()) return;  // stopping: the nodes go down with the rig
-  const auto timeout = std::chrono::milliseconds(static_cast<long long>(settings_.node_timeout_s * 1000));
+  const auto timeout = node_timeout_;
   if (local_ == nullptr) {
     // An attached rig is the lab's to restart; the driver's own participant is renewed, as
     // after a local restart: nodes the lab restarts are then found by a fresh participant.
@@ -165,6 +166,13 @@ void RigFlier::Heal() {
   client_.WaitForNodes(timeout, static_cast<uint32_t>(local_->plant().pid()), static_cast<uint32_t>(local_->scas().pid()));
 }
 
+std::vector<StatusSample> DdsRunPort::NodeStatuses(uint64_t run_id) const {
+  std::vector<StatusSample> out;
+  for (const auto& [id, v] : client_.nodes())
+    if (v.status.run_id == run_id) out.push_back(v.status);
+  return out;
+}
+
 clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance::HilPlan& plan) {
   using clearance::HilVerdict;
   clearance::HilRunRecord out;
@@ -179,7 +187,7 @@ clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance:
     const clearance::HilPlanRun& r = plan.runs[ri];
     RunConfig c = ConfigFor(u, r.manoeuvre);
     const auto t0 = std::chrono::steady_clock::now();
-    Recording rec = client_.Fly(std::move(c));
+    Recording rec = port_.Fly(std::move(c));
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     runs.BeginObject().Key("manoeuvre").Raw(clearance::ManoeuvreJson(r.manoeuvre));
     runs.Key("amplitude_rad").Number(r.manoeuvre.amplitude_rad).Key("steps").Int(static_cast<long long>(rec.config.num_steps));
@@ -193,7 +201,7 @@ clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance:
       out.verdict = HilVerdict::kRigFault;
       out.fault = rec.message;
       out.margin = std::numeric_limits<double>::quiet_NaN();
-      Heal();
+      port_.Heal();
       flown.push_back(std::move(rec));
       break;
     }
@@ -248,6 +256,7 @@ clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance:
   }
   clearance::JsonWriter d;
   d.BeginObject().Key("mode").String(settings_.step == clearance::RigStepMode::kLockstep ? "lockstep" : "realtime");
+  if (settings_.mode == clearance::RigMode::kInProcess) d.Key("transport").String("inprocess");
   d.Key("plant_rate_hz").Number(settings_.plant_rate_hz).Key("frame_divider").Int(settings_.frame_divider);
   d.Key("start_s").Number(settings_.start_s).Key("trace_from_s").Numbers(trace_from_s);
   d.Key("faults").BeginArray();
@@ -257,11 +266,9 @@ clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance:
   }
   d.EndArray().Key("runs").Raw(runs.str()).Key("nodes").BeginArray();
   const uint64_t last_run = flown.empty() ? 0 : flown.back().config.run_id;
-  for (const auto& [id, v] : client_.nodes()) {
-    const StatusSample& s = v.status;
-    // Loop statistics of the run flown last only: a node's status of an earlier run (or of a
-    // node that went away) would be stored as this point's figures.
-    if (s.run_id != last_run) continue;
+  // Loop statistics of the run flown last only: a node's status of an earlier run (or of a
+  // node that went away) would be stored as this point's figures.
+  for (const StatusSample& s : port_.NodeStatuses(last_run)) {
     d.BeginObject().Key("name").String(NameOf(s.name)).Key("state").String(NodeStateName(s.state));
     d.Key("loops").Int(static_cast<long long>(s.loops)).Key("late_loops").Int(static_cast<long long>(s.late_loops));
     d.Key("overruns").Int(static_cast<long long>(s.overruns));
@@ -274,6 +281,13 @@ clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance:
 }
 
 CampaignRig::CampaignRig(const clearance::CampaignSpec& spec, RigSettings settings, const RigStartOptions& options) {
+  if (settings.mode == clearance::RigMode::kInProcess) {  // software in the loop: no DDS, no nodes
+    domain_ = -1;
+    port_ = std::make_unique<InProcessRunPort>(options.stop);
+    flier_ = std::make_unique<RigFlier>(spec, settings, *port_);
+    clearance::log::Info("rig: in-process (mode inprocess: plant and SCAS stepped in this process, no DDS)");
+    return;
+  }
   if (options.domain >= 0) {
     domain_ = options.domain;
   } else if (settings.domain >= 0) {
@@ -293,7 +307,10 @@ CampaignRig::CampaignRig(const clearance::CampaignSpec& spec, RigSettings settin
   co.progress_timeout = std::chrono::milliseconds(static_cast<long long>(settings.progress_timeout_s * 1000));
   co.stop = options.stop;
   client_ = std::make_unique<RigClient>(co);
-  flier_ = std::make_unique<RigFlier>(spec, settings, *client_, nullptr);  // validates before any node starts
+  auto port = std::make_unique<DdsRunPort>(*client_, co.node_timeout);
+  DdsRunPort* dds_port = port.get();
+  port_ = std::move(port);
+  flier_ = std::make_unique<RigFlier>(spec, settings, *port_);  // validates before any node starts
   if (!settings.attach()) {
     LocalRigOptions lo;
     lo.plant_exe = options.plant_exe.empty() ? DefaultNodeExe("rig-plant") : options.plant_exe;
@@ -301,7 +318,7 @@ CampaignRig::CampaignRig(const clearance::CampaignSpec& spec, RigSettings settin
     lo.dds = dds;
     lo.realtime_priority = settings.realtime_priority;
     local_ = std::make_unique<LocalRig>(lo);
-    flier_->set_local(local_.get());
+    dds_port->set_local(local_.get());
   }
   const bool up = client_->WaitForNodes(co.node_timeout);
   if (!up && client_->stopped()) throw std::runtime_error("rig: interrupted while waiting for rig-plant and rig-scas");
@@ -314,6 +331,7 @@ CampaignRig::CampaignRig(const clearance::CampaignSpec& spec, RigSettings settin
 
 CampaignRig::~CampaignRig() {
   flier_.reset();
+  port_.reset();
   if (local_ && client_) client_->ShutdownNodes();
   local_.reset();   // waits for the nodes, then SIGTERM/SIGKILL
   client_.reset();

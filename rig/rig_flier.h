@@ -17,6 +17,7 @@
 #include "clearance/util/yaml_view.h"
 #include "rig/domain_lease.h"
 #include "rig/rig_client.h"
+#include "rig/run_port.h"
 
 namespace clearrig::rig {
 
@@ -38,13 +39,11 @@ class RigFlier final : public clearance::PointFlier {
  public:
   /// Throws clearance::InputError when the law is not a PI+rate law, a channel named in the
   /// settings does not exist, or the test point cannot be flown (IDL bounds).
-  RigFlier(const clearance::CampaignSpec& spec, RigSettings settings, RigClient& client, LocalRig* local);
+  RigFlier(const clearance::CampaignSpec& spec, RigSettings settings, RunPort& port);
 
   clearance::HilRunRecord Fly(const Eigen::VectorXd& u, const clearance::HilPlan& plan) override;
   /// Fly(u, plan) with the plan of a stage without `manoeuvres` (pitch steps, DefaultHilPlan).
   clearance::HilRunRecord Fly(const Eigen::VectorXd& u) { return Fly(u, default_plan_); }
-  /// The local nodes to restart after a rig fault (null: attached rig, nothing restarted).
-  void set_local(LocalRig* local) { local_ = local; }
 
   /// The run configuration of uncertain point u for a step of `amplitude_rad` flown for
   /// `duration_s` after the start. Throws std::invalid_argument.
@@ -58,14 +57,35 @@ class RigFlier final : public clearance::PointFlier {
   static clearance::ResponseTrace JudgedTrace(const Recording& rec, double start_s);
 
  private:
-  void Heal();
-
   const clearance::CampaignSpec& spec_;
   RigSettings settings_;
-  RigClient& client_;
-  LocalRig* local_;
+  RunPort& port_;
   const clearance::models::PiRateScas* law_ = nullptr;
   clearance::HilPlan default_plan_;
+};
+
+/// The RunPort of a rig on Fast DDS: runs flown by a RigClient; after a rig fault the driver's
+/// participant is renewed and the local nodes (when there are) restarted. Not copyable.
+class DdsRunPort final : public RunPort {
+ public:
+  /// Flies on `client`'s rig; `node_timeout` bounds the wait for the nodes after a heal.
+  DdsRunPort(RigClient& client, std::chrono::milliseconds node_timeout) : client_(client), node_timeout_(node_timeout) {}
+  /// The local nodes to restart after a rig fault (null: attached rig, nothing restarted).
+  void set_local(LocalRig* local) { local_ = local; }
+
+  /// RigClient::Fly.
+  Recording Fly(RunConfig config) override { return client_.Fly(std::move(config)); }
+  /// Restarts the local nodes (if any), renews the driver's participant, waits for the nodes.
+  void Heal() override;
+  /// RigClient::stopped.
+  bool stopped() const override { return client_.stopped(); }
+  /// The last status of every node that reported run `run_id`.
+  std::vector<StatusSample> NodeStatuses(uint64_t run_id) const override;
+
+ private:
+  RigClient& client_;
+  std::chrono::milliseconds node_timeout_;
+  LocalRig* local_ = nullptr;
 };
 
 /// Where the rig nodes and the profile come from.
@@ -77,8 +97,9 @@ struct RigStartOptions {
   const std::atomic<bool>* stop = nullptr;  ///< SIGTERM: rig waits and runs return at once
 };
 
-/// The rig of one campaign: local nodes (stopped on destruction) or an attached rig, the driver
-/// participant and the flier. Not copyable.
+/// The rig of one campaign: local nodes (stopped on destruction), an attached rig (both with the
+/// driver participant) or the in-process rig (mode inprocess: no DDS, no nodes), and the flier.
+/// Not copyable.
 class CampaignRig {
  public:
   /// Starts (or attaches to) the rig and waits for both nodes. Throws std::runtime_error when
@@ -90,7 +111,7 @@ class CampaignRig {
   CampaignRig& operator=(const CampaignRig&) = delete;
 
   RigFlier& flier() { return *flier_; }    ///< the flier
-  int domain() const { return domain_; }   ///< DDS domain in use
+  int domain() const { return domain_; }   ///< DDS domain in use (-1: in-process rig)
   LocalRig* local() { return local_.get(); }  ///< the local nodes (null when attached)
 
  private:
@@ -98,6 +119,7 @@ class CampaignRig {
   DomainLease lease_;  // held while a local rig uses a domain it chose
   std::unique_ptr<LocalRig> local_;
   std::unique_ptr<RigClient> client_;
+  std::unique_ptr<RunPort> port_;  // DdsRunPort on client_, or InProcessRunPort
   std::unique_ptr<RigFlier> flier_;
 };
 

@@ -32,10 +32,15 @@ RigSection ParseRigSection(const YamlView& rig) {
   if (!rig.node().IsDefined() || rig.node().IsNull()) return s;
   if (!rig.IsMap()) throw rig.Error("expected a map of rig settings (see docs/campaign.md)");
   s.node = rig;
-  s.mode = rig.Has("mode") && rig.Get("mode").AsEnum({"local", "attach"}) == "attach" ? RigMode::kAttach : RigMode::kLocal;
+  if (rig.Has("mode")) {
+    const std::string mode = rig.Get("mode").AsEnum({"local", "attach", "inprocess"});
+    s.mode = mode == "attach" ? RigMode::kAttach : mode == "inprocess" ? RigMode::kInProcess : RigMode::kLocal;
+  }
   s.domain = static_cast<int>(rig.Int("domain", -1, 0, 232));
   s.step = rig.Has("step") && rig.Get("step").AsEnum({"lockstep", "realtime"}) == "realtime" ? RigStepMode::kRealtime
                                                                                              : RigStepMode::kLockstep;
+  if (s.mode == RigMode::kInProcess && s.step == RigStepMode::kRealtime)
+    throw rig.Get("step").Error("mode inprocess flies lockstep only (real time needs the rig's nodes: mode local or attach)");
   s.plant_rate_hz = rig.Double("plant_rate_hz", 1000.0);
   if (!(s.plant_rate_hz >= 10.0 && s.plant_rate_hz <= 20000.0)) throw rig.Get("plant_rate_hz").Error("expected 10 <= plant_rate_hz <= 20000");
   s.frame_divider = static_cast<int>(rig.Int("frame_divider", 1, 1, 1000));

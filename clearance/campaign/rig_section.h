@@ -18,6 +18,7 @@ namespace clearance {
 enum class RigMode {
   kLocal,   ///< `clearance run` starts rig-plant and rig-scas and stops them at the end
   kAttach,  ///< a rig already on the DDS domain (a lab with real hardware)
+  kInProcess,  ///< software in the loop: the plant and SCAS code stepped in this process, no DDS (lockstep)
 };
 
 /// How the plant steps.

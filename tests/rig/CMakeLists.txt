@@ -1,6 +1,6 @@
 # Rig tests (label rig): real rig-plant / rig-scas processes on the loopback profile.
 clearrig_add_gtest(test_rig rig
-  SOURCES rig_lockstep_test.cc rig_fault_injection_test.cc rig_offline_test.cc rig_trace_gaps_test.cc
+  SOURCES rig_lockstep_test.cc rig_fault_injection_test.cc rig_offline_test.cc rig_trace_gaps_test.cc rig_inprocess_lockstep_test.cc
   LIBS clearrig_rig clearance_models
   TIMEOUT 240)
 target_compile_definitions(test_rig PRIVATE CLEARRIG_RIG_PLANT="$<TARGET_FILE:rig-plant>"
@@ -11,7 +11,7 @@ add_dependencies(test_rig rig-plant rig-scas)
 # The rig behind hil stages (campaign rig section, RigFlier, CampaignRig): its own process, so
 # its own DDS domain next to test_rig's.
 clearrig_add_gtest(test_rig_campaign rig
-  SOURCES rig_flier_test.cc rig_campaign_cli_test.cc rig_manoeuvre_test.cc
+  SOURCES rig_flier_test.cc rig_campaign_cli_test.cc rig_manoeuvre_test.cc rig_inprocess_test.cc
   LIBS clearrig_rig_campaign clearance_campaign clearrig_db SQLite::SQLite3 nlohmann_json::nlohmann_json
   TIMEOUT 300)
 target_compile_definitions(test_rig_campaign PRIVATE CLEARRIG_RIG_PLANT="$<TARGET_FILE:rig-plant>"

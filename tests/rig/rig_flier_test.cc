@@ -126,7 +126,8 @@ TEST(RigFlierFaults, a_stuck_elevator_from_the_campaign_fails_the_pitch_step_tha
   co.dds.domain = a.domain();
   rig::RigClient client(co);
   ASSERT_TRUE(client.WaitForNodes(std::chrono::seconds(10)));
-  rig::RigFlier f(stuck, stuck.rig, client, nullptr);
+  rig::DdsRunPort port(client, std::chrono::seconds(10));
+  rig::RigFlier f(stuck, stuck.rig, port);
   const rig::RunConfig c = f.ConfigFor(stuck.space.Nominal(), 0.05, 35.0);
   ASSERT_EQ(c.faults.size(), 2u);
   EXPECT_EQ(c.faults[0].kind, rig::FaultKind::kActuatorStuck);

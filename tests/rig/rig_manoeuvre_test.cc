@@ -170,7 +170,8 @@ TEST_F(RigManoeuvreTest, weakened_elevators_fail_the_sweep_criterion_that_the_mo
   co.dds.domain = suite_.rig->domain();
   rig::RigClient client(co);
   ASSERT_TRUE(client.WaitForNodes(std::chrono::seconds(10)));
-  rig::RigFlier flier(weak, weak.rig, client, nullptr);
+  rig::DdsRunPort port(client, std::chrono::seconds(10));
+  rig::RigFlier flier(weak, weak.rig, port);
   const clearance::HilPlan plan = StagePlan(weak);
   const Eigen::VectorXd u = weak.space.Nominal();
   // WHEN flown

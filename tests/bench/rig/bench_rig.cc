@@ -35,6 +35,7 @@
 #include "clearance/models/pi_rate_scas.h"
 #include "rig/dds_node.h"
 #include "rig/loop_stats.h"
+#include "rig/inprocess_rig.h"
 #include "rig/rig_client.h"
 #include "rig/test_point.h"
 #include "tests/dds/test_domain.h"
@@ -429,6 +430,24 @@ int main(int argc, char** argv) {
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return runs[a].steps_per_s < runs[b].steps_per_s; });
   const LockstepFigures& rig_fig = runs[order[order.size() / 2]];
 
+  // The in-process transport (mode inprocess): the same run, PlantEmulator + ScasStepper in this
+  // process; wall time of InProcessRunPort::Fly including its setup (ZOH discretisation), median.
+  std::vector<double> inproc_rate;
+  bool inproc_identical = true;
+  {
+    rig::InProcessRunPort port;
+    const rig::RunConfig c = QtwPoint(steps, rig::StepMode::kLockstep, 1000.0);
+    for (int r = 0; r < std::max(reps, 5); ++r) {
+      const auto t0 = Clock::now();
+      const rig::Recording rec = port.Fly(c);
+      const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+      inproc_rate.push_back(static_cast<double>(steps) / wall);
+      inproc_identical = inproc_identical && rec.outcome == rig::RunOutcome::kCompleted && rig::BitIdentical(rec, first);
+    }
+    std::sort(inproc_rate.begin(), inproc_rate.end());
+  }
+  const double inproc = inproc_rate[inproc_rate.size() / 2];
+
   RealtimeFigures rt[2];
   if (!no_rt) {
     for (int i = 0; i < 2; ++i) rt[i] = FlyRealtime(client, rates[i], rt_seconds);
@@ -459,6 +478,16 @@ int main(int argc, char** argv) {
   }
   std::printf("lockstep runs bit-identical: %s; goal >= 10000 steps/s: %s\n", identical ? "yes" : "NO",
               rig_fig.steps_per_s >= 10000 ? "met" : "missed");
+  std::printf("\nIn-process transport (rig mode inprocess; same run, median of %zu, wall incl. setup)\n", inproc_rate.size());
+  std::printf("| path | steps/s |\n|---|---|\n");
+  std::printf("| in-process lockstep (PlantEmulator + ScasStepper, no transport) | %.0f |\n", inproc);
+  std::printf("| DDS rig lockstep, in the loop (median run) | %.0f |\n", rig_fig.steps_per_s);
+  std::printf("| DDS rig lockstep, Fly wall incl. setup (median run) | %.0f |\n", static_cast<double>(steps) / rig_fig.wall_s);
+  std::printf("| bare pipe ping-pong (round trips/s, the multi-process floor) | %.0f |\n", pipe.per_s);
+  std::printf("ratios: in-process / DDS lockstep %.1f (in the loop), %.1f (wall); in-process / pipe floor %.1f; "
+              "in-process frames bit-identical to the DDS run: %s; goal >= 20x DDS lockstep: %s\n",
+              inproc / rig_fig.steps_per_s, inproc * rig_fig.wall_s / static_cast<double>(steps), inproc / pipe.per_s,
+              inproc_identical ? "yes" : "NO", inproc >= 20.0 * rig_fig.steps_per_s ? "met" : "missed");
   if (!no_rt) {
     std::printf("\nReal time (%.1f s each; lateness = wake-up - absolute deadline)\n", rt_seconds);
     std::printf("| rate | bare clock_nanosleep (1 ns slack) p50 / p99 (us) | rig-plant p50 / p99 (us) | ratio p50 / p99 | "

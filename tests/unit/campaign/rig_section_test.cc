@@ -125,5 +125,19 @@ TEST(RigSection, bad_rig_sections_name_the_field_and_line) {
   }
 }
 
+TEST(RigSection, mode_inprocess_is_a_lockstep_rig_and_refuses_real_time_at_the_step_key) {
+  const CampaignSpec spec = ParseCampaign(WithRig("  mode: inprocess\n"), "sil.yaml");
+  EXPECT_EQ(spec.rig.mode, RigMode::kInProcess);
+  EXPECT_FALSE(spec.rig.attach());
+  EXPECT_EQ(spec.rig.step, RigStepMode::kLockstep);
+  try {
+    (void)ParseCampaign(WithRig("  mode: inprocess\n  step: realtime\n"), "sil.yaml");
+    ADD_FAILURE() << "accepted a real-time in-process rig";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "rig.step") << e.what();
+    EXPECT_NE(std::string(e.what()).find("lockstep only"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace clearance
