@@ -10,6 +10,7 @@
 #include <cstring>
 #include <thread>
 
+#include "rig/node_lifecycle.h"
 #include "rig/rig_nodes.h"
 
 namespace clearrig::rig {
@@ -47,16 +48,16 @@ class PlantNode {
         while (bus_.Take(c)) {
           last_activity = Clock::now();
           plant_.Configure(c);
-          configured_ = true;
           status_.run_id = c.run_id;
           // READY only once the frame topics are matched both ways (bounded wait): frames
           // written before a volatile reader matched would be lost.
           bus_.WaitMatched(opt_.step_timeout, &stop_);
-          SetState(NodeState::kReady, kFaultNone, "configured");
+          life_.Configure(c.run_id);
+          Announce("configured");
         }
       } catch (const std::exception& e) {
-        configured_ = false;
-        SetState(NodeState::kFault, kFaultBadConfig, e.what());
+        life_.Refuse(kFaultBadConfig);
+        Announce(e.what());
       }
       ControlMsg m;
       while (bus_.Take(m)) {
@@ -66,29 +67,19 @@ class PlantNode {
       MaybeStatus();
       if (opt_.idle_exit_s > 0 && Clock::now() - last_activity > std::chrono::duration<double>(opt_.idle_exit_s)) break;
     }
-    SetState(NodeState::kUnconfigured, kFaultNone, "exiting");
+    life_.Exit();
+    Announce("exiting");
     return 0;
   }
 
  private:
   void Handle(const ControlMsg& m) {
-    switch (m.command) {
-      case RunCommand::kShutdown: shutdown_ = true; break;
-      case RunCommand::kReset:
-        configured_ = false;
-        SetState(NodeState::kUnconfigured, kFaultNone, "reset");
-        break;
-      case RunCommand::kAbort:
-      case RunCommand::kStop:
-        // Only for the configured run (an ABORT of an older run must not touch a new one).
-        if (configured_ && (m.run_id == 0 || m.run_id == plant_.config().run_id)) {
-          SetState(NodeState::kReady, kFaultNone, "ready");
-        }
-        break;
-      case RunCommand::kStart:
-        if (configured_ && status_.state == NodeState::kReady && m.run_id == plant_.config().run_id) Fly();
-        break;
-      case RunCommand::kNone: break;
+    switch (life_.OnControl(m)) {  // the shared lifecycle (rig/node_lifecycle.h)
+      case NodeLifecycle::Action::kShutdown: shutdown_ = true; break;
+      case NodeLifecycle::Action::kReset: Announce("reset"); break;
+      case NodeLifecycle::Action::kStopRun: Announce("ready"); break;
+      case NodeLifecycle::Action::kStart: Fly(); break;
+      case NodeLifecycle::Action::kNone: break;
     }
   }
 
@@ -96,7 +87,8 @@ class PlantNode {
     plant_.Configure(RunConfig(plant_.config()));  // fresh state for every START (setup: may allocate)
     status_.run_id = plant_.config().run_id;
     stats_.Reset();
-    SetState(NodeState::kRunning, kFaultNone, "running");
+    life_.Start();
+    Announce("running");
     // Frames written before discovery matched SCAS and driver would be lost (volatile).
     bus_.WaitMatched(opt_.step_timeout, &stop_);
     const bool lockstep = plant_.config().mode == StepMode::kLockstep;
@@ -269,7 +261,8 @@ class PlantNode {
     // A finished, diverged or aborted run returns to ready; a rig fault is reported as fault
     // (the driver's ABORT returns the node to ready).
     const bool rig_fault = code == kFaultScasSilent || code == kFaultTraceLost || code == kFaultLoopStall;
-    SetState(rig_fault ? NodeState::kFault : NodeState::kReady, code, msg);
+    life_.End(rig_fault, code);
+    Announce(msg);
     // Only then remove the deadline monitor: deleting a reader waits for the participant's
     // event thread, which can be stuck for ~1 s sending to a SCAS that was killed while holding
     // its shared-memory port lock (seen in CI: the verdict came 1 s late). Commands that arrive
@@ -335,9 +328,10 @@ class PlantNode {
     return stop_;
   }
 
-  void SetState(NodeState s, uint32_t code, const std::string& msg) {
-    status_.state = s;
-    status_.fault_code = code;
+  // Publishes the lifecycle's state and fault code with `msg`.
+  void Announce(const std::string& msg) {
+    status_.state = life_.state();
+    status_.fault_code = life_.fault_code();
     CopyName(msg, status_.message);
     PublishStatus(nullptr);
   }
@@ -392,7 +386,7 @@ class PlantNode {
     return std::max(kSilentDeadlines, static_cast<int>(std::ceil(kSilentMinS / deadline_s)));
   }
   StatusSample status_;
-  bool configured_ = false;
+  NodeLifecycle life_;
   bool shutdown_ = false;
   Clock::time_point last_status_{};
 };

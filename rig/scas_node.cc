@@ -3,6 +3,7 @@
 #include <array>
 #include <thread>
 
+#include "rig/node_lifecycle.h"
 #include "rig/rig_nodes.h"
 
 namespace clearrig::rig {
@@ -21,7 +22,7 @@ class ScasNode {
 
   int Run() {
     auto last_activity = Clock::now();
-    SetState(NodeState::kUnconfigured, kFaultNone, "started");
+    Announce("started");
     while (!stop_ && !shutdown_) {
       bus_.WaitSensors(std::chrono::milliseconds(20));
       const auto now = Clock::now();
@@ -35,7 +36,6 @@ class ScasNode {
           last_activity = now;
           scas_.Configure(c);
           config_ = c;
-          configured_ = true;
           pilots_.fill(PilotSample{});
           pilot_valid_.fill(false);
           status_.run_id = c.run_id;
@@ -46,37 +46,38 @@ class ScasNode {
           // READY only once the frame topics are matched both ways (bounded wait): frames
           // written before a volatile reader matched would be lost.
           bus_.WaitMatched(opt_.step_timeout, &stop_);
-          SetState(NodeState::kReady, kFaultNone, "configured");
+          life_.Configure(c.run_id);
+          Announce("configured");
         }
       } catch (const std::exception& e) {
-        configured_ = false;
-        SetState(NodeState::kFault, kFaultBadConfig, e.what());
+        life_.Refuse(kFaultBadConfig);
+        Announce(e.what());
       }
       ControlMsg m;
       while (bus_.Take(m)) {
         last_activity = now;
-        if (m.command == RunCommand::kShutdown) shutdown_ = true;
-        if (m.command == RunCommand::kReset) {
-          configured_ = false;
-          SetState(NodeState::kUnconfigured, kFaultNone, "reset");
-        }
-        if ((m.command == RunCommand::kAbort || m.command == RunCommand::kStop) && configured_ &&
-            (m.run_id == 0 || m.run_id == config_.run_id)) {
-          scas_.Configure(config_);
-          SetState(NodeState::kReady, kFaultNone, "ready");
-        }
-        if (m.command == RunCommand::kStart && configured_ && m.run_id == config_.run_id &&
-            status_.state == NodeState::kReady) {
-          // The first frame of the run may already have started it; otherwise start now.
-          status_.run_id = config_.run_id;
-          SetState(NodeState::kRunning, kFaultNone, "running");
+        switch (life_.OnControl(m)) {  // the shared lifecycle (rig/node_lifecycle.h)
+          case NodeLifecycle::Action::kShutdown: shutdown_ = true; break;
+          case NodeLifecycle::Action::kReset: Announce("reset"); break;
+          case NodeLifecycle::Action::kStopRun:
+            scas_.Configure(config_);
+            Announce("ready");
+            break;
+          case NodeLifecycle::Action::kStart:
+            // The first frame of the run may already have started it; otherwise start now.
+            status_.run_id = config_.run_id;
+            life_.Start();
+            Announce("running");
+            break;
+          case NodeLifecycle::Action::kNone: break;
         }
       }
       Pump();
       if (Clock::now() - last_status_ >= opt_.status_period) PublishStatus();
       if (opt_.idle_exit_s > 0 && Clock::now() - last_activity > std::chrono::duration<double>(opt_.idle_exit_s)) break;
     }
-    SetState(NodeState::kUnconfigured, kFaultNone, "exiting");
+    life_.Exit();
+    Announce("exiting");
     return 0;
   }
 
@@ -85,11 +86,12 @@ class ScasNode {
   void Pump() {
     TakePilots();
     SensorSample s;
-    while (configured_ && bus_.Take(s)) {
+    while (life_.configured() && bus_.Take(s)) {
       if (s.run_id != config_.run_id) continue;
-      if (status_.state == NodeState::kReady) {
+      if (life_.FrameStarts(s.run_id)) {
         status_.run_id = config_.run_id;
-        SetState(NodeState::kRunning, kFaultNone, "running");
+        life_.Start();
+        Announce("running");
       }
       const PilotSample* pilot = FindPilot(s.pilot_step);
       const auto deadline = Clock::now() + opt_.step_timeout;
@@ -99,7 +101,8 @@ class ScasNode {
         pilot = FindPilot(s.pilot_step);
       }
       if (pilot == nullptr) {
-        SetState(NodeState::kFault, kFaultPilotMissing, "pilot command missing");
+        life_.Fault(kFaultPilotMissing);
+        Announce("pilot command missing");
         continue;
       }
       if (!answer_matched_) {  // once per process: the plant's actuator reader (bounded wait)
@@ -113,7 +116,8 @@ class ScasNode {
       status_.step = s.step;
       if (s.step + static_cast<uint64_t>(config_.frame_divider) >= config_.num_steps) {
         scas_.Configure(config_);  // fresh law state for the next run (end of run: may allocate)
-        SetState(NodeState::kReady, kFaultNone, "done");
+        life_.End(false, kFaultNone);
+        Announce("done");
       }
       const auto now = Clock::now();
       if (now - last_liveliness_ > std::chrono::milliseconds(100)) {
@@ -137,9 +141,10 @@ class ScasNode {
     return pilot_valid_[slot] && pilots_[slot].step == step ? &pilots_[slot] : nullptr;
   }
 
-  void SetState(NodeState s, uint32_t code, const std::string& msg) {
-    status_.state = s;
-    status_.fault_code = code;
+  // Publishes the lifecycle's state and fault code with `msg`.
+  void Announce(const std::string& msg) {
+    status_.state = life_.state();
+    status_.fault_code = life_.fault_code();
     CopyName(msg, status_.message);
     PublishStatus();
   }
@@ -156,7 +161,7 @@ class ScasNode {
   RigBus bus_;
   ScasStepper scas_;
   RunConfig config_;
-  bool configured_ = false;
+  NodeLifecycle life_;
   bool shutdown_ = false;
   bool answer_matched_ = false;
   uint64_t steps_ = 0;

@@ -64,7 +64,12 @@ std::vector<pid_t> ChildrenNamed(pid_t parent, const std::string& comm) {
     const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
     if (pid <= 0) continue;
     std::ifstream in("/proc/" + std::string(e->d_name) + "/stat");
-    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string stat;
+    try {  // a process that exits while its stat is read fails the read with ESRCH: skip it
+      stat.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    } catch (const std::exception&) {
+      continue;
+    }
     const auto l = stat.find('('), r = stat.rfind(')');
     if (l == std::string::npos || r == std::string::npos) continue;
     const std::string name = stat.substr(l + 1, r - l - 1);

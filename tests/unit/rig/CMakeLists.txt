@@ -1,5 +1,5 @@
 # Rig core without transport (label unit): plant emulator noise, the one PRNG, real-time
 # allocation counts. No DDS participant is created here.
-clearrig_add_gtest(test_rig_core unit SOURCES rig_random_test.cc LIBS clearrig_rig_sim)
+clearrig_add_gtest(test_rig_core unit SOURCES rig_random_test.cc node_lifecycle_test.cc LIBS clearrig_rig_sim)
 # Its own binary: it replaces the global operator new to count allocations.
 clearrig_add_gtest(test_rig_rt unit SOURCES rig_rt_alloc_test.cc LIBS clearrig_rig_sim)

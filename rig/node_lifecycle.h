@@ -1,0 +1,95 @@
+#pragma once
+// The lifecycle both rig nodes follow (rig-plant and rig-scas; ros2_control style), written
+// once: unconfigured -> ready (a configuration accepted) -> running (START of the configured
+// run; the SCAS also on the run's first sensor frame) -> ready (run done, STOP/ABORT of the
+// configured run) | fault (a refused configuration, a rig fault); RESET -> unconfigured from
+// any state. Pure state, no transport: the node publishes the status after each transition.
+
+#include <cstdint>
+
+#include "rig/rig_types.h"
+
+namespace clearrig::rig {
+
+/// One node's lifecycle state. Every method is real-time safe (no allocation, no exception).
+/// Copyable value type.
+class NodeLifecycle {
+ public:
+  /// What a control message asks of the node once the lifecycle has applied it.
+  enum class Action {
+    kNone,      ///< nothing (not for this node's configured run, or not allowed in this state)
+    kStart,     ///< fly the configured run (the node calls Start())
+    kStopRun,   ///< the configured run was stopped: now ready (the node resets its run state)
+    kReset,     ///< unconfigured now
+    kShutdown,  ///< exit
+  };
+
+  /// Current state.
+  NodeState state() const { return state_; }
+  /// Fault code of the last transition (0 unless it went to fault or ended a run with one).
+  uint32_t fault_code() const { return fault_code_; }
+  /// True while a configuration is held (from Configure to Reset / Refuse).
+  bool configured() const { return configured_; }
+  /// Run id of the configuration held.
+  uint64_t run_id() const { return run_id_; }
+
+  /// A configuration for run `run_id` was accepted: ready.
+  void Configure(uint64_t run_id) {
+    configured_ = true;
+    run_id_ = run_id;
+    Set(NodeState::kReady, 0);
+  }
+  /// A configuration was refused: fault with `code`, nothing configured.
+  void Refuse(uint32_t code) {
+    configured_ = false;
+    Set(NodeState::kFault, code);
+  }
+  /// Applies control message `m`: SHUTDOWN; RESET (-> unconfigured); STOP / ABORT of the
+  /// configured run or of run 0 (-> ready; an ABORT of an older run must not touch a new one);
+  /// START of the configured run while ready (the node then flies it and calls Start()).
+  Action OnControl(const ControlMsg& m) {
+    switch (m.command) {
+      case RunCommand::kShutdown:
+        return Action::kShutdown;
+      case RunCommand::kReset:
+        configured_ = false;
+        Set(NodeState::kUnconfigured, 0);
+        return Action::kReset;
+      case RunCommand::kAbort:
+      case RunCommand::kStop:
+        if (!configured_ || (m.run_id != 0 && m.run_id != run_id_)) return Action::kNone;
+        Set(NodeState::kReady, 0);
+        return Action::kStopRun;
+      case RunCommand::kStart:
+        return configured_ && state_ == NodeState::kReady && m.run_id == run_id_ ? Action::kStart : Action::kNone;
+      case RunCommand::kNone:
+        break;
+    }
+    return Action::kNone;
+  }
+  /// True when a sensor frame of run `run_id` starts the run (configured, ready, same run).
+  bool FrameStarts(uint64_t run_id) const {
+    return configured_ && state_ == NodeState::kReady && run_id == run_id_;
+  }
+  /// The configured run starts: running.
+  void Start() { Set(NodeState::kRunning, 0); }
+  /// The run ended: ready with `code` (0: done; a diverged or aborted run keeps its code), or
+  /// fault with `code` when `rig_fault`.
+  void End(bool rig_fault, uint32_t code) { Set(rig_fault ? NodeState::kFault : NodeState::kReady, code); }
+  /// A rig fault outside a run's end (the SCAS: a frame's pilot command never arrived).
+  void Fault(uint32_t code) { Set(NodeState::kFault, code); }
+  /// The node exits: unconfigured.
+  void Exit() { Set(NodeState::kUnconfigured, 0); }
+
+ private:
+  void Set(NodeState s, uint32_t code) {
+    state_ = s;
+    fault_code_ = code;
+  }
+  NodeState state_ = NodeState::kUnconfigured;
+  uint32_t fault_code_ = 0;
+  bool configured_ = false;
+  uint64_t run_id_ = 0;
+};
+
+}  // namespace clearrig::rig
