@@ -1,8 +1,8 @@
 #pragma once
-// The rig behind the runner's `hil` stages: RigFlier (flies one
-// uncertain point on rig-plant + rig-scas over DDS and judges each run's criteria on the
-// recorded traces through the core's hil plan) and CampaignRig (a local rig started for the
-// campaign, or an attached one).
+// The rig behind the runner's `hil` stages: RigFlier (flies one uncertain point through a
+// RunPort -- rig-plant + rig-scas over DDS, or the in-process rig -- and judges each run's
+// criteria on the recorded traces through the core's hil plan), DdsRunPort, and CampaignRig (a
+// local rig started for the campaign, an attached one, or the in-process rig).
 
 #include <map>
 #include <memory>
@@ -30,7 +30,7 @@ FaultKind ToFaultKind(clearance::RigFaultKind k);
 /// The rig's step mode of the campaign's.
 StepMode ToStepMode(clearance::RigStepMode m);
 
-/// Flies campaign points on a rig: the point's plant and gains (PointConfig), each manoeuvre of
+/// Flies campaign points on a rig through a RunPort (rig/run_port.h): the point's plant and gains (PointConfig), each manoeuvre of
 /// the stage's plan (pitch steps, doublets, sweeps; clearance::HilPlan), the campaign's
 /// sensors/actuators/faults. Each trace is judged on the true attitude (C x + D u of the plant)
 /// by the core (clearance::JudgeFlownRun); the stored trace is every run's, downsampled, one

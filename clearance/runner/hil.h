@@ -2,8 +2,9 @@
 // The rig side of the `hil` method: the plan of manoeuvres a stage flies at each point, the
 // judging of a flown run, and something that flies one parameter point on a HIL rig and
 // returns the judged run with its trace. The flier is implemented by clearrig::rig::RigFlier
-// (rig/), which configures rig-plant, waits for both nodes, flies each manoeuvre over DDS and
-// judges the recorded trace with JudgeFlownRun. The core never sees DDS.
+// (rig/), which flies each manoeuvre through a rig port (rig-plant and rig-scas over DDS, or
+// the in-process rig) and judges the recorded trace with JudgeFlownRun; the worst verdict over
+// a point's runs is WorstOverRuns, for the rig and the model alike. The core never sees DDS.
 
 #include <algorithm>
 #include <cstdint>
