@@ -1,7 +1,7 @@
 // Proves the rig's real-time step methods allocate nothing: global operator new is counted in
 // this binary. The run is a full lockstep flight of PlantEmulator and ScasStepper (the order
-// rig-plant and rig-scas use) with noise, delays, limits and faults on, so every branch of the
-// step code that a campaign can switch on is exercised while counting.
+// rig-plant and rig-scas use) with noise, delays, limits and one fault of every kind on, so every
+// branch of the step code that a campaign can switch on is exercised while counting.
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -60,6 +60,8 @@ RunConfig NoisyFaultyQtwRun(uint64_t steps) {
   c.faults.push_back(FaultSpec{FaultKind::kActuatorLoss, 0, 600, 900, 0.5});
   c.faults.push_back(FaultSpec{FaultKind::kFrameDrop, 0, 1000, 1010, 0.0});
   c.faults.push_back(FaultSpec{FaultKind::kFrameDelay, 0, 1200, 1400, 3.0});
+  c.faults.push_back(FaultSpec{FaultKind::kSensorDropout, c.theta_output, 1600, 1650, 0.0});
+  c.faults.push_back(FaultSpec{FaultKind::kActuatorStuck, 1, 1800, 2000, 0.0});
   return c;
 }
 
