@@ -18,7 +18,7 @@
 #include "clearance/criteria/manoeuvre.h"
 #include "clearance/runner/hil.h"
 #include "clearance/util/error.h"
-#include "db/queries.h"
+#include "web/json_reader.h"
 #include "rig/rig_flier.h"
 #include "tests/rig/campaign_rig_fixture.h"
 
@@ -136,7 +136,7 @@ int RunCampaign(const std::string& yaml, const std::string& name, const std::str
 /// The stored hil runs of the campaign's first stage, without what a transport may change
 /// (wall times, node statistics, run ids, the transport's name).
 std::vector<nlohmann::json> StoredRuns(const std::string& db) {
-  clearrig::db::Reader reader(db);
+  clearrig::web::JsonReader reader(db);
   const auto runs = reader.HilRuns(1, 1, 10, 0);
   std::vector<nlohmann::json> out;
   if (!runs) return out;
