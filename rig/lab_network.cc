@@ -132,7 +132,9 @@ void ApplyLabNetwork(const LabNetwork& net, eprosima::fastdds::dds::DomainPartic
   }
   auto udp = proto ? std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*proto)
                    : std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-  udp->interfaceWhiteList = {net.interface};
+  // Fast DDS sends to a participant of the same host on 127.0.0.1 (it rewrites local locators
+  // to localhost), so the transport listens on loopback too; other hosts reach the lab address.
+  udp->interfaceWhiteList = {net.interface, "127.0.0.1"};
   udp->maxInitialPeersRange = 32;
   transports.push_back(udp);
   qos.transport().use_builtin_transports = false;
