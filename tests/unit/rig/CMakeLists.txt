@@ -3,3 +3,5 @@
 clearrig_add_gtest(test_rig_core unit SOURCES rig_random_test.cc node_lifecycle_test.cc LIBS clearrig_rig_sim)
 # Its own binary: it replaces the global operator new to count allocations.
 clearrig_add_gtest(test_rig_rt unit SOURCES rig_rt_alloc_test.cc LIBS clearrig_rig_sim)
+# Lab network settings on a participant QoS (no participant created).
+clearrig_add_gtest(test_rig_lab_network unit SOURCES lab_network_test.cc LIBS clearrig_rig)
