@@ -52,41 +52,21 @@ std::int64_t CountCampaigns(Connection& c) {
   return n;
 }
 
-std::vector<CampaignRow> ReadCampaigns(Connection& c, std::int64_t limit, std::int64_t offset) {
-  Statement& s = c.Use(
-      "SELECT id, name, status, seed, source_path, text_hash, created_utc, finished_utc, "
-      "progress_done, progress_total, (SELECT count(*) FROM stages WHERE campaign_id = "
-      "campaigns.id) FROM campaigns ORDER BY id DESC LIMIT ?1 OFFSET ?2");
-  s.Bind(1, limit).Bind(2, offset);
-  std::vector<CampaignRow> out;
-  while (s.Step()) {
-    CampaignRow r;
-    r.id = s.Int(0);
-    r.name = s.Text(1);
-    r.status = s.Text(2);
-    r.seed = static_cast<std::uint64_t>(s.Int(3));
-    r.source_path = s.Text(4);
-    r.text_hash = s.Text(5);
-    r.created_utc = s.Text(6);
-    if (!s.IsNull(7)) r.finished_utc = s.Text(7);
-    r.progress_done = s.Int(8);
-    r.progress_total = s.Int(9);
-    r.stage_count = s.Int(10);
-    out.push_back(std::move(r));
-  }
-  return out;
+namespace {
+
+// The campaign columns of both queries below, in this order.
+constexpr const char* kCampaignColumns =
+    "id, name, status, seed, source_path, text_hash, %TEXT%, created_utc, finished_utc, "
+    "progress_done, progress_total, (SELECT count(*) FROM stages WHERE campaign_id = "
+    "campaigns.id)";
+
+std::string CampaignQuery(bool with_text, const std::string& rest) {
+  std::string cols = kCampaignColumns;
+  cols.replace(cols.find("%TEXT%"), 6, with_text ? "text" : "''");
+  return "SELECT " + cols + " FROM campaigns " + rest;
 }
 
-std::optional<CampaignRow> ReadCampaign(Connection& c, std::int64_t campaign_id) {
-  Statement& s = c.Use(
-      "SELECT id, name, status, seed, source_path, text_hash, text, created_utc, finished_utc, "
-      "progress_done, progress_total, (SELECT count(*) FROM stages WHERE campaign_id = "
-      "campaigns.id) FROM campaigns WHERE id = ?1");
-  s.Bind(1, campaign_id);
-  if (!s.Step()) {
-    s.Reset();
-    return std::nullopt;
-  }
+CampaignRow CampaignFrom(const Statement& s) {
   CampaignRow r;
   r.id = s.Int(0);
   r.name = s.Text(1);
@@ -100,6 +80,27 @@ std::optional<CampaignRow> ReadCampaign(Connection& c, std::int64_t campaign_id)
   r.progress_done = s.Int(9);
   r.progress_total = s.Int(10);
   r.stage_count = s.Int(11);
+  return r;
+}
+
+}  // namespace
+
+std::vector<CampaignRow> ReadCampaigns(Connection& c, std::int64_t limit, std::int64_t offset) {
+  Statement& s = c.Use(CampaignQuery(false, "ORDER BY id DESC LIMIT ?1 OFFSET ?2"));
+  s.Bind(1, limit).Bind(2, offset);
+  std::vector<CampaignRow> out;
+  while (s.Step()) out.push_back(CampaignFrom(s));
+  return out;
+}
+
+std::optional<CampaignRow> ReadCampaign(Connection& c, std::int64_t campaign_id) {
+  Statement& s = c.Use(CampaignQuery(true, "WHERE id = ?1"));
+  s.Bind(1, campaign_id);
+  if (!s.Step()) {
+    s.Reset();
+    return std::nullopt;
+  }
+  CampaignRow r = CampaignFrom(s);
   s.Reset();
   return r;
 }
