@@ -44,6 +44,11 @@ std::vector<double> StoredDoubles(const std::string& json_text) {
   return out;
 }
 
+nlohmann::json StoredJson(const std::string& json_text) {
+  nlohmann::json j = nlohmann::json::parse(json_text, nullptr, /*allow_exceptions=*/false);
+  return j.is_discarded() ? nlohmann::json(json_text) : j;
+}
+
 std::int64_t CountCampaigns(Connection& c) {
   Statement& s = c.Use("SELECT count(*) FROM campaigns");
   s.Step();
@@ -201,10 +206,8 @@ std::vector<MuPointRow> ReadMuPoints(Connection& c, std::int64_t stage_id) {
 std::vector<MuPeak> MuPeaks(const std::vector<MuPointRow>& points) {
   std::vector<std::string> order;                               // design points, first stored
   std::map<std::string, std::map<std::string, const MuPointRow*>> peak;  // dp -> curve -> peak
-  std::map<std::string, std::map<std::string, bool>> seen;
   for (const MuPointRow& p : points) {
-    if (!seen.count(p.design_point)) order.push_back(p.design_point);
-    seen[p.design_point][p.curve] = true;
+    if (!peak.count(p.design_point)) order.push_back(p.design_point);
     const MuPointRow*& best = peak[p.design_point][p.curve];
     // The largest finite upper value; of equal ones, the lowest frequency (the order a
     // frequency-sorted scan keeps).

@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "clearance/results/records.h"
 #include "db/sqlite_util.h"
 
@@ -96,6 +98,9 @@ struct HilRunRow {
 std::vector<std::string> StoredNames(const std::string& json_text);
 /// A stored JSON array of numbers as doubles (a non-number element is NaN).
 std::vector<double> StoredDoubles(const std::string& json_text);
+/// A stored JSON text column (stage settings, summaries, HIL details) as JSON; text that does
+/// not parse is returned as a JSON string.
+nlohmann::json StoredJson(const std::string& json_text);
 
 /// The stage fields every per-stage read needs (no counts: cheap).
 struct StageKey {

@@ -29,11 +29,6 @@ namespace {
 /// A finite double as a JSON number, anything else as null.
 json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-/// Stored JSON text as JSON; text that does not parse is returned as a string.
-json ParseStored(const std::string& text) {
-  json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  return j.is_discarded() ? json(text) : j;
-}
 
 void CheckPage(std::int64_t limit, std::int64_t offset) {
   if (limit < 0 || limit > kMaxLimit)
@@ -138,11 +133,11 @@ std::optional<json> JsonReader::Campaign(std::int64_t campaign_id) {
                         {"index", st.index},
                         {"name", st.name},
                         {"method", st.method},
-                        {"settings", ParseStored(st.settings)},
+                        {"settings", db::StoredJson(st.settings)},
                         {"parameters", std::move(params)},
                         {"criteria", st.criteria},
                         {"status", st.status},
-                        {"summary", ParseStored(st.summary)},
+                        {"summary", db::StoredJson(st.summary)},
                         {"evaluation_count", st.evaluations},
                         {"counts",
                          {{"samples", st.counts.samples},
@@ -508,7 +503,7 @@ std::optional<json> JsonReader::HilRun(std::int64_t run_id) {
                 {"agreement", r.verdict == "rig_fault" ? json(nullptr)
                                                        : json((r.verdict == "pass") == r.model_pass)},
                 {"fault", r.fault},
-                {"details", ParseStored(d->details)}};
+                {"details", db::StoredJson(d->details)}};
     json steps = json::array(), times = json::array();
     std::vector<json> cols(d->channels.size(), json::array());
     db::ForEachTraceSample(conn, run_id,

@@ -55,11 +55,6 @@ class ReadablePath {
   std::string tmp_;
 };
 
-/// Stored JSON text as JSON; text that does not parse is kept as a string.
-json ParseStored(const std::string& text) {
-  json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  return j.is_discarded() ? json(text) : j;
-}
 
 StoredStage ReadStage(clearrig::db::Connection& conn, const clearrig::db::StageRow& row) {
   namespace db = clearrig::db;
@@ -69,8 +64,8 @@ StoredStage ReadStage(clearrig::db::Connection& conn, const clearrig::db::StageR
   s.name = row.name;
   s.method = row.method;
   s.status = row.status;
-  s.settings = ParseStored(row.settings);
-  s.summary = ParseStored(row.summary);
+  s.settings = clearrig::db::StoredJson(row.settings);
+  s.summary = clearrig::db::StoredJson(row.summary);
   s.parameters = row.parameters;
   s.nominal = row.nominal;
   s.lo = row.lo;
