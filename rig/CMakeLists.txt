@@ -7,21 +7,30 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CLEARRIG_DDS_PR
 file(READ ${CLEARRIG_DDS_PROFILE} CLEARRIG_PROFILE_XML)
 configure_file(embedded_profile.cc.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_profile.cc @ONLY)
 
-# Transport-free rig pieces: plant physics, SCAS stepper, recording/replay, child processes.
+# The rig without middleware: plant physics, SCAS stepper, the node loops on their role ports
+# (rig/role_ports.h), the in-process transport and rig, recordings and the driver's rule for a
+# run's end, child processes. The core's poison headers come first on its include path: an
+# include of Fast DDS here (e.g. through rig/rig_bus.h) fails to compile.
 add_library(clearrig_rig_sim
   rig_types.cc
   plant_emulator.cc
   scas_stepper.cc
+  plant_node.cc
+  scas_node.cc
+  inprocess_bus.cc
+  inprocess_rig.cc
+  recording.cc
   test_point.cc
   child_process.cc
   domain_lease.cc)
 clearrig_set_warnings(clearrig_rig_sim)
+target_include_directories(clearrig_rig_sim BEFORE PRIVATE ${PROJECT_SOURCE_DIR}/cmake/core_poison)
 target_include_directories(clearrig_rig_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(clearrig_rig_sim PUBLIC clearance_criteria clearance_models clearance_lti Eigen3::Eigen Threads::Threads)
 
 add_library(clearrig_rig
   convert.cc
-  recording.cc
+  recording_file.cc
   dds_profile.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_profile.cc
   dds_node.cc
@@ -29,10 +38,8 @@ add_library(clearrig_rig
   dds_locators.cc
   dds_self_check.cc
   rig_bus.cc
-  plant_node.cc
-  scas_node.cc
-  rig_client.cc
-  inprocess_rig.cc)
+  dds_nodes.cc
+  rig_client.cc)
 clearrig_set_warnings(clearrig_rig)
 target_include_directories(clearrig_rig PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(clearrig_rig PRIVATE CLEARRIG_DDS_PROFILE_PATH="${CLEARRIG_DDS_PROFILE}"

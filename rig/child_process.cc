@@ -14,7 +14,7 @@ extern char** environ;
 namespace clearrig::rig {
 
 ChildProcess ChildProcess::Spawn(const std::vector<std::string>& argv,
-                                 const std::vector<std::string>& extra_env) {
+                                 const std::vector<std::string>& extra_env, bool stdout_to_stderr) {
   if (argv.empty()) throw std::invalid_argument("ChildProcess::Spawn: empty argv");
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -33,7 +33,11 @@ ChildProcess ChildProcess::Spawn(const std::vector<std::string>& argv,
   for (auto& e : env_store) env.push_back(e.data());
   env.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = ::posix_spawn(&pid, argv[0].c_str(), nullptr, nullptr, args.data(), env.data());
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (stdout_to_stderr) posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
+  const int rc = ::posix_spawn(&pid, argv[0].c_str(), &actions, nullptr, args.data(), env.data());
+  posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
     throw std::runtime_error("cannot start '" + argv[0] + "': " + std::strerror(rc));
   }

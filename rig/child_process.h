@@ -17,9 +17,11 @@ class ChildProcess {
  public:
   ChildProcess() = default;
   /// Starts argv[0] (a path) with the given arguments and extra environment entries
-  /// ("NAME=value", added to the current environment). Throws std::runtime_error on failure.
+  /// ("NAME=value", added to the current environment); with `stdout_to_stderr` the child's
+  /// stdout is this process's stderr (a node's output must never mix into a driver's
+  /// stdout document). Throws std::runtime_error on failure.
   static ChildProcess Spawn(const std::vector<std::string>& argv,
-                            const std::vector<std::string>& extra_env = {});
+                            const std::vector<std::string>& extra_env = {}, bool stdout_to_stderr = false);
   ~ChildProcess();
   ChildProcess(ChildProcess&& other) noexcept;
   ChildProcess& operator=(ChildProcess&& other) noexcept;

@@ -240,11 +240,7 @@ bool FromIdl(const idl::SensorFrame& m, SensorSample& o) noexcept {
 }
 
 bool ToIdl(const SensorSample& s, idl::SensorFrame& m) noexcept {
-  if (s.num_outputs < 0 || s.num_outputs > kMaxOutputs) return false;
-  if (!AllFinite(s.y, kMaxOutputs) || !AllFinite(s.x, kMaxStates) ||
-      !AllFinite(s.u_applied, kMaxInputs)) {
-    return false;
-  }
+  if (!WellFormed(s)) return false;
   m.run_id(s.run_id);
   m.step(s.step);
   m.timestamp_ns(s.timestamp_ns);
@@ -276,10 +272,7 @@ bool FromIdl(const idl::ActuatorFrame& m, ActuatorSample& o) noexcept {
 }
 
 bool ToIdl(const ActuatorSample& s, idl::ActuatorFrame& m) noexcept {
-  if (s.num_inputs < 0 || s.num_inputs > kMaxInputs) return false;
-  if (!AllFinite(s.u_cmd, kMaxInputs) || !std::isfinite(s.e_theta) || !std::isfinite(s.integrator)) {
-    return false;
-  }
+  if (!WellFormed(s)) return false;
   m.run_id(s.run_id);
   m.step(s.step);
   m.timestamp_ns(s.timestamp_ns);
@@ -330,7 +323,7 @@ bool FromIdl(const idl::PilotCommand& m, PilotSample& o) noexcept {
 }
 
 bool ToIdl(const PilotSample& s, idl::PilotCommand& m) noexcept {
-  if (!std::isfinite(s.theta_cmd_rad) || !std::isfinite(s.throttle_pct)) return false;
+  if (!WellFormed(s)) return false;
   m.run_id(s.run_id);
   m.step(s.step);
   m.timestamp_ns(s.timestamp_ns);

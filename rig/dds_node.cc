@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <memory>
 #include <stdexcept>
 
 #include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 namespace clearrig::rig {
@@ -16,6 +18,17 @@ namespace {
 // CLEARRIG_DDS_LOG=warning|info raises Fast DDS's log level (default: errors only) for the
 // processes that inherit it: middleware warnings (shared-memory ports, unmatching) in node logs.
 void ApplyDdsLogLevel() {
+  // Fast DDS's default consumer writes to stdout, where `clearance run --json` writes its
+  // document (and a node's stdout is its driver's): a middleware error once landed inside the
+  // JSON a test parsed. Every Fast DDS message goes to stderr, once per process.
+  static const bool to_stderr = [] {
+    dds::Log::ClearConsumers();
+    auto consumer = std::make_unique<dds::StdoutErrConsumer>();
+    consumer->stderr_threshold(dds::Log::Kind::Info);
+    dds::Log::RegisterConsumer(std::move(consumer));
+    return true;
+  }();
+  (void)to_stderr;
   const char* level = std::getenv("CLEARRIG_DDS_LOG");
   if (level == nullptr) return;
   const std::string l(level);

@@ -5,11 +5,33 @@
 // configured run) | fault (a refused configuration, a rig fault); RESET -> unconfigured from
 // any state. Pure state, no transport: the node publishes the status after each transition.
 
+#include <chrono>
 #include <cstdint>
+#include <string>
 
 #include "rig/rig_types.h"
 
 namespace clearrig::rig {
+
+/// Fault codes carried in NodeStatus.fault_code.
+enum FaultCode : uint32_t {
+  kFaultNone = 0,
+  kFaultScasSilent = 1,  ///< no actuator answer within the step timeout / SCAS liveliness lost
+  kFaultDiverged = 2,    ///< plant state diverged (a control-law failure, not a rig fault)
+  kFaultBadConfig = 3,   ///< configuration rejected
+  kFaultAborted = 4,     ///< run aborted by the driver
+  kFaultPilotMissing = 5,///< SCAS: pilot command of a frame never arrived
+  kFaultTraceLost = 6,   ///< plant: a trace block found no room (driver too slow or gone)
+  kFaultLoopStall = 7,   ///< plant, real time: the loop woke more than 100 ms late
+};
+
+/// What both node loops are told, whatever their transport. Plain struct.
+struct NodeSettings {
+  std::string name;                       ///< node name in status ("rig-plant", "rig-scas")
+  std::chrono::milliseconds step_timeout{3000};  ///< lockstep: longest wait for an answer
+  std::chrono::milliseconds status_period{200};  ///< status publication period
+  double idle_exit_s = 0.0;               ///< exit after this long without a config (0 = never)
+};
 
 /// One node's lifecycle state. Every method is real-time safe (no allocation, no exception).
 /// Copyable value type.

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <stdexcept>
 
+#include "rig/node_lifecycle.h"
 #include "rig/plant_emulator.h"
 #include "rig/scas_stepper.h"
 
@@ -76,6 +76,22 @@ std::string TraceGaps(const Recording& rec, uint64_t steps, bool final_answer) {
   return "";
 }
 
+std::string JudgeRunEnd(Recording& rec, uint32_t plant_code, const std::string& plant_msg, uint64_t traced_steps) {
+  // Plant fault codes other than diverged: no verdict, whatever arrived.
+  if (plant_code != kFaultNone && plant_code != kFaultDiverged) return plant_msg;
+  const bool diverged = plant_code == kFaultDiverged;
+  if (!diverged && traced_steps != rec.config.num_steps) {
+    return "trace incomplete: the plant's last block covers " + std::to_string(traced_steps) + " of " +
+           std::to_string(rec.config.num_steps) + " steps";
+  }
+  if (const std::string gaps = TraceGaps(rec, traced_steps, !diverged); !gaps.empty()) {
+    return "trace incomplete: " + gaps;
+  }
+  rec.outcome = diverged ? RunOutcome::kDiverged : RunOutcome::kCompleted;
+  if (diverged) rec.message = plant_msg;
+  return "";
+}
+
 Recording SimulateOffline(const RunConfig& config) {
   Recording rec;
   rec.config = config;
@@ -125,81 +141,6 @@ std::vector<ActuatorSample> ReplayScas(const Recording& rec) {
     out.push_back(scas.Step(s, *pilot));
   }
   return out;
-}
-
-namespace {
-
-constexpr uint32_t kMagic = 0x43524543;  // "CREC"
-constexpr uint32_t kVersion = 1;
-
-template <class T>
-void Put(std::ofstream& f, const T& v) { f.write(reinterpret_cast<const char*>(&v), sizeof(T)); }
-template <class T>
-void Get(std::ifstream& f, T& v) {
-  f.read(reinterpret_cast<char*>(&v), sizeof(T));
-  if (!f) throw std::runtime_error("recording: truncated file");
-}
-template <class T>
-void PutVec(std::ofstream& f, const std::vector<T>& v) {
-  Put(f, static_cast<uint64_t>(v.size()));
-  if (!v.empty()) f.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
-}
-template <class T>
-void GetVec(std::ifstream& f, std::vector<T>& v) {
-  uint64_t n = 0;
-  Get(f, n);
-  if (n > (1ULL << 28)) throw std::runtime_error("recording: bad count");
-  v.resize(n);
-  if (n > 0) {
-    f.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
-    if (!f) throw std::runtime_error("recording: truncated file");
-  }
-}
-
-}  // namespace
-}  // namespace clearrig::rig
-
-#include "rig/convert.h"
-
-namespace clearrig::rig {
-
-void SaveRecording(const Recording& rec, const std::string& path) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error("recording: cannot write '" + path + "'");
-  Put(f, kMagic);
-  Put(f, kVersion);
-  const idl::PlantConfig cfg = ToIdl(rec.config);
-  Put(f, cfg);  // plain IDL type: fixed layout
-  PutVec(f, rec.sensors);
-  PutVec(f, rec.actuators);
-  PutVec(f, rec.pilots);
-  Put(f, static_cast<uint32_t>(rec.outcome));
-  PutVec(f, std::vector<char>(rec.message.begin(), rec.message.end()));
-  if (!f) throw std::runtime_error("recording: write to '" + path + "' failed");
-}
-
-Recording LoadRecording(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("recording: cannot read '" + path + "'");
-  uint32_t magic = 0, version = 0;
-  Get(f, magic);
-  Get(f, version);
-  if (magic != kMagic || version != kVersion) throw std::runtime_error("recording: '" + path + "' is not a v1 recording");
-  idl::PlantConfig cfg;
-  Get(f, cfg);
-  Recording rec;
-  rec.config = FromIdl(cfg);
-  GetVec(f, rec.sensors);
-  GetVec(f, rec.actuators);
-  GetVec(f, rec.pilots);
-  uint32_t outcome = 0;
-  Get(f, outcome);
-  if (outcome > 2) throw std::runtime_error("recording: bad outcome");
-  rec.outcome = static_cast<RunOutcome>(outcome);
-  std::vector<char> msg;
-  GetVec(f, msg);
-  rec.message.assign(msg.begin(), msg.end());
-  return rec;
 }
 
 double MaxTraceDifference(const Recording& a, const Recording& b) {

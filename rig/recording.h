@@ -1,6 +1,7 @@
 #pragma once
-// Step-indexed recording of a rig run, the offline sampled-data reference, and replay of a
-// recorded run through the SCAS law.
+// Step-indexed recording of a rig run, the driver's rule for judging a run's end, the offline
+// sampled-data reference, and replay of a recorded run through the SCAS law. No transport
+// (files: rig/recording_file.h).
 
 #include <string>
 #include <vector>
@@ -37,6 +38,14 @@ struct Recording {
 /// (1386 of 8101 present)".
 std::string TraceGaps(const Recording& rec, uint64_t steps, bool final_answer = true);
 
+/// The driver's rule for the end of a run, whatever the transport (RigClient over Fast DDS,
+/// InProcessRunPort): from the plant's final fault code and message (rig/node_lifecycle.h) and
+/// the steps its last trace block covers, sets `rec`'s outcome to completed or diverged and
+/// returns "", or returns why the run is a rig fault and has no verdict: a plant rig fault
+/// (SCAS silent, aborted, pilot missing, trace lost, loop stall), a trace that ends before the
+/// run's last step, or a gap in it (TraceGaps).
+std::string JudgeRunEnd(Recording& rec, uint32_t plant_code, const std::string& plant_msg, uint64_t traced_steps);
+
 /// The same sampled-data system flown in-process without transport: PlantEmulator and
 /// ScasStepper in lockstep (actuator frame k applied from step k on). Throws
 /// std::invalid_argument for a bad configuration.
@@ -46,12 +55,6 @@ Recording SimulateOffline(const RunConfig& config);
 /// recorded sensor frames and pilot commands. Throws std::invalid_argument when the recording's
 /// configuration is invalid or a sensor frame's pilot command is missing.
 std::vector<ActuatorSample> ReplayScas(const Recording& recording);
-
-/// Writes the recording (binary, versioned; the configuration as IDL bytes). Throws
-/// std::runtime_error when the file cannot be written.
-void SaveRecording(const Recording& recording, const std::string& path);
-/// Reads a recording written by SaveRecording. Throws std::runtime_error on a bad file.
-Recording LoadRecording(const std::string& path);
 
 /// Largest |a - b| over the state, output and applied-input trajectories of two recordings of
 /// the same run (infinity when their step sets differ).

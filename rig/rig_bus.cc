@@ -6,12 +6,6 @@
 
 namespace clearrig::rig {
 
-uint64_t MonotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<uint64_t>(ts.tv_sec) * 1000000000ULL + static_cast<uint64_t>(ts.tv_nsec);
-}
-
 RigBus::RigBus(const DdsNodeOptions& options, BusRole role)
     : node_(std::make_unique<DdsNode>(options)), config_msg_(std::make_unique<idl::PlantConfig>()) {
   auto& n = *node_;

@@ -237,21 +237,8 @@ Recording RigClient::Fly(RunConfig config) {
     // the keep-all histories (256 blocks in the reader, 256 in the plant's writer).
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  // Plant fault codes 1 SCAS silent, 4 aborted, 5 pilot missing, 6 trace lost, 7 loop stall
-  // (rig/rig_nodes.h): no verdict, whatever arrived.
-  if (plant_code != 0 && plant_code != 2) return fault(plant_msg);
-  const bool diverged = plant_code == 2;
-  if (!diverged && traced_steps != config.num_steps) {
-    return fault("trace incomplete: the plant's last block covers " + std::to_string(traced_steps) + " of " +
-                 std::to_string(config.num_steps) + " steps");
-  }
-  if (const std::string gaps = TraceGaps(rec, traced_steps, !diverged); !gaps.empty()) {
-    return fault("trace incomplete: " + gaps);
-  }
-  if (diverged) {
-    rec.outcome = RunOutcome::kDiverged;
-    rec.message = plant_msg;
-  }
+  // The one rule for a run's end (rig/recording.h), shared with the in-process rig.
+  if (const std::string why = JudgeRunEnd(rec, plant_code, plant_msg, traced_steps); !why.empty()) return fault(why);
   return rec;
 }
 
@@ -278,7 +265,7 @@ ChildProcess LocalRig::Start(const std::string& exe, const std::string& name) {
     argv.push_back(opt_.dds.profile_path);
   }
   if (opt_.realtime_priority) argv.push_back("--rt");
-  return ChildProcess::Spawn(argv);
+  return ChildProcess::Spawn(argv, {}, /*stdout_to_stderr=*/true);
 }
 
 namespace {

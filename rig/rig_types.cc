@@ -1,5 +1,7 @@
 #include "rig/rig_types.h"
 
+#include <time.h>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -12,6 +14,32 @@ void Require(bool ok, const std::string& field, const std::string& why) {
 void Finite(double v, const std::string& field) { Require(std::isfinite(v), field, "not finite"); }
 
 }  // namespace
+
+uint64_t MonotonicNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<uint64_t>(ts.tv_sec) * 1000000000ULL + static_cast<uint64_t>(ts.tv_nsec);
+}
+
+namespace {
+template <class Array>
+bool AllFinite(const Array& a, std::size_t n) noexcept {
+  for (std::size_t i = 0; i < n && i < a.size(); ++i) {
+    if (!std::isfinite(a[i])) return false;
+  }
+  return true;
+}
+}  // namespace
+
+bool WellFormed(const SensorSample& s) noexcept {
+  return s.num_outputs >= 0 && s.num_outputs <= kMaxOutputs && AllFinite(s.y, kMaxOutputs) &&
+         AllFinite(s.x, kMaxStates) && AllFinite(s.u_applied, kMaxInputs);
+}
+bool WellFormed(const ActuatorSample& a) noexcept {
+  return a.num_inputs >= 0 && a.num_inputs <= kMaxInputs && AllFinite(a.u_cmd, kMaxInputs) &&
+         std::isfinite(a.e_theta) && std::isfinite(a.integrator);
+}
+bool WellFormed(const PilotSample& p) noexcept { return std::isfinite(p.theta_cmd_rad) && std::isfinite(p.throttle_pct); }
 
 const char* NodeStateName(NodeState s) {
   switch (s) {

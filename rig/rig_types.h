@@ -252,4 +252,13 @@ std::string NameOf(const std::array<char, N>& a) {
   return std::string(a.data(), n);
 }
 
+/// True when a frame may go on the wire (both transports refuse others): counts in range, every
+/// value finite. Real-time safe.
+bool WellFormed(const SensorSample& s) noexcept;
+bool WellFormed(const ActuatorSample& a) noexcept;
+bool WellFormed(const PilotSample& p) noexcept;
+
+/// CLOCK_MONOTONIC now (ns): the rig's frame timestamps.
+uint64_t MonotonicNs();
+
 }  // namespace clearrig::rig

@@ -11,7 +11,7 @@
 
 #include "clearance/lti/discretize.h"
 #include "clearance/models/discrete_scas.h"
-#include "rig/recording.h"
+#include "rig/recording_file.h"
 #include "rig/scas_stepper.h"
 #include "tests/rig/rig_fixture.h"
 

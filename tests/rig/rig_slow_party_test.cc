@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "rig/recording_file.h"
 #include "tests/rig/slow_rig_fixture.h"
 
 using namespace clearrig;

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "rig/recording.h"
+#include "rig/recording_file.h"
 #include "rig/rig_client.h"
 #include "tests/rig/rig_fixture.h"
 

@@ -430,8 +430,9 @@ int main(int argc, char** argv) {
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return runs[a].steps_per_s < runs[b].steps_per_s; });
   const LockstepFigures& rig_fig = runs[order[order.size() / 2]];
 
-  // The in-process transport (mode inprocess): the same run, PlantEmulator + ScasStepper in this
-  // process; wall time of InProcessRunPort::Fly including its setup (ZOH discretisation), median.
+  // The in-process transport (mode inprocess): the same run, the plant and SCAS node loops on the
+  // in-process bus in this thread; wall time of InProcessRunPort::Fly including its setup (ZOH
+  // discretisation) and the judging of the trace, median.
   std::vector<double> inproc_rate;
   bool inproc_identical = true;
   {

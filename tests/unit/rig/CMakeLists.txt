@@ -5,3 +5,5 @@ clearrig_add_gtest(test_rig_core unit SOURCES rig_random_test.cc node_lifecycle_
 clearrig_add_gtest(test_rig_rt unit SOURCES rig_rt_alloc_test.cc LIBS clearrig_rig_sim)
 # Lab network settings on a participant QoS (no participant created).
 clearrig_add_gtest(test_rig_lab_network unit SOURCES lab_network_test.cc LIBS clearrig_rig)
+# The node loops on the in-process transport, against the offline loop (no DDS participant).
+clearrig_add_gtest(test_rig_inprocess unit SOURCES inprocess_rig_test.cc LIBS clearrig_rig_sim)
