@@ -27,13 +27,13 @@ bool ValidName(const std::string& s) {
          std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; });
 }
 
-prob::Distribution FromModel(const models::ParameterInfo& p) {
+results::Distribution FromModel(const models::ParameterInfo& p) {
   switch (p.distribution) {
-    case models::Distribution::kGaussian: return prob::Distribution::Gaussian(p.mean, p.sigma);
-    case models::Distribution::kFixed: return prob::Distribution::Fixed(p.nominal);
+    case models::Distribution::kGaussian: return results::Distribution::Gaussian(p.mean, p.sigma);
+    case models::Distribution::kFixed: return results::Distribution::Fixed(p.nominal);
     case models::Distribution::kUniform: break;
   }
-  return prob::Distribution::Uniform(p.lo, p.hi, p.nominal);
+  return results::Distribution::Uniform(p.lo, p.hi, p.nominal);
 }
 
 
@@ -144,14 +144,14 @@ void ParseModel(const YamlView& root, CampaignSpec* c) {
 
 void ParseParameters(const YamlView& root, CampaignSpec* c) {
   const auto& infos = c->model->parameters();
-  std::vector<prob::UncertainParameter> params;
+  std::vector<results::UncertainParameter> params;
   auto add_default = [&](int idx) {
     const auto& info = infos[static_cast<std::size_t>(idx)];
-    prob::Distribution d = FromModel(info);
-    if (d.kind == prob::Distribution::Kind::kFixed) return;
+    results::Distribution d = FromModel(info);
+    if (d.kind == results::Distribution::Kind::kFixed) return;
     // A named operating point or a fixed value moves the nominal (when it stays in the box).
     const double base = c->base(idx);
-    if (d.kind == prob::Distribution::Kind::kUniform && base >= d.lo && base <= d.hi) d.nominal = base;
+    if (d.kind == results::Distribution::Kind::kUniform && base >= d.lo && base <= d.hi) d.nominal = base;
     params.push_back({info.name, d});
     c->model_index.push_back(idx);
     c->units.push_back(info.unit);
@@ -167,7 +167,7 @@ void ParseParameters(const YamlView& root, CampaignSpec* c) {
       const int idx = RethrowAt(e, [&] { return c->model->ParameterIndex(name); });
       if (!seen.insert(name).second) throw e.Error("parameter '" + name + "' listed twice");
       const auto& info = infos[static_cast<std::size_t>(idx)];
-      prob::Distribution d = FromModel(info);
+      results::Distribution d = FromModel(info);
       if (!e.IsScalar()) {
         const double nominal = e.Double("nominal", c->base(idx));
         std::string kind = e.Has("distribution") ? e.Get("distribution").AsEnum({"uniform", "gaussian", "truncated_gaussian"})
@@ -177,21 +177,21 @@ void ParseParameters(const YamlView& root, CampaignSpec* c) {
           if (e.Has("range")) std::tie(lo, hi) = e.Range("range");
           if (lo == hi) throw e.Error("parameter '" + name + "' has an empty range; give 'range: [lo, hi]'");
           if (nominal < lo || nominal > hi) throw e.Get(e.Has("nominal") ? "nominal" : "name").Error("nominal " + std::to_string(nominal) + " lies outside the range");
-          d = prob::Distribution::Uniform(lo, hi, nominal);
+          d = results::Distribution::Uniform(lo, hi, nominal);
         } else if (kind == "gaussian") {
           const double mean = e.Double("mean", info.distribution == models::Distribution::kGaussian ? info.mean : nominal);
           const double sigma = e.Double("sigma", info.sigma);
           if (!(sigma > 0)) throw e.Error("a gaussian parameter needs sigma > 0");
-          d = prob::Distribution::Gaussian(mean, sigma);
+          d = results::Distribution::Gaussian(mean, sigma);
         } else {
           const double mean = e.Double("mean", info.distribution == models::Distribution::kGaussian ? info.mean : nominal);
           const double sigma = e.Double("sigma", info.sigma);
           if (!(sigma > 0)) throw e.Error("a truncated_gaussian parameter needs sigma > 0");
           const auto r = e.Range("range");
-          d = prob::Distribution::TruncatedGaussian(mean, sigma, r.first, r.second);
+          d = results::Distribution::TruncatedGaussian(mean, sigma, r.first, r.second);
         }
         e.Finish();
-      } else if (d.kind == prob::Distribution::Kind::kFixed) {
+      } else if (d.kind == results::Distribution::Kind::kFixed) {
         throw e.Error("parameter '" + name + "' is fixed in the model; give it a 'range'");
       }
       RethrowAt(e, [&] { d.Validate(name); return 0; });
@@ -206,7 +206,7 @@ void ParseParameters(const YamlView& root, CampaignSpec* c) {
     }
   }
   if (params.empty()) throw root.Error("the campaign has no uncertain parameters");
-  c->space = prob::ParameterSpace(params);
+  c->space = results::ParameterSpace(params);
 }
 
 }  // namespace

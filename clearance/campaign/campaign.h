@@ -12,7 +12,7 @@
 #include "clearance/criteria/criterion.h"
 #include "clearance/models/aircraft_model.h"
 #include "clearance/models/scas.h"
-#include "clearance/prob/parameter_space.h"
+#include "clearance/results/parameter_space.h"
 #include "clearance/results/records.h"
 #include "clearance/util/yaml_view.h"
 
@@ -40,7 +40,7 @@ struct CampaignSpec {
   std::string model_name;     ///< builtin name or user model name
   bool builtin_model = true;  ///< false for a user model (model: {expression | tabulated: ...})
   Eigen::VectorXd base;       ///< full model parameter vector for everything not uncertain
-  prob::ParameterSpace space; ///< the uncertain parameters, in stage vector order
+  results::ParameterSpace space; ///< the uncertain parameters, in stage vector order
   std::vector<int> model_index;  ///< model parameter index of each uncertain parameter
   std::vector<std::string> units;  ///< unit of each uncertain parameter
   std::vector<CriterionPtr> criteria;  ///< the clearance criteria

@@ -73,19 +73,13 @@ void RunProcedures(const CoefficientFunction& f, const DRegion& region, const Po
 }  // namespace
 
 
-void ParameterSpace::Validate() {
-  const Eigen::Index k = lower.size();
+void ValidateBox(const results::ParameterSpace& space) {
+  const int k = space.size();
   if (k < 1 || k > 10) throw std::invalid_argument("ParameterSpace: lower: need 1..10 parameters");
-  if (upper.size() != k) throw std::invalid_argument("ParameterSpace: upper: size differs from lower");
-  if (names.empty()) {
-    for (Eigen::Index i = 0; i < k; ++i) names.push_back("p" + std::to_string(i));
-  }
-  if (static_cast<Eigen::Index>(names.size()) != k) {
-    throw std::invalid_argument("ParameterSpace: names: size differs from lower");
-  }
+  const Eigen::VectorXd lower = space.BoxLower(), upper = space.BoxUpper();
   for (Eigen::Index i = 0; i < k; ++i) {
     if (!std::isfinite(lower[i]) || !std::isfinite(upper[i]) || !(lower[i] < upper[i])) {
-      throw std::invalid_argument("ParameterSpace: bounds of '" + names[static_cast<size_t>(i)] +
+      throw std::invalid_argument("ParameterSpace: bounds of '" + space.parameter(static_cast<int>(i)).name +
                                   "' must be finite with lower < upper");
     }
   }
@@ -100,14 +94,15 @@ double PolynomialResult::Fraction(BoxLabel label) const {
 }
 
 const ResultBox* PolynomialResult::Find(const Eigen::VectorXd& params) const {
-  if (params.size() != space.lower.size()) return nullptr;
+  if (params.size() != space.size()) return nullptr;
+  const Eigen::VectorXd lower = space.BoxLower(), upper = space.BoxUpper();
   for (Eigen::Index i = 0; i < params.size(); ++i) {
-    if (params[i] < space.lower[i] || params[i] > space.upper[i]) return nullptr;
+    if (params[i] < lower[i] || params[i] > upper[i]) return nullptr;
   }
   for (const auto& b : boxes) {
     bool in = true;
     for (Eigen::Index i = 0; i < params.size() && in; ++i) {
-      const bool top = b.upper[i] >= space.upper[i];
+      const bool top = b.upper[i] >= upper[i];
       in = params[i] >= b.lower[i] && (params[i] < b.upper[i] || (top && params[i] <= b.upper[i]));
     }
     if (in) return &b;
@@ -127,20 +122,22 @@ std::vector<ResultBox> PolynomialResult::Slice(int axis_x, int axis_y,
   for (int i = 0; i < k; ++i)
     if (i != axis_x && i != axis_y) others.push_back(static_cast<std::size_t>(i));
   const std::vector<double> values(at.data(), at.data() + k);
+  const Eigen::VectorXd upper = space.BoxUpper();
   std::vector<ResultBox> out;
   for (const auto& b : boxes) {
     const auto lo = [&](std::size_t i) { return b.lower[static_cast<Eigen::Index>(i)]; };
     const auto hi = [&](std::size_t i) { return b.upper[static_cast<Eigen::Index>(i)]; };
-    const auto top = [&](std::size_t i) { return space.upper[static_cast<Eigen::Index>(i)]; };
+    const auto top = [&](std::size_t i) { return upper[static_cast<Eigen::Index>(i)]; };
     if (geometry::HoldsSlice(others, values, lo, hi, geometry::Faces::kHalfOpen, top))
       out.push_back(b);
   }
   return out;
 }
 
-PolynomialResult RunPolynomialMethod(const CoefficientFunction& coefficients, ParameterSpace space,
-                                     const DRegion& region, const PolynomialOptions& options) {
-  space.Validate();
+PolynomialResult RunPolynomialMethod(const CoefficientFunction& coefficients,
+                                     const results::ParameterSpace& space, const DRegion& region,
+                                     const PolynomialOptions& options) {
+  ValidateBox(space);
   if (!coefficients) throw std::invalid_argument("polynomial method: coefficients: empty function");
   if (!(options.eps1 > 0.0 && options.eps1 <= 1.0)) {
     throw std::invalid_argument("polynomial method: eps1 must be in (0, 1]");

@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 
 #include "clearance/poly/zero_exclusion.h"
+#include "clearance/results/parameter_space.h"
 #include "clearance/results/records.h"  // D regions (geometry::, re-exported in poly::)
 
 namespace clearance::poly {
@@ -24,18 +25,12 @@ namespace clearance::poly {
 /// non-finite values; any other exception propagates out of RunPolynomialMethod.
 using CoefficientFunction = std::function<Eigen::VectorXd(const Eigen::VectorXd& params)>;
 
-/// The uncertain parameter box in original units. Plain value type.
-struct ParameterSpace {
-  std::vector<std::string> names;  ///< k parameter names
-  Eigen::VectorXd lower;           ///< k lower bounds
-  Eigen::VectorXd upper;           ///< k upper bounds (> lower)
+// The uncertain parameters are the shared results::ParameterSpace (results/parameter_space.h);
+// the method maps its box [BoxLower(), BoxUpper()] in original units.
 
-  /// Number of parameters k.
-  int size() const { return static_cast<int>(lower.size()); }
-  /// Throws std::invalid_argument (naming the field) unless 1 <= k <= 10, sizes agree, bounds
-  /// are finite and lower < upper. Empty names are filled with p0, p1, ...
-  void Validate();
-};
+/// Throws std::invalid_argument (naming the field) unless 1 <= k <= 10 and every parameter's box
+/// [BoxLo, BoxHi] is finite with lower < upper.
+void ValidateBox(const results::ParameterSpace& space);
 
 /// Tuning of the method. Sizes are fractions of the unit (normalised) range. Plain config struct.
 struct PolynomialOptions {
@@ -119,7 +114,7 @@ struct EvaluatedPoint {
 
 /// Everything the method produced. Plain value type.
 struct PolynomialResult {
-  ParameterSpace space;                 ///< the box that was analysed
+  results::ParameterSpace space;        ///< the parameters whose box was analysed
   std::vector<ResultBox> boxes;         ///< disjoint boxes covering the space
   std::vector<EvaluatedPoint> points;   ///< every model evaluation, in order
   int evaluations = 0;                  ///< calls of the coefficient function (= points.size())
@@ -143,7 +138,8 @@ struct PolynomialResult {
 
 /// Runs Procedures 1 and 2 and the validation. Throws std::invalid_argument for a bad space or
 /// options (naming the field) and std::runtime_error when the polynomial degree changes.
-PolynomialResult RunPolynomialMethod(const CoefficientFunction& coefficients, ParameterSpace space,
-                                     const DRegion& region, const PolynomialOptions& options = {});
+PolynomialResult RunPolynomialMethod(const CoefficientFunction& coefficients,
+                                     const results::ParameterSpace& space, const DRegion& region,
+                                     const PolynomialOptions& options = {});
 
 }  // namespace clearance::poly

@@ -1,10 +1,8 @@
 # Probabilistic (randomized) clearance methods of seed 000: sample sizes, Clopper-Pearson,
-# reproducible sampling, RSRA/RPRA, probability degradation, best-gain selection, RGS and PP,
-# and the MH1000 workflow (needs clearance_models).
+# RSRA/RPRA, probability degradation, best-gain selection, RGS and PP, and the MH1000 workflow
+# (needs clearance_models). The parameter space and its sampler are in clearance_results.
 set(prob_sources
-  random.cc
   sample_size.cc
-  parameter_space.cc
   rsra.cc
   degradation.cc
   modal_spec.cc

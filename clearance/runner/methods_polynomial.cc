@@ -1,6 +1,7 @@
 // The `polynomial` method stage: parameter-space D-stability maps (seed 001) over chosen axes.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 #include "clearance/criteria/library.h"
 #include "clearance/lti/charpoly.h"
@@ -18,7 +19,13 @@ class PolynomialStage final : public Method {
     const YamlView& n = s.node;
     const std::vector<std::string> axes = ParseAxes(n, c);
     if (axes.size() < 1 || axes.size() > 6) throw n.Error("the polynomial method maps 1 to 6 axes, got " + std::to_string(axes.size()));
-    for (const auto& name : axes) axes_.push_back(c.space.Index(name));
+    for (const auto& name : axes) {
+      // The map's box is the subspace of these parameters, which has no repeated name.
+      if (std::find(axes.begin(), axes.end(), name) - axes.begin() != static_cast<std::ptrdiff_t>(axes_.size())) {
+        throw n.Get("axes").Error("axis '" + name + "' is given twice");
+      }
+      axes_.push_back(c.space.Index(name));
+    }
     if (auto r = n.Find("region")) {
       region_ = ParseDRegion(*r);
       criterion_ = n.String("criterion_name", "d_region");
@@ -59,15 +66,6 @@ class PolynomialStage final : public Method {
     StageOutcome out = NewOutcome(ctx, MethodKind::kPolynomial);
     const CampaignSpec& c = ctx.campaign;
     const Eigen::VectorXd nominal = c.space.Nominal();
-    poly::ParameterSpace space;
-    space.lower.resize(static_cast<Eigen::Index>(axes_.size()));
-    space.upper.resize(static_cast<Eigen::Index>(axes_.size()));
-    for (std::size_t a = 0; a < axes_.size(); ++a) {
-      const auto& d = c.space.parameter(axes_[a]).distribution;
-      space.names.push_back(c.space.parameter(axes_[a]).name);
-      space.lower(static_cast<Eigen::Index>(a)) = d.BoxLo();
-      space.upper(static_cast<Eigen::Index>(a)) = d.BoxHi();
-    }
     auto full = [&](const Eigen::VectorXd& x) {
       Eigen::VectorXd u = nominal;
       for (std::size_t a = 0; a < axes_.size(); ++a) u(axes_[a]) = x(static_cast<Eigen::Index>(a));
@@ -78,7 +76,7 @@ class PolynomialStage final : public Method {
       const models::ClosedLoop loop = models::Close(*c.model, *c.scas, c.ToModel(full(x)));
       return CharPoly(loop.system.a);
     };
-    const poly::PolynomialResult r = poly::RunPolynomialMethod(coefficients, space, region_, opt_);
+    const poly::PolynomialResult r = poly::RunPolynomialMethod(coefficients, c.space.Subspace(axes_), region_, opt_);
 
     std::vector<SampleRecord> samples;
     samples.reserve(r.points.size());

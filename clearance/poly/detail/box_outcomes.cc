@@ -7,13 +7,12 @@ namespace clearance::poly::detail {
 
 void BoxOutcomes::Emit(const IntBox& b, BoxLabel label, double fit_error, double margin,
                        bool margin_true, bool validated, int fit, bool own) {
-  const ParameterSpace& s = space_;
   ResultBox out;
   GridPoint upper = b.lower;
   for (size_t i = 0; i < k_; ++i) upper[i] += b.Side(i);
-  const Eigen::VectorXd range = s.upper - s.lower;
-  out.lower = s.lower + ToUnit(b.lower).cwiseProduct(range);
-  out.upper = s.lower + ToUnit(upper).cwiseProduct(range);
+  const Eigen::VectorXd range = upper_ - lower_;
+  out.lower = lower_ + ToUnit(b.lower).cwiseProduct(range);
+  out.upper = lower_ + ToUnit(upper).cwiseProduct(range);
   out.label = label;
   out.centre_margin = margin;
   out.centre_margin_true = margin_true;

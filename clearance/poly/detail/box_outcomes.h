@@ -35,12 +35,13 @@ struct Group {
   std::vector<Work> parts;  ///< the candidates it unites
 };
 
-/// Collects the emitted boxes of one run. Holds references to space, cache and fits; not
-/// copyable.
+/// Collects the emitted boxes of one run. Copies the box of `space`; holds references to cache
+/// and fits; not copyable.
 class BoxOutcomes {
  public:
-  BoxOutcomes(const ParameterSpace& space, const EvaluationCache& cache, const BoxFits& fits)
-      : space_(space), cache_(cache), fits_(fits), k_(static_cast<size_t>(space.size())) {}
+  BoxOutcomes(const results::ParameterSpace& space, const EvaluationCache& cache, const BoxFits& fits)
+      : lower_(space.BoxLower()), upper_(space.BoxUpper()), cache_(cache), fits_(fits),
+        k_(static_cast<size_t>(space.size())) {}
   BoxOutcomes(const BoxOutcomes&) = delete;
   BoxOutcomes& operator=(const BoxOutcomes&) = delete;
 
@@ -53,7 +54,8 @@ class BoxOutcomes {
   std::vector<Emitted>& emitted() { return emitted_; }
 
  private:
-  const ParameterSpace& space_;
+  Eigen::VectorXd lower_;  // the parameter box, original units
+  Eigen::VectorXd upper_;
   const EvaluationCache& cache_;
   const BoxFits& fits_;
   size_t k_;

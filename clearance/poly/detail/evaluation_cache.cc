@@ -14,8 +14,7 @@ EvaluatedPoint EvaluationCache::Get(const GridPoint& g, Purpose purpose) {
   auto it = cache_.find(g);
   if (it != cache_.end()) return result_->points[it->second];
   EvaluatedPoint p;
-  const ParameterSpace& s = result_->space;
-  p.params = s.lower + ToUnit(g).cwiseProduct(s.upper - s.lower);
+  p.params = lower_ + ToUnit(g).cwiseProduct(upper_ - lower_);
   p.for_validation = for_validation;
   p.margin = -std::numeric_limits<double>::infinity();
   if (result_->evaluations >= budget_) {

@@ -21,10 +21,12 @@ enum class Purpose { kPartition, kRefit, kValidation, kValidationInterior };
 /// region and result, which must outlive it; not copyable.
 class EvaluationCache {
  public:
-  /// `budget` is PolynomialOptions::max_evaluations; `result->space` maps grid to parameters.
+  /// `budget` is PolynomialOptions::max_evaluations; the box of `result->space` (set before)
+  /// maps grid to parameters.
   EvaluationCache(const CoefficientFunction& f, const DRegion& region, int budget,
                   PolynomialResult* result)
-      : f_(f), region_(region), budget_(budget), result_(result) {}
+      : f_(f), region_(region), budget_(budget), result_(result), lower_(result->space.BoxLower()),
+        upper_(result->space.BoxUpper()) {}
   EvaluationCache(const EvaluationCache&) = delete;
   EvaluationCache& operator=(const EvaluationCache&) = delete;
 
@@ -83,6 +85,8 @@ class EvaluationCache {
   const DRegion& region_;
   int budget_;
   PolynomialResult* result_;
+  Eigen::VectorXd lower_;  // the parameter box, original units
+  Eigen::VectorXd upper_;
   std::map<GridPoint, int> cache_;
   std::vector<GridPoint> bad_;  // evaluated points outside D or undefined
   int degree_ = -1;

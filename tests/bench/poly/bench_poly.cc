@@ -25,7 +25,8 @@ constexpr int kTruth = 513;
 constexpr int kGrid = 65;
 
 Eigen::VectorXd At(const AnalyticFamily& f, double u, double v) {
-  return f.space.lower + Eigen::Vector2d(u, v).cwiseProduct(f.space.upper - f.space.lower);
+  const Eigen::VectorXd lower = f.space.BoxLower();
+  return lower + Eigen::Vector2d(u, v).cwiseProduct(f.space.BoxUpper() - lower);
 }
 
 std::vector<char> Truth(const AnalyticFamily& f) {
@@ -75,10 +76,11 @@ Score ScoreGrid(const std::vector<char>& truth, const std::vector<char>& grid) {
 // Rasterises the boxes: 1 cleared, 0 not cleared, 2/3 undetermined with negative/positive margin.
 std::vector<char> Raster(const AnalyticFamily& f, const PolynomialResult& r) {
   std::vector<char> out(kTruth * kTruth, 0);
-  const Eigen::VectorXd range = f.space.upper - f.space.lower;
+  const Eigen::VectorXd lower = f.space.BoxLower();
+  const Eigen::VectorXd range = f.space.BoxUpper() - lower;
   for (const auto& b : r.boxes) {
-    const Eigen::VectorXd lo = (b.lower - f.space.lower).cwiseQuotient(range) * 512.0;
-    const Eigen::VectorXd hi = (b.upper - f.space.lower).cwiseQuotient(range) * 512.0;
+    const Eigen::VectorXd lo = (b.lower - lower).cwiseQuotient(range) * 512.0;
+    const Eigen::VectorXd hi = (b.upper - lower).cwiseQuotient(range) * 512.0;
     const int i0 = static_cast<int>(std::ceil(lo[0] - 1e-9)), j0 = static_cast<int>(std::ceil(lo[1] - 1e-9));
     int i1 = static_cast<int>(std::ceil(hi[0] - 1e-9)) - 1, j1 = static_cast<int>(std::ceil(hi[1] - 1e-9)) - 1;
     if (hi[0] > 511.5) i1 = 512;

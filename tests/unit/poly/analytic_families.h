@@ -7,6 +7,7 @@
 #include <complex>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -19,7 +20,7 @@ namespace clearance::poly::testing {
 /// A family: coefficient function, box, region and closed-form truth.
 struct AnalyticFamily {
   std::string name;
-  ParameterSpace space;
+  results::ParameterSpace space;
   DRegion region;
   CoefficientFunction coefficients;
   std::function<bool(const Eigen::VectorXd&)> truth;  ///< all roots in D, closed form
@@ -38,12 +39,20 @@ inline Eigen::VectorXd QuadTimesLinear(double a1, double a2, double c) {
   return p;
 }
 
-inline ParameterSpace Box2(const char* x, double x0, double x1, const char* y, double y0, double y1) {
-  ParameterSpace s;
-  s.names = {x, y};
-  s.lower = Eigen::Vector2d(x0, y0);
-  s.upper = Eigen::Vector2d(x1, y1);
-  return s;
+/// The box [lo, hi] as uniform parameters named `names`, nominal at the midpoint.
+inline results::ParameterSpace BoxSpace(const std::vector<std::string>& names, const Eigen::VectorXd& lo,
+                                        const Eigen::VectorXd& hi) {
+  std::vector<results::UncertainParameter> params;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const Eigen::Index j = static_cast<Eigen::Index>(i);
+    params.push_back({names[i], results::Distribution::Uniform(lo[j], hi[j], 0.5 * (lo[j] + hi[j]))});
+  }
+  return results::ParameterSpace(std::move(params));
+}
+
+/// The box [x0, x1] x [y0, y1] of parameters x, y.
+inline results::ParameterSpace Box2(const char* x, double x0, double x1, const char* y, double y0, double y1) {
+  return BoxSpace({x, y}, Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y1));
 }
 
 /// Cubic s^3 + a1 s^2 + a2 s + a3 with a1 = 0.3 + p, a2 = 0.5 + q^2,
@@ -208,10 +217,12 @@ inline AnalyticFamily BandSector() {
 inline AnalyticFamily Hurwitz3K(int k) {
   AnalyticFamily f;
   f.name = "hurwitz3_k" + std::to_string(k);
-  f.space.lower = Eigen::VectorXd::Zero(k);
-  f.space.upper = Eigen::VectorXd::Ones(k);
-  f.space.upper[0] = 2.0;
-  f.space.upper[1] = 2.0;
+  std::vector<std::string> names;
+  for (int i = 0; i < k; ++i) names.push_back("p" + std::to_string(i));
+  Eigen::VectorXd upper = Eigen::VectorXd::Ones(k);
+  upper[0] = 2.0;
+  upper[1] = 2.0;
+  f.space = BoxSpace(names, Eigen::VectorXd::Zero(k), upper);
   f.region = DRegion::HalfPlane(0.0);
   auto a = [](const Eigen::VectorXd& x) {
     double extra = 0.0;

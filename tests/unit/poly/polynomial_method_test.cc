@@ -14,8 +14,8 @@ namespace {
 
 using testing::AnalyticFamily;
 
-Eigen::VectorXd ToParams(const ParameterSpace& s, const Eigen::VectorXd& unit) {
-  return s.lower + unit.cwiseProduct(s.upper - s.lower);
+Eigen::VectorXd ToParams(const results::ParameterSpace& s, const Eigen::VectorXd& unit) {
+  return s.BoxLower() + unit.cwiseProduct(s.BoxUpper() - s.BoxLower());
 }
 
 // True when the closed-form truth changes within `radius` (normalised, max-norm) of unit point u.
@@ -181,7 +181,7 @@ TEST(PolynomialMethod, ThreeAndFourParametersClearOnlyStablePoints) {
     // A slice through the middle of the extra axes tiles the (p, q) plane.
     const Eigen::VectorXd at = ToParams(f.space, Eigen::VectorXd::Constant(k, 0.3));
     double area = 0.0;
-    const Eigen::VectorXd range = f.space.upper - f.space.lower;
+    const Eigen::VectorXd range = f.space.BoxUpper() - f.space.BoxLower();
     for (const auto& b : r.Slice(0, 1, at)) {
       area += (b.upper[0] - b.lower[0]) / range[0] * (b.upper[1] - b.lower[1]) / range[1];
     }
@@ -198,7 +198,7 @@ TEST(PolynomialMethod, AnisotropicPartitionSplitsOnlyTheCurvedAxis) {
     c << 1.0, 2.0 + std::sin(4.0 * x[0]), 3.0 + x[1], 1.0 + std::exp(x[0]) + 0.5 * x[1];
     return c;
   };
-  const ParameterSpace box = testing::Box2("p", 0.0, 2.0, "q", 0.0, 2.0);
+  const results::ParameterSpace box = testing::Box2("p", 0.0, 2.0, "q", 0.0, 2.0);
   PolynomialOptions opt;
   opt.merge_cleared = false;
   opt.validate_cleared = false;
@@ -268,7 +268,7 @@ TEST(PolynomialMethod, SmallCertifiedBoxesAreUndeterminedUnlessTheyAreValidated)
   const AnalyticFamily f = testing::Hurwitz3();
   PolynomialOptions opt;
   auto longest = [&](const ResultBox& b) {
-    return ((b.upper - b.lower).cwiseQuotient(f.space.upper - f.space.lower)).maxCoeff();
+    return ((b.upper - b.lower).cwiseQuotient(f.space.BoxUpper() - f.space.BoxLower())).maxCoeff();
   };
   const PolynomialResult r = RunPolynomialMethod(f.coefficients, f.space, f.region, opt);
   for (const auto& b : r.boxes) {
@@ -324,9 +324,15 @@ TEST(PolynomialMethod, LargeFitErrorIsCaughtByValidation) {
 
 TEST(PolynomialMethod, BadInputThrows) {
   const AnalyticFamily f = testing::Hurwitz3();
-  ParameterSpace bad = f.space;
-  bad.upper[1] = bad.lower[1];
-  EXPECT_THROW(RunPolynomialMethod(f.coefficients, bad, f.region), std::invalid_argument);
+  // A flat axis (lower = upper) and an empty space are rejected, naming the field.
+  const results::ParameterSpace bad = f.space.WithDistribution(1, results::Distribution::Uniform(0.0, 0.0, 0.0));
+  try {
+    RunPolynomialMethod(f.coefficients, bad, f.region);
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "ParameterSpace: bounds of 'q' must be finite with lower < upper");
+  }
+  EXPECT_THROW(RunPolynomialMethod(f.coefficients, results::ParameterSpace(), f.region), std::invalid_argument);
   PolynomialOptions opt;
   opt.eps2 = 0.0;
   EXPECT_THROW(RunPolynomialMethod(f.coefficients, f.space, f.region, opt), std::invalid_argument);

@@ -84,5 +84,23 @@ TEST(Sampling, AmplificationScalesIntervalsAboutNominalAndFreezesAtZero) {
   EXPECT_THROW(ParameterSpace({{"a", Distribution::Gaussian(0.0, 0.0)}}), std::invalid_argument);
 }
 
+TEST(Sampling, BoxCornersAndSubspacesFollowTheDistributions) {
+  // The box the polynomial method maps: [lo, hi] for bounded kinds, mean -+ 3 sigma for Gaussians.
+  const ParameterSpace space({{"u", Distribution::Uniform(2.0, 4.0, 3.0)},
+                              {"g", Distribution::Gaussian(-1.0, 0.5)},
+                              {"t", Distribution::TruncatedGaussian(0.0, 1.0, -1.0, 2.0)}});
+  EXPECT_EQ(space.BoxLower(), Eigen::Vector3d(2.0, -2.5, -1.0));
+  EXPECT_EQ(space.BoxUpper(), Eigen::Vector3d(4.0, 0.5, 2.0));
+  EXPECT_EQ(space.BoxUpper(1.0)[1], -0.5);
+  const ParameterSpace sub = space.Subspace({2, 0});
+  ASSERT_EQ(sub.size(), 2);
+  EXPECT_EQ(sub.parameter(0).name, "t");
+  EXPECT_EQ(sub.parameter(1).name, "u");
+  EXPECT_EQ(sub.BoxLower(), Eigen::Vector2d(-1.0, 2.0));
+  EXPECT_EQ(sub.Nominal(), Eigen::Vector2d(0.0, 3.0));
+  EXPECT_THROW(space.Subspace({3}), std::out_of_range);
+  EXPECT_THROW(space.Subspace({0, 0}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace clearance::prob

@@ -1,9 +1,9 @@
-#include "clearance/prob/random.h"
+#include "clearance/util/random.h"
 
 #include <cmath>
 #include <limits>
 
-namespace clearance::prob {
+namespace clearance {
 
 double NormalCdf(double x) { return 0.5 * std::erfc(-x * M_SQRT1_2); }
 
@@ -44,4 +44,4 @@ double NormalQuantile(double p) {
   return x - u / (1.0 + 0.5 * x * u);
 }
 
-}  // namespace clearance::prob
+}  // namespace clearance

@@ -1,12 +1,13 @@
-#include "clearance/prob/parameter_space.h"
+#include "clearance/results/parameter_space.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
-#include "clearance/prob/random.h"
+#include "clearance/util/random.h"
 
-namespace clearance::prob {
+namespace clearance::results {
 
 Distribution Distribution::Uniform(double lo, double hi, double nominal) {
   Distribution d;
@@ -131,6 +132,28 @@ Eigen::VectorXd ParameterSpace::Nominal() const {
   return v;
 }
 
+Eigen::VectorXd ParameterSpace::BoxLower(double k_sigma) const {
+  Eigen::VectorXd v(size());
+  for (int i = 0; i < size(); ++i) v[i] = parameter(i).distribution.BoxLo(k_sigma);
+  return v;
+}
+
+Eigen::VectorXd ParameterSpace::BoxUpper(double k_sigma) const {
+  Eigen::VectorXd v(size());
+  for (int i = 0; i < size(); ++i) v[i] = parameter(i).distribution.BoxHi(k_sigma);
+  return v;
+}
+
+ParameterSpace ParameterSpace::Subspace(const std::vector<int>& indices) const {
+  std::vector<UncertainParameter> p;
+  p.reserve(indices.size());
+  for (int i : indices) {
+    if (i < 0 || i >= size()) throw std::out_of_range("parameter index " + std::to_string(i) + " out of range");
+    p.push_back(parameter(i));
+  }
+  return ParameterSpace(std::move(p));
+}
+
 void ParameterSpace::Draw(std::uint64_t seed, std::uint64_t index, Eigen::VectorXd* out) const {
   if (out->size() != size()) out->resize(size());
   for (int i = 0; i < size(); ++i) {
@@ -177,4 +200,4 @@ ParameterSpace ParameterSpace::Amplified(const std::vector<int>& indices, double
   return out;
 }
 
-}  // namespace clearance::prob
+}  // namespace clearance::results
