@@ -149,6 +149,15 @@ TEST(Runner, PolynomialStageSettingsAreCheckedWhereTheyAreWritten) {
       EXPECT_NE(what.find(key), std::string::npos) << what;
     }
   }
+  // An axis given twice is refused where the axes are written (the map's box is a subspace).
+  try {
+    BuildMethods(ParseCampaign(std::string(kGrid) + "  - {name: map, method: polynomial, axes: [tilt_deg, tilt_deg], criterion: stable}\n", "poly.yaml"));
+    ADD_FAILURE() << "repeated axis accepted";
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("poly.yaml:13:"), std::string::npos) << what;
+    EXPECT_NE(what.find("axis 'tilt_deg' is given twice"), std::string::npos) << what;
+  }
 }
 
 TEST(Runner, StudiesThatNeedAModelsOwnDataAreRefusedForAnotherModelWithTheOfferingModel) {
