@@ -19,14 +19,6 @@ static_assert(idl::FAULT_FRAME_DELAY == static_cast<uint32_t>(FaultKind::kFrameD
 
 namespace {
 
-template <class Array>
-bool AllFinite(const Array& a, std::size_t n) noexcept {
-  for (std::size_t i = 0; i < n && i < a.size(); ++i) {
-    if (!std::isfinite(a[i])) return false;
-  }
-  return true;
-}
-
 template <std::size_t N>
 std::string ToString(const std::array<char, N>& a) { return NameOf(a); }
 

@@ -5,6 +5,7 @@
 // configured run) | fault (a refused configuration, a rig fault); RESET -> unconfigured from
 // any state. Pure state, no transport: the node publishes the status after each transition.
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -113,5 +114,20 @@ class NodeLifecycle {
   bool configured_ = false;
   uint64_t run_id_ = 0;
 };
+
+/// The outer loop both node programs run, written once: until `stop`, SHUTDOWN (`Poll()`
+/// false) or `settings.idle_exit_s` without a command (0: never), wait for input (`wait()`,
+/// bounded) and `Poll()`; then `Exit()`. Returns the exit code, 0.
+template <class Node, class Wait>
+int RunNodeLoop(Node& node, const NodeSettings& settings, const std::atomic<bool>& stop, Wait&& wait) {
+  const std::chrono::duration<double> idle(settings.idle_exit_s);
+  while (!stop) {
+    wait();
+    if (!node.Poll()) break;
+    if (settings.idle_exit_s > 0 && std::chrono::steady_clock::now() - node.last_activity() > idle) break;
+  }
+  node.Exit();
+  return 0;
+}
 
 }  // namespace clearrig::rig

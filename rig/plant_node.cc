@@ -43,13 +43,7 @@ PlantNode::PlantNode(const NodeSettings& settings, PlantPort& port, const std::a
 int PlantNode::Run() {
   last_activity_ = Clock::now();
   PublishStatus("started");
-  while (!stop_ && !shutdown_) {
-    bus_.WaitCommands(std::chrono::milliseconds(20));
-    if (!Poll()) break;
-    if (opt_.idle_exit_s > 0 && Clock::now() - last_activity_ > std::chrono::duration<double>(opt_.idle_exit_s)) break;
-  }
-  Exit();
-  return 0;
+  return RunNodeLoop(*this, opt_, stop_, [this] { bus_.WaitCommands(std::chrono::milliseconds(20)); });
 }
 
 bool PlantNode::Poll() {

@@ -23,14 +23,16 @@ class PlantNode {
   PlantNode(const PlantNode&) = delete;
   PlantNode& operator=(const PlantNode&) = delete;
 
-  /// Until SHUTDOWN, `stop` or the idle timeout: waits for commands and handles them. Returns
-  /// the exit code (0).
+  /// Until SHUTDOWN, `stop` or the idle timeout (RunNodeLoop): waits for commands and handles
+  /// them. Returns the exit code (0).
   int Run();
   /// Handles every command queued now, without waiting (a START flies the whole run before it
   /// returns), and publishes the periodic status. False once SHUTDOWN arrived.
   bool Poll();
   /// Announces the exit (unconfigured, "exiting").
   void Exit();
+  /// When the last configuration or control message arrived.
+  std::chrono::steady_clock::time_point last_activity() const { return last_activity_; }
 
  private:
   void Handle(const ControlMsg& m);

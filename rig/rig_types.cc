@@ -21,16 +21,6 @@ uint64_t MonotonicNs() {
   return static_cast<uint64_t>(ts.tv_sec) * 1000000000ULL + static_cast<uint64_t>(ts.tv_nsec);
 }
 
-namespace {
-template <class Array>
-bool AllFinite(const Array& a, std::size_t n) noexcept {
-  for (std::size_t i = 0; i < n && i < a.size(); ++i) {
-    if (!std::isfinite(a[i])) return false;
-  }
-  return true;
-}
-}  // namespace
-
 bool WellFormed(const SensorSample& s) noexcept {
   return s.num_outputs >= 0 && s.num_outputs <= kMaxOutputs && AllFinite(s.y, kMaxOutputs) &&
          AllFinite(s.x, kMaxStates) && AllFinite(s.u_applied, kMaxInputs);

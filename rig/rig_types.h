@@ -4,6 +4,7 @@
 // in-process and record/replay transports carry them directly.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -250,6 +251,15 @@ std::string NameOf(const std::array<char, N>& a) {
   std::size_t n = 0;
   while (n < N && a[n] != '\0') ++n;
   return std::string(a.data(), n);
+}
+
+/// True when the first `n` values of `a` (at most its size) are finite. Real-time safe.
+template <class Array>
+bool AllFinite(const Array& a, std::size_t n) noexcept {
+  for (std::size_t i = 0; i < n && i < a.size(); ++i) {
+    if (!std::isfinite(a[i])) return false;
+  }
+  return true;
 }
 
 /// True when a frame may go on the wire (both transports refuse others): counts in range, every

@@ -16,13 +16,7 @@ ScasNode::ScasNode(const NodeSettings& settings, ScasPort& port, const std::atom
 int ScasNode::Run() {
   last_activity_ = Clock::now();
   Announce("started");
-  while (!stop_ && !shutdown_) {
-    bus_.WaitSensors(std::chrono::milliseconds(20));
-    if (!Poll()) break;
-    if (opt_.idle_exit_s > 0 && Clock::now() - last_activity_ > std::chrono::duration<double>(opt_.idle_exit_s)) break;
-  }
-  Exit();
-  return 0;
+  return RunNodeLoop(*this, opt_, stop_, [this] { bus_.WaitSensors(std::chrono::milliseconds(20)); });
 }
 
 bool ScasNode::Poll() {

@@ -23,14 +23,16 @@ class ScasNode {
   ScasNode(const ScasNode&) = delete;
   ScasNode& operator=(const ScasNode&) = delete;
 
-  /// Until SHUTDOWN, `stop` or the idle timeout: waits for frames and commands and handles
-  /// them. Returns the exit code (0).
+  /// Until SHUTDOWN, `stop` or the idle timeout (RunNodeLoop): waits for frames and commands
+  /// and handles them. Returns the exit code (0).
   int Run();
   /// Handles every command and frame queued now, without waiting for new ones, and publishes
   /// the periodic status. False once SHUTDOWN arrived.
   bool Poll();
   /// Announces the exit (unconfigured, "exiting").
   void Exit();
+  /// When the last configuration or control message arrived.
+  std::chrono::steady_clock::time_point last_activity() const { return last_activity_; }
 
  private:
   void Pump();
