@@ -481,7 +481,7 @@ int main(int argc, char** argv) {
               rig_fig.steps_per_s >= 10000 ? "met" : "missed");
   std::printf("\nIn-process transport (rig mode inprocess; same run, median of %zu, wall incl. setup)\n", inproc_rate.size());
   std::printf("| path | steps/s |\n|---|---|\n");
-  std::printf("| in-process lockstep (PlantEmulator + ScasStepper, no transport) | %.0f |\n", inproc);
+  std::printf("| in-process lockstep (the node loops on the in-process bus, no middleware) | %.0f |\n", inproc);
   std::printf("| DDS rig lockstep, in the loop (median run) | %.0f |\n", rig_fig.steps_per_s);
   std::printf("| DDS rig lockstep, Fly wall incl. setup (median run) | %.0f |\n", static_cast<double>(steps) / rig_fig.wall_s);
   std::printf("| bare pipe ping-pong (round trips/s, the multi-process floor) | %.0f |\n", pipe.per_s);
