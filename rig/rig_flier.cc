@@ -201,6 +201,10 @@ clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance:
       out.verdict = HilVerdict::kRigFault;
       out.fault = rec.message;
       out.margin = std::numeric_limits<double>::quiet_NaN();
+      // Said when the driver learns it, before healing: healing an attached rig waits for its
+      // nodes (up to the node timeout), and the time of the fault is the lab's measure.
+      clearance::log::Warn("rig: run " + std::to_string(rec.config.run_id) + " ended as a " + rec.message +
+                           " after " + std::to_string(wall).substr(0, 5) + " s; healing the rig");
       port_.Heal();
       flown.push_back(std::move(rec));
       break;

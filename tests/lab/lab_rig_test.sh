@@ -132,8 +132,13 @@ for c in "${CASES[@]}"; do
       sleep 1.5
       t_down=$(date +%s.%N)
       "$LAB" link fc down
-      wait_for "hil: rig fault" "$WORK/cut-run.log" 30
+      # "rig: run N ended as a rig fault" comes when the driver learns of the fault; "hil: rig
+      # fault" only after it healed the rig (an attached rig: waiting for the nodes up to the
+      # node timeout, here with the SCAS host still cut off).
+      wait_for "ended as a rig fault" "$WORK/cut-run.log" 30
       t_fault=$(date +%s.%N)
+      wait_for "hil: rig fault" "$WORK/cut-run.log" 60
+      t_healed=$(date +%s.%N)
       sleep 1
       "$LAB" link fc up
       for i in $(seq 1200); do kill -0 "$run" 2>/dev/null || break; sleep 0.1; done
@@ -152,7 +157,12 @@ for c in "${CASES[@]}"; do
       diff <(tail -n +2 "$WORK/loopback.txt") <(tail -n +2 "$WORK/cut.txt") ||
         fail "the points flown after the link came back differ from the loopback rig"
       grep "hil: rig fault" "$WORK/cut-run.log"
-      awk -v a="$t_down" -v b="$t_fault" -v f="$first" 'BEGIN { printf "linkdown: rig fault %.2f s after the link went down; point 0 stored as %s; points 1-2 identical to the loopback rig\n", b - a, f }'
+      awk -v a="$t_down" -v b="$t_fault" -v c="$t_healed" -v f="$first" 'BEGIN { printf "linkdown: rig fault %.2f s after the link went down (heal gave up %.2f s after it); point 0 stored as %s; points 1-2 identical to the loopback rig\n", b - a, c - a, f }'
+      # The bound (docs/lab.md): the SCAS's actuator liveliness lease (0.5 s) runs out, the
+      # lockstep plant gives up 0.6 s into a wait once no live writer is left, the driver takes
+      # its status within a poll; 3 s leaves room for a loaded 2-core machine.
+      awk -v a="$t_down" -v b="$t_fault" 'BEGIN { exit !(b - a < 3.0) }' ||
+        fail "the rig fault came more than 3 s after the link went down"
       ;;
     *) fail "unknown case '$c'" ;;
   esac
