@@ -134,7 +134,8 @@ TEST(InProcessRig, a_stop_before_or_during_a_run_is_a_rig_fault) {
   EXPECT_EQ(before.outcome, RunOutcome::kRigFault);
   EXPECT_TRUE(before.sensors.empty());
 
-  // During: the SCAS hook raises the stop after 100 answers; the plant aborts at its next step.
+  // During: the SCAS hook raises the stop on its 200th call (each pilot command and each sensor
+  // frame published calls it); the plant aborts at its next step.
   std::atomic<bool> stop_during{false};
   InProcessBus bus;
   NodeSettings settings;
