@@ -37,7 +37,7 @@
 #     mktemp -d directory (0700, root) under /tmp (sticky) without --force; the key must be 0400
 #     (or 0600) and owned by root.
 #   * AuthInfo cred_expire (default 120 s) is also the time a requeued job is held before it may
-#     start again; it is set to CLEARRIG_SLURM_CRED_EXPIRE (default 10) so requeues rerun quickly.
+#     start again; it is set to CLEARRIG_SLURM_CRED_EXPIRE (default 5) so a requeued task reruns ~6 s later.
 #   * `scancel --signal=KILL J_T` / requeue: see slurm_smoke_test.sh's header for the recipe.
 set -euo pipefail
 
@@ -45,7 +45,7 @@ NAME="${CLEARRIG_SLURM_NAME:-crslurm}"
 SUBNET="${CLEARRIG_SLURM_SUBNET:-10.78.78}"
 TTL="${CLEARRIG_SLURM_TTL:-1800}"
 UP_TIMEOUT="${CLEARRIG_SLURM_UP_TIMEOUT:-60}"
-CRED_EXPIRE="${CLEARRIG_SLURM_CRED_EXPIRE:-10}"
+CRED_EXPIRE="${CLEARRIG_SLURM_CRED_EXPIRE:-5}"
 CPUS="${CLEARRIG_SLURM_CPUS:-2}"
 HOSTS=(ctl node1 node2)
 NODES=(node1 node2)
@@ -163,7 +163,7 @@ wait_for() {
 nodes_idle() {
   local f
   for f in "$D"/run/slurm*.spawn; do
-    kill -0 "$(cat "$f")" 2>/dev/null || fail_up "$(basename "$f" .spawn) exited"
+    alive "$(cat "$f")" || fail_up "$(basename "$f" .spawn) exited"
   done
   local out; out="$(in_ns ctl timeout 10 sinfo -h -N -p rig -o '%N %t' 2>/dev/null)" || return 1
   [ "$(echo "$out" | grep -c ' idle$')" -eq "${#NODES[@]}" ]
@@ -234,13 +234,16 @@ up() {
     "$NAME" "$(awk -v a="$t0" -v b="$t1" 'BEGIN{print b-a}')" "$(addr ctl)" "$(addr node1)" "$(addr node2)" "$D/slurm.conf" "$SELF" "$D"
 }
 
+# A pid that still runs (a zombie does not: this machine's pid 1 reaps orphans late).
+alive() { [ -n "$1" ] && kill -0 "$1" 2>/dev/null && [ "$(awk '{print $3}' "/proc/$1/stat" 2>/dev/null)" != Z ]; }
+
 # Kill a pid and wait (bounded) for it to go.
 stop_pid() {
   local pid="$1" sig="${2:-TERM}"
-  [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null || return 0
+  alive "$pid" || return 0
   kill -"$sig" "$pid" 2>/dev/null || true
   local i
-  for i in $(seq 1 30); do kill -0 "$pid" 2>/dev/null || return 0; sleep 0.1; done
+  for i in $(seq 1 30); do alive "$pid" || return 0; sleep 0.1; done
   kill -KILL "$pid" 2>/dev/null || true
 }
 
@@ -276,7 +279,7 @@ status() {
   local n pid
   for f in munged slurmctld slurmd-node1 slurmd-node2; do
     pid="$(pidfile "$D/run/$f.pid")"
-    if [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null; then echo "$f: pid $pid"; else echo "$f: not running"; fi
+    if alive "$pid"; then echo "$f: pid $pid"; else echo "$f: not running"; fi
   done
   for h in "${HOSTS[@]}"; do
     n="$(ns "$h")"
