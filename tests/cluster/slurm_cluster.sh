@@ -33,9 +33,10 @@
 #
 # Findings (22.05.8 on Debian 12):
 #   * munge: `AuthInfo=socket=DIR/munge.sock` is honoured by auth/munge and cred/munge in the
-#     daemons and in every client, so no MUNGE_SOCKET-style variable is needed. munged accepts a
-#     mktemp -d directory (0700, root) under /tmp (sticky) without --force; the key must be 0400
-#     (or 0600) and owned by root.
+#     daemons and in every client, so no MUNGE_SOCKET-style variable is needed. munged (no
+#     --force needed) requires execute permission for all on every directory above its socket,
+#     so `up` does chmod go+x DIR (a mktemp -d is 0700); /tmp (1777) is fine; the key is 0400,
+#     owned by root; its seed file lives in DIR/munge (0700).
 #   * AuthInfo cred_expire (default 120 s) is also the time a requeued job is held before it may
 #     start again; it is set to CLEARRIG_SLURM_CRED_EXPIRE (default 5) so a requeued task reruns ~6 s later.
 #   * `scancel --signal=KILL J_T` / requeue: see slurm_smoke_test.sh's header for the recipe.
@@ -189,6 +190,9 @@ up() {
   local t0; t0="$(date +%s.%N)"
   mkdir -p "$D/state" "$D/log" "$D/run" "$D/spool/node1" "$D/spool/node2" "$D/munge"
   chmod 0700 "$D/munge"
+  # munged wants execute permission for all on every directory above its socket ("Socket is
+  # inaccessible: execute permissions for all required"); mktemp -d makes 0700: add o+x only.
+  chmod go+x "$D"
   net_up
   trap 'fail_up "interrupted or a command failed (line $LINENO)"' ERR INT TERM
 
