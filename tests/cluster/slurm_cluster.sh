@@ -16,7 +16,8 @@
 # What `up` creates:
 #   namespaces PREFIX-br (bridge br0), PREFIX-ctl (SUBNET.1, slurmctld -D), PREFIX-node1
 #   (SUBNET.11, slurmd -D -N node1), PREFIX-node2 (SUBNET.12, slurmd -D -N node2); veth pairs made
-#   inside PREFIX-br, one end moved to each host (as deploy/lab/netns-lab.sh does); multicast off.
+#   inside PREFIX-br, one end moved to each host (as deploy/lab/netns-lab.sh does); multicast and
+#   IPv6 off in every namespace.
 #   Each daemon also gets its own UTS namespace whose hostname is ctl / node1 / node2, so
 #   slurmctld accepts SlurmctldHost=ctl and `hostname` in a job names its node.
 #   DIR/munge.key (1024 random bytes, 0400), munged in the root namespace (a pathname unix socket
@@ -24,9 +25,12 @@
 #   DIR/spool/<node>, DIR/log/*.log, DIR/run/*.pid, and a watchdog that runs `down` after
 #   CLEARRIG_SLURM_TTL seconds (default 1800) in case the caller dies without calling `down`.
 #
-# Environment: CLEARRIG_SLURM_NAME (namespace prefix, default "crslurm"), CLEARRIG_SLURM_SUBNET
-#   (first three octets, default 10.78.78), CLEARRIG_SLURM_TTL (watchdog seconds, 0 = none),
-#   CLEARRIG_SLURM_UP_TIMEOUT (seconds `up` waits for idle nodes, default 60).
+# Environment (read by `up`; the other commands take prefix and subnet from DIR/cluster.env):
+#   CLEARRIG_SLURM_NAME (namespace prefix, default "crslurm"; one cluster per prefix),
+#   CLEARRIG_SLURM_SUBNET (first three octets, default 10.78.78), CLEARRIG_SLURM_TTL (watchdog
+#   seconds, default 1800, 0 = none), CLEARRIG_SLURM_UP_TIMEOUT (seconds `up` waits for idle
+#   nodes, default 60), CLEARRIG_SLURM_CPUS (CPUs per node, default 2: 4 tasks at once),
+#   CLEARRIG_SLURM_CRED_EXPIRE (AuthInfo cred_expire, default 5).
 # Exit codes: 0 ok; 77 cannot run here (not root / no CAP_NET_ADMIN / slurm-wlm or munge missing:
 #   apt-get install -y --no-install-recommends slurm-wlm munge); 1 failure (`up` tears down what it
 #   started and prints the log tails); 2 usage.
@@ -37,9 +41,19 @@
 #     --force needed) requires execute permission for all on every directory above its socket,
 #     so `up` does chmod go+x DIR (a mktemp -d is 0700); /tmp (1777) is fine; the key is 0400,
 #     owned by root; its seed file lives in DIR/munge (0700).
-#   * AuthInfo cred_expire (default 120 s) is also the time a requeued job is held before it may
-#     start again; it is set to CLEARRIG_SLURM_CRED_EXPIRE (default 5) so a requeued task reruns ~6 s later.
-#   * `scancel --signal=KILL J_T` / requeue: see slurm_smoke_test.sh's header for the recipe.
+#   * AuthInfo cred_expire (default 120 s) is also the time a requeued job is held
+#     (Reason=BeginTime) before it may start again; set to CLEARRIG_SLURM_CRED_EXPIRE (default 5),
+#     a requeued task reruns ~6 s after the requeue.
+#   * The daemons are entered with `nsenter --net=/run/netns/...`, not `ip netns exec`: the latter
+#     remounts /sys, hiding /sys/fs/cgroup, and slurmd 22.05 then refuses to start ("Unable to
+#     initialize cgroup plugin") even with proctrack/linuxproc + task/none.
+#   * proctrack/linuxproc loses a job's children once the batch shell is gone (a `sleep` survived
+#     `scancel --batch --signal=KILL`); `down` SIGKILLs every process left in the namespaces.
+#   * This machine's pid 1 reaps orphans late: stopped daemons linger as zombies for a while
+#     (`down` treats a zombie as gone).
+#   * Requeue: RequeueExit=137 requeues a task whose script exits 137; `scancel --signal=KILL J_T`
+#     CANCELS (no requeue). The recipe and its evidence: slurm_smoke_test.sh's header.
+#   * `sinfo`, `squeue`, `scontrol show job` work; `sacct` does not (no accounting).
 set -euo pipefail
 
 NAME="${CLEARRIG_SLURM_NAME:-crslurm}"
@@ -131,18 +145,26 @@ spawn() {
   echo $! >"$D/run/$name.spawn"
 }
 
+# IPv6 off in a namespace (no link-local addresses, no neighbour discovery multicast).
+no_ipv6() {
+  nsenter --net="/run/netns/$1" sh -c 'for f in /proc/sys/net/ipv6/conf/all/disable_ipv6 /proc/sys/net/ipv6/conf/default/disable_ipv6; do [ -w "$f" ] && echo 1 >"$f"; done; true'
+}
+
 net_up() {
   if ! ip netns add "$BR" 2>/dev/null; then
     if exists "$BR"; then echo "slurm_cluster: namespaces '$NAME-*' already exist (another cluster? set CLEARRIG_SLURM_NAME, or down it)" >&2; exit 1; fi
     skip "cannot create network namespaces (needs root / CAP_NET_ADMIN)"
   fi
   echo "$NAME" >"$D/run/netns"
+  printf 'NAME=%s\nSUBNET=%s\n' "$NAME" "$SUBNET" >"$D/cluster.env"
+  no_ipv6 "$BR"
   ip -n "$BR" link set lo up
   ip -n "$BR" link add br0 type bridge
   ip -n "$BR" link set br0 mtu 1500 multicast off up
   for h in "${HOSTS[@]}"; do
     local n; n="$(ns "$h")"
     ip netns add "$n"
+    no_ipv6 "$n"
     ip -n "$n" link set lo up
     ip -n "$BR" link add "to-$h" type veth peer name slurm0 netns "$n"
     ip -n "$BR" link set "to-$h" master br0 mtu 1500 multicast off up
@@ -299,8 +321,16 @@ case "$cmd" in
   *) die "usage: slurm_cluster.sh up DIR | down DIR | status DIR | exec DIR HOST CMD... | addr DIR HOST | env DIR" ;;
 esac
 [ $# -ge 1 ] || die "$cmd: missing DIR"
-if [ "$cmd" = up ]; then D="$(absdir "$1")"; else D="$(cd "$1" 2>/dev/null && pwd)" || die "no directory '$1'"; fi
+if [ "$cmd" = up ]; then
+  [ "$(id -u)" -eq 0 ] || skip "needs root (network namespaces, slurmd as root)"
+  D="$(absdir "$1")"
+else D="$(cd "$1" 2>/dev/null && pwd)" || die "no directory '$1'"; fi
 shift
+# The other commands use the prefix and subnet DIR was brought up with.
+if [ "$cmd" != up ] && [ -f "$D/cluster.env" ]; then
+  NAME="$(sed -n 's/^NAME=//p' "$D/cluster.env")"; SUBNET="$(sed -n 's/^SUBNET=//p' "$D/cluster.env")"
+  BR="${NAME}-br"
+fi
 case "$cmd" in
   up) up ;;
   down) down_all ;;
