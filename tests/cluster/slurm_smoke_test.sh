@@ -5,8 +5,9 @@
 #   tests/cluster/slurm_smoke_test.sh [DIR]   (DIR: a fresh temp dir by default, removed on PASS
 #                                              unless CLEARRIG_SLURM_KEEP=1)
 # Exit: 0 all PASS, 1 a FAIL, 77 skipped (not root / no namespaces / slurm-wlm missing).
-# Bounded: every wait has a timeout; the whole test takes ~60 s (budget < 3 min); a trap always
-# runs `slurm_cluster.sh down`.
+# Bounded: every wait has a timeout and the whole test is stopped (FAIL) after
+# CLEARRIG_SLURM_SMOKE_TIMEOUT s (default 170); it takes ~60 s idle, ~75 s with the machine's
+# load at 8 on 2 cores; a trap always runs `slurm_cluster.sh down`.
 #
 # What it checks
 #   1. sbatch --parsable --array=0-3 --requeue: the four tasks write DIR/out-<task> with
@@ -44,18 +45,22 @@ T_START="$(date +%s.%N)"
 own=0
 if [ $# -ge 1 ]; then D="$1"; mkdir -p "$D"; D="$(cd "$D" && pwd)"; else D="$(mktemp -d /tmp/crslurm-smoke.XXXXXX)"; own=1; fi
 fails=0
-pass() { echo "PASS: $*"; }
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 now() { date +%s.%N; }
 since() { awk -v a="$1" -v b="$(now)" 'BEGIN{printf "%.1f", b-a}'; }
+pass() { echo "PASS: [+$(since "$T_START")s] $*"; }
+fail() { echo "FAIL: [+$(since "$T_START")s] $*"; fails=$((fails + 1)); }
 sl() { "$CL" exec "$D" ctl timeout 20 "$@"; }
 
 cleanup() {
+  [ -n "${wd_pid:-}" ] && kill "$wd_pid" 2>/dev/null
   "$CL" down "$D" >/dev/null 2>&1 || true
   if [ "$fails" -eq 0 ] && [ "${CLEARRIG_SLURM_KEEP:-0}" != 1 ] && [ "$own" = 1 ]; then rm -rf "$D"; fi
 }
 trap cleanup EXIT
-trap 'echo "FAIL: interrupted"; exit 1' INT TERM
+trap 'fail "interrupted or over the time limit (DIR $D kept, logs in $D/log)"; exit 1' INT TERM
+# The whole test is bounded: TERM to this shell after CLEARRIG_SLURM_SMOKE_TIMEOUT seconds.
+sleep "${CLEARRIG_SLURM_SMOKE_TIMEOUT:-170}" </dev/null >/dev/null 2>&1 && kill -TERM $$ 2>/dev/null &
+wd_pid=$!
 
 # Wait (bounded) until "$@" succeeds; $1 = seconds.
 wait_for() {
@@ -212,7 +217,7 @@ run_case() {
   settled() { [ "$(jobstate "$1")" = COMPLETED ] || sl scontrol show job "$1" | grep -q 'Reason=DependencyNeverSatisfied'; }
   wait_for 20 settled "$AT"
   if [ "$(jobstate "$AT")" != COMPLETED ]; then
-    echo "NOTE: $name: dependent $AT is $(jobstate "$AT") $(sl scontrol show job "$AT" | grep -o 'Reason=[^ ]*'); re-arming: scontrol update JobId=$AT Dependency=afterok$deps"
+    echo "NOTE: [+$(since "$T_START")s] $name: dependent $AT is $(jobstate "$AT") $(sl scontrol show job "$AT" | grep -o 'Reason=[^ ]*'); re-arming: scontrol update JobId=$AT Dependency=afterok$deps"
     sl scontrol update JobId="$AT" Dependency=afterok"$deps"
     wait_for 20 eval '[ "$(jobstate "$AT")" = COMPLETED ]'
   fi
@@ -225,7 +230,7 @@ run_case() {
   # The whole-array afterok: reported, not required (see the header).
   wait_for 10 settled "$AW"
   local wdep; wdep="$(awk '{print $1}' "$D/after-$AW" 2>/dev/null)"
-  echo "NOTE: $name: dependent $AW (afterok:$R, the whole array): $(jobstate "$AW") $(sl scontrol show job "$AW" | grep -o 'Reason=[^ ]*')${wdep:+, ran $(awk -v a="$last_end" -v b="$wdep" 'BEGIN{printf "%.1f", b-a}')s after the last rerun ended}"
+  echo "NOTE: [+$(since "$T_START")s] $name: dependent $AW (afterok:$R, the whole array): $(jobstate "$AW") $(sl scontrol show job "$AW" | grep -o 'Reason=[^ ]*')${wdep:+, ran $(awk -v a="$last_end" -v b="$wdep" 'BEGIN{printf "%.1f", b-a}')s after the last rerun ended}"
   if [ -n "$wdep" ] && ! awk -v a="$last_end" -v b="$wdep" 'BEGIN{exit !(b>=a)}'; then fail "$name: dependent $AW ran before the last rerun ended"; fi
   [ "$(jobstate "$AW")" = PENDING ] && sl scancel "$AW"
   echo "--- case $name: $(since "$t0")s"
