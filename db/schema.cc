@@ -180,12 +180,22 @@ void PackVersion1Samples(Connection& c) {
   c.Exec("DROP INDEX samples_by_margin; DROP TABLE samples;");
 }
 
+// Version 3: cluster shards (docs/cluster.md): which share of the campaign a file holds, which
+// part of each stage it ran, and the per-criterion flags of a finished stage (a resumed or
+// merged campaign takes a completed stage's outcome from the store).
+const char* const kV3 = R"SQL(
+ALTER TABLE campaigns ADD COLUMN shard_index INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE campaigns ADD COLUMN shard_count INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE stages ADD COLUMN criteria_pass TEXT NOT NULL DEFAULT '[]';
+ALTER TABLE stages ADD COLUMN shard_part TEXT NOT NULL DEFAULT '';
+)SQL";
+
 struct Migration {
   const char* sql;             // schema change
   void (*data)(Connection&);   // data step after it, or nullptr
 };
 // kMigrations[v] takes version v to v + 1.
-const Migration kMigrations[] = {{kV1, nullptr}, {kV2, PackVersion1Samples}};
+const Migration kMigrations[] = {{kV1, nullptr}, {kV2, PackVersion1Samples}, {kV3, nullptr}};
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion,
               "one migration per schema version");
 

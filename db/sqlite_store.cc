@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "db/codec.h"
+#include "db/rows.h"
 #include "db/sample_chunks.h"
 #include "db/schema.h"
 
@@ -44,6 +45,13 @@ std::vector<double> DoublesFromJson(const std::string& text) {
   return out;
 }
 
+clearance::CriteriaPass CriteriaPassFromJson(const std::string& text) {
+  clearance::CriteriaPass out;
+  for (const auto& e : nlohmann::json::parse(text))
+    if (e.is_array() && e.size() == 2) out.emplace_back(e[0].get<std::string>(), e[1].get<bool>());
+  return out;
+}
+
 void CheckJsonObject(const std::string& text, const char* what) {
   auto j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.is_object())
@@ -63,6 +71,8 @@ CampaignRecord CampaignFromRow(const Statement& s) {
   c.finished_utc = s.Text(8);
   c.progress_done = s.Int(9);
   c.progress_total = s.Int(10);
+  c.shard_index = static_cast<int>(s.Int(11));
+  c.shard_count = static_cast<int>(s.Int(12));
   return c;
 }
 
@@ -111,15 +121,17 @@ std::int64_t SqliteStore::BeginCampaign(const CampaignRecord& campaign) {
   std::lock_guard<std::mutex> lock(mu_);
   Statement& s = conn_.Use(
       std::string("INSERT INTO campaigns (name, text_hash, text, source_path, seed, status, "
-                  "created_utc, progress_done, progress_total) VALUES (?1, ?2, ?3, ?4, ?5, "
-                  "'running', ") + kNow + ", ?6, ?7)");
+                  "created_utc, progress_done, progress_total, shard_index, shard_count) VALUES "
+                  "(?1, ?2, ?3, ?4, ?5, 'running', ") + kNow + ", ?6, ?7, ?8, ?9)");
   s.Bind(1, campaign.name)
       .Bind(2, campaign.text_hash)
       .Bind(3, campaign.text)
       .Bind(4, campaign.source_path)
       .Bind(5, static_cast<std::int64_t>(campaign.seed))
       .Bind(6, campaign.progress_done)
-      .Bind(7, campaign.progress_total);
+      .Bind(7, campaign.progress_total)
+      .Bind(8, static_cast<std::int64_t>(campaign.shard_index))
+      .Bind(9, static_cast<std::int64_t>(campaign.shard_count));
   s.Run();
   return conn_.LastInsertId();
 }
@@ -128,7 +140,8 @@ std::optional<CampaignRecord> SqliteStore::FindCampaign(const std::string& text_
   std::lock_guard<std::mutex> lock(mu_);
   Statement& s = conn_.Use(
       "SELECT id, name, text_hash, text, source_path, seed, status, created_utc, finished_utc, "
-      "progress_done, progress_total FROM campaigns WHERE text_hash = ?1 ORDER BY id DESC LIMIT 1");
+      "progress_done, progress_total, shard_index, shard_count FROM campaigns WHERE text_hash = ?1 "
+      "ORDER BY id DESC LIMIT 1");
   s.Bind(1, text_hash);
   std::optional<CampaignRecord> out;
   if (s.Step()) out = CampaignFromRow(s);
@@ -192,8 +205,8 @@ std::int64_t SqliteStore::BeginStage(const StageRecord& stage) {
   find.Reset();
   Statement& s = conn_.Use(
       "INSERT INTO stages (campaign_id, idx, name, method, settings, parameters, criteria, "
-      "status, summary, evaluations, parameter_nominal, parameter_lo, parameter_hi) VALUES "
-      "(?1, ?2, ?3, ?4, ?5, ?6, ?7, 'running', ?8, ?9, ?10, ?11, ?12)");
+      "status, summary, evaluations, parameter_nominal, parameter_lo, parameter_hi, shard_part) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, 'running', ?8, ?9, ?10, ?11, ?12, ?13)");
   s.Bind(1, stage.campaign_id)
       .Bind(2, stage.index)
       .Bind(3, stage.name)
@@ -205,7 +218,8 @@ std::int64_t SqliteStore::BeginStage(const StageRecord& stage) {
       .Bind(9, stage.evaluation_count)
       .Bind(10, JsonArray(stage.parameter_nominal))
       .Bind(11, JsonArray(stage.parameter_lo))
-      .Bind(12, JsonArray(stage.parameter_hi));
+      .Bind(12, JsonArray(stage.parameter_hi))
+      .Bind(13, stage.shard_part);
   s.Run();
   const std::int64_t id = conn_.LastInsertId();
   tx.Commit();
@@ -216,8 +230,8 @@ std::vector<StageRecord> SqliteStore::Stages(std::int64_t campaign_id) {
   std::lock_guard<std::mutex> lock(mu_);
   Statement& s = conn_.Use(
       "SELECT id, campaign_id, idx, name, method, settings, parameters, criteria, status, "
-      "summary, evaluations, parameter_nominal, parameter_lo, parameter_hi FROM stages "
-      "WHERE campaign_id = ?1 ORDER BY idx");
+      "summary, evaluations, parameter_nominal, parameter_lo, parameter_hi, criteria_pass, "
+      "shard_part FROM stages WHERE campaign_id = ?1 ORDER BY idx");
   s.Bind(1, campaign_id);
   std::vector<StageRecord> out;
   while (s.Step()) {
@@ -236,22 +250,29 @@ std::vector<StageRecord> SqliteStore::Stages(std::int64_t campaign_id) {
     r.parameter_nominal = DoublesFromJson(s.Text(11));
     r.parameter_lo = DoublesFromJson(s.Text(12));
     r.parameter_hi = DoublesFromJson(s.Text(13));
+    r.criteria_pass = CriteriaPassFromJson(s.Text(14));
+    r.shard_part = s.Text(15);
     out.push_back(std::move(r));
   }
   return out;
 }
 
 void SqliteStore::FinishStage(std::int64_t stage_id, StageStatus status,
-                              const std::string& summary_json, std::int64_t evaluation_count) {
+                              const std::string& summary_json, std::int64_t evaluation_count,
+                              const clearance::CriteriaPass& criteria_pass) {
   std::lock_guard<std::mutex> lock(mu_);
   CheckJsonObject(summary_json, "stage summary");
   Shape(stage_id);
+  nlohmann::json flags = nlohmann::json::array();
+  for (const auto& [name, pass] : criteria_pass) flags.push_back({name, pass});
   Statement& s = conn_.Use(
-      "UPDATE stages SET status = ?2, summary = ?3, evaluations = ?4 WHERE id = ?1");
+      "UPDATE stages SET status = ?2, summary = ?3, evaluations = ?4, criteria_pass = ?5 "
+      "WHERE id = ?1");
   s.Bind(1, stage_id)
       .Bind(2, std::string(clearance::ToString(status)))
       .Bind(3, summary_json)
       .Bind(4, evaluation_count)
+      .Bind(5, flags.dump())
       .Run();
 }
 
@@ -494,6 +515,11 @@ std::vector<std::int64_t> SqliteStore::StoredSampleIndices(std::int64_t stage_id
   std::lock_guard<std::mutex> lock(mu_);
   const StageShape shape = Shape(stage_id);
   return db::StoredSampleIndices(conn_, stage_id, shape.parameters, shape.criteria);
+}
+
+std::vector<clearance::ProbabilityRecord> SqliteStore::StoredProbabilities(std::int64_t stage_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  return ReadProbabilities(conn_, stage_id);
 }
 
 std::vector<std::int64_t> SqliteStore::StoredHilPointIndices(std::int64_t stage_id) {

@@ -44,8 +44,10 @@ class SqliteStore final : public clearance::ResultSink {
 
   std::int64_t BeginStage(const clearance::StageRecord& stage) override;
   std::vector<clearance::StageRecord> Stages(std::int64_t campaign_id) override;
+  using clearance::ResultSink::FinishStage;
   void FinishStage(std::int64_t stage_id, clearance::StageStatus status,
-                   const std::string& summary_json, std::int64_t evaluation_count) override;
+                   const std::string& summary_json, std::int64_t evaluation_count,
+                   const clearance::CriteriaPass& criteria_pass) override;
 
   void WriteSamples(std::int64_t stage_id,
                     const std::vector<clearance::SampleRecord>& samples) override;
@@ -56,6 +58,7 @@ class SqliteStore final : public clearance::ResultSink {
   std::int64_t WriteHilRun(std::int64_t stage_id, const clearance::HilRunRecord& run) override;
 
   std::vector<std::int64_t> StoredSampleIndices(std::int64_t stage_id) override;
+  std::vector<clearance::ProbabilityRecord> StoredProbabilities(std::int64_t stage_id) override;
   std::vector<std::int64_t> StoredHilPointIndices(std::int64_t stage_id) override;
   std::vector<clearance::SampleRecord> WorstSamples(std::int64_t stage_id,
                                                     std::int64_t limit) override;

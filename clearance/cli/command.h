@@ -28,5 +28,7 @@ void RegisterSelfCheckCommand(CLI::App& app);
 void RegisterServeCommand(CLI::App& app);
 void RegisterDemoCommand(CLI::App& app);
 void RegisterCompareCommand(CLI::App& app);
+void RegisterMergeCommand(CLI::App& app);
+void RegisterSubmitCommand(CLI::App& app);
 
 }  // namespace clearance::cli

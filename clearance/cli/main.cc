@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
   cli::RegisterServeCommand(app);
   cli::RegisterDemoCommand(app);
   cli::RegisterCompareCommand(app);
+  cli::RegisterMergeCommand(app);
+  cli::RegisterSubmitCommand(app);
   // An unknown subcommand is named in the error (CLI11 alone only says one is required).
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];

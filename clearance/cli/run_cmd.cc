@@ -1,5 +1,6 @@
 // `clearance run`: parse and validate a campaign, run its stages into the SQLite store.
 #include <atomic>
+#include <cstdlib>
 #include <chrono>
 #include <csignal>
 #include <iostream>
@@ -35,6 +36,7 @@ nlohmann::json RunSummaryJson(const CampaignSpec& spec, const RunResult& r, cons
   j["db"] = db_path;
   j["status"] = ToString(r.status);
   j["resumed"] = r.resumed;
+  j["skipped"] = r.skipped;  // shard runs: stages another shard or the merge runs
   j["stages"] = nlohmann::json::array();
   for (const auto& s : r.stages) {
     nlohmann::json st;
@@ -51,17 +53,20 @@ nlohmann::json RunSummaryJson(const CampaignSpec& spec, const RunResult& r, cons
 }
 
 int RunCampaignCommand(const RunArgs& a) {
+  const ShardSpec shard = a.shard.empty() ? ShardSpec{} : ParseShard(a.shard, [](const char* n) { return std::getenv(n); });
   const CampaignSpec spec = LoadCampaign(a.campaign);
   const std::vector<MethodPtr> methods = BuildMethods(spec);  // validates every stage first
   g_stop = false;
   std::signal(SIGINT, OnSignal);  // before the rig starts: SIGTERM interrupts its waits too
   std::signal(SIGTERM, OnSignal);
-  RigSession rig = StartRigIfNeeded(spec, methods, a, &g_stop);  // validates the rig section, starts the nodes
+  // A shard never flies: hil stages run after the merge (docs/cluster.md).
+  RigSession rig = shard.active() ? RigSession{} : StartRigIfNeeded(spec, methods, a, &g_stop);
   clearrig::db::SqliteStore store(a.db);
   ProgressPrinter printer(a.quiet || log::Threshold().load() > log::Level::kInfo);
   RunOptions opt;
   opt.jobs = a.jobs > 0 ? a.jobs : HardwareJobs();
   opt.resume = a.resume;
+  opt.shard = shard;
   opt.stop = &g_stop;
   StageClock clock;
   opt.progress = clock.Wrap([&](const std::string& st, std::int64_t d, std::int64_t t) { printer.Update(st, d, t); });
@@ -101,6 +106,9 @@ void RegisterRunCommands(CLI::App& app) {
     AddCommonRunOptions(cmd, a.get());
     cmd->add_flag("--serve", a->serve, "Serve the dashboard while the campaign runs, then until Ctrl-C");
     cmd->add_option("--listen", a->listen, "HOST:PORT for --serve")->capture_default_str();
+    cmd->add_option("--shard", a->shard,
+                    "Run shard I of N of the campaign (I/N, 0 <= I < N), or 'slurm' for the task of a Slurm job "
+                    "array; merge the shard databases with clearance merge (docs/cluster.md)");
     return [a] { return RunCampaignCommand(*a); };
   });
 }

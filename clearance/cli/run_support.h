@@ -34,6 +34,7 @@ struct RunArgs {
   std::string junit;             ///< JUnit XML report path ("" = none)
   std::string dds_profile;       ///< DDS profile file for the rig ("" = default loopback)
   int domain = -1;               ///< DDS domain for the rig (-1 = campaign/default)
+  std::string shard;             ///< --shard I/N or slurm ("" = the whole campaign)
 };
 
 /// Adds --db, --jobs, --resume, --json, --quiet, --serve, --listen, --junit, --dds-profile, --domain.

@@ -93,15 +93,19 @@ void FinishEstimate(std::int64_t passes, std::int64_t trials, double confidence,
   est->chernoff_accuracy = ChernoffAccuracy(trials, chernoff_delta);
 }
 
+double EffectiveChernoffDelta(const RsraOptions& options) {
+  return options.chernoff_delta > 0.0 ? options.chernoff_delta
+         : options.samples.fixed_n == 0 ? options.samples.delta
+                                        : 1.0 - options.confidence;
+}
+
 RsraResult RunRsra(const ParameterSpace& space, const RsraOptions& options, const EvaluatorFactory& factory) {
   if (options.criteria.empty()) throw std::invalid_argument("rsra: at least one criterion is required");
   if (options.jobs < 1) throw std::invalid_argument("rsra: jobs must be >= 1");
   if (options.keep_worst < 0) throw std::invalid_argument("rsra: keep_worst must be >= 0");
   if (!factory) throw std::invalid_argument("rsra: no evaluator");
   const std::int64_t n = options.samples.Resolve();
-  const double chernoff_delta = options.chernoff_delta > 0.0 ? options.chernoff_delta
-                                : options.samples.fixed_n == 0 ? options.samples.delta
-                                                               : 1.0 - options.confidence;
+  const double chernoff_delta = EffectiveChernoffDelta(options);
   const std::size_t n_crit = options.criteria.size();
   const int workers = ParallelWorkers(0, n, options.jobs, kChunk);
 

@@ -89,6 +89,9 @@ RsraResult RunRsra(const ParameterSpace& space, const RsraOptions& options, cons
 /// Same with one evaluator shared by all threads (it must be thread-safe).
 RsraResult RunRsra(const ParameterSpace& space, const RsraOptions& options, const SampleEvaluator& evaluator);
 
+/// The delta RunRsra reports the Chernoff accuracy for: options.chernoff_delta when > 0, else
+/// samples.delta for a Chernoff-sized run, else 1 - confidence.
+double EffectiveChernoffDelta(const RsraOptions& options);
 /// The sink record of an estimate for candidate gain `candidate` at amplification `rho`.
 ProbabilityRecord ToProbabilityRecord(const CriterionEstimate& est, const std::string& candidate, double rho,
                                       double confidence);

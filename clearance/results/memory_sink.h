@@ -86,13 +86,15 @@ class MemorySink final : public ResultSink {
               [](const StageRecord& a, const StageRecord& b) { return a.index < b.index; });
     return out;
   }
+  using ResultSink::FinishStage;
   void FinishStage(std::int64_t stage_id, StageStatus status, const std::string& summary_json,
-                   std::int64_t evaluation_count) override {
+                   std::int64_t evaluation_count, const CriteriaPass& criteria_pass) override {
     std::lock_guard<std::mutex> lock(mu_);
     StageRecord& s = StageRef(stage_id);
     s.status = status;
     s.summary_json = summary_json;
     s.evaluation_count = evaluation_count;
+    s.criteria_pass = criteria_pass;
   }
 
   void WriteSamples(std::int64_t stage_id, const std::vector<SampleRecord>& samples) override {
@@ -144,6 +146,15 @@ class MemorySink final : public ResultSink {
     std::lock_guard<std::mutex> lock(mu_);
     std::vector<std::int64_t> out;
     for (const auto& kv : samples_[stage_id]) out.push_back(kv.first);
+    return out;
+  }
+  std::vector<ProbabilityRecord> StoredProbabilities(std::int64_t stage_id) override {
+    std::lock_guard<std::mutex> lock(mu_);
+    std::vector<ProbabilityRecord> out;
+    for (const auto& kv : probabilities_[stage_id]) out.push_back(kv.second);
+    std::sort(out.begin(), out.end(), [](const ProbabilityRecord& a, const ProbabilityRecord& b) {
+      return std::tie(a.candidate, a.criterion, a.rho) < std::tie(b.candidate, b.criterion, b.rho);
+    });
     return out;
   }
   std::vector<std::int64_t> StoredHilPointIndices(std::int64_t stage_id) override {

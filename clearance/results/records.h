@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace clearance {
@@ -123,7 +124,12 @@ struct CampaignRecord {
   std::string finished_utc;     ///< ISO 8601 UTC, set by the sink at FinishCampaign ("" before)
   std::int64_t progress_done = 0;   ///< evaluations done so far over all stages
   std::int64_t progress_total = 0;  ///< evaluations expected over all stages (0 = unknown)
+  int shard_index = 0;  ///< this run's shard I of a `--shard I/N` run (docs/cluster.md)
+  int shard_count = 0;  ///< N of a shard run; 0 = a whole campaign (not a shard)
 };
+
+/// Per-criterion "the stage met it" flags, in the stage's criterion order (the regression view).
+using CriteriaPass = std::vector<std::pair<std::string, bool>>;
 
 /// One method stage of a campaign. id is filled by the sink.
 struct StageRecord {
@@ -141,6 +147,10 @@ struct StageRecord {
   StageStatus status = StageStatus::kRunning;     ///< lifecycle state
   std::string summary_json = "{}";                ///< method summary as a JSON object text
   std::int64_t evaluation_count = 0;              ///< model/rig evaluations the stage made
+  CriteriaPass criteria_pass;                     ///< set by FinishStage (empty before)
+  /// Shard runs only: "split" (this shard's index range of the stage) or "whole" (this shard
+  /// ran the whole stage); "" in a whole campaign.
+  std::string shard_part;
 };
 
 /// Verdict of one criterion at one point. margin > 0 inside the requirement, < 0 outside,

@@ -43,9 +43,17 @@ class ResultSink {
   virtual std::int64_t BeginStage(const StageRecord& stage) = 0;
   /// The stages of a campaign ordered by index (empty if none or unknown campaign).
   virtual std::vector<StageRecord> Stages(std::int64_t campaign_id) = 0;
-  /// Sets a stage's final status, summary (JSON object text) and evaluation count.
+  /// Sets a stage's final status, summary (JSON object text), evaluation count and
+  /// per-criterion flags (read back by Stages(): a resumed run takes a completed stage's
+  /// outcome from the store instead of running it again).
   virtual void FinishStage(std::int64_t stage_id, StageStatus status,
-                           const std::string& summary_json, std::int64_t evaluation_count) = 0;
+                           const std::string& summary_json, std::int64_t evaluation_count,
+                           const CriteriaPass& criteria_pass) = 0;
+  /// The same without per-criterion flags.
+  void FinishStage(std::int64_t stage_id, StageStatus status, const std::string& summary_json,
+                   std::int64_t evaluation_count) {
+    FinishStage(stage_id, status, summary_json, evaluation_count, {});
+  }
 
   // ---- batches (each call is one transaction) ----
   /// Stores a batch of samples. A sample index already stored for the stage is ignored
@@ -66,6 +74,8 @@ class ResultSink {
   // ---- resume queries ----
   /// Sample indices stored for the stage, ascending.
   virtual std::vector<std::int64_t> StoredSampleIndices(std::int64_t stage_id) = 0;
+  /// The probability estimates stored for the stage (ordered by candidate, criterion, rho).
+  virtual std::vector<ProbabilityRecord> StoredProbabilities(std::int64_t stage_id) = 0;
   /// HIL point indices stored for the stage, ascending.
   virtual std::vector<std::int64_t> StoredHilPointIndices(std::int64_t stage_id) = 0;
   /// Up to `limit` failing samples of the stage, lowest min_margin first (ties by index):

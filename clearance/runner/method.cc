@@ -22,6 +22,22 @@ std::vector<MethodPtr> BuildMethods(const CampaignSpec& campaign) {
   return out;
 }
 
+StageOutcome Method::Summarize(StageContext& ctx) {
+  StageOutcome out;
+  out.name = ctx.stage.name;
+  out.kind = ctx.stage.kind;
+  out.stage_id = ctx.stage_id;
+  for (const StageRecord& r : ctx.sink.Stages(ctx.campaign_id)) {
+    if (r.id != ctx.stage_id) continue;
+    out.summary_json = r.summary_json;
+    out.evaluations = r.evaluation_count;
+    out.criteria_pass = r.criteria_pass;
+  }
+  out.status = StageStatus::kCompleted;  // only a completed stage is summarized (it is set running again now)
+  if (worst_kept() > 0) out.worst_cases = ctx.sink.WorstSamples(ctx.stage_id, worst_kept());
+  return out;
+}
+
 std::vector<std::string> ParseAxes(const YamlView& stage, const CampaignSpec& campaign) {
   const auto a = stage.Find("axes");
   if (!a) return campaign.ParameterNames();
@@ -42,6 +58,8 @@ bool EvaluateIndexed(StageContext& ctx, const Evaluator& evaluator, std::int64_t
                      const std::function<void(const std::vector<SampleRecord>&)>& on_batch,
                      std::int64_t batch) {
   const int jobs = evaluator.thread_safe() ? std::max(1, ctx.jobs) : 1;
+  const auto [first, end] = ctx.shard.Range(total);
+  total = end - first;  // progress counts this run's share
   std::int64_t done = 0;
   // Storing overlaps evaluation: batch k is written on its own thread while batch k+1 is
   // evaluated. One write at a time, in index order, so the store sees the same sequence of
@@ -55,12 +73,12 @@ bool EvaluateIndexed(StageContext& ctx, const Evaluator& evaluator, std::int64_t
     done += static_cast<std::int64_t>(written.size());
     if (ctx.progress) ctx.progress(ctx.stage.name, done, total);
   };
-  for (std::int64_t lo = 0; lo < total; lo += batch) {
+  for (std::int64_t lo = first; lo < end; lo += batch) {
     if (ctx.stop.load()) {
       finish_write();
       return false;
     }
-    const std::int64_t hi = std::min(total, lo + batch);
+    const std::int64_t hi = std::min(end, lo + batch);
     bool all_stored = true;
     for (std::int64_t i = lo; i < hi && all_stored; ++i) all_stored = ctx.stored_samples.count(i) > 0;
     if (all_stored) {

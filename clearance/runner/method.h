@@ -12,6 +12,7 @@
 #include "clearance/campaign/campaign.h"
 #include "clearance/runner/evaluator.h"
 #include "clearance/runner/hil.h"
+#include "clearance/runner/shard.h"
 #include "clearance/results/result_sink.h"
 
 namespace clearance {
@@ -26,7 +27,7 @@ struct StageOutcome {
   std::int64_t evaluations = 0;          ///< model/rig evaluations made (this run + resumed)
   StageStatus status = StageStatus::kCompleted;  ///< final status
   /// Per-criterion regression view: name -> pass flag of the stage (all points judged pass).
-  std::vector<std::pair<std::string, bool>> criteria_pass;
+  CriteriaPass criteria_pass;
 };
 
 /// Receives progress: evaluations done and expected in the current stage.
@@ -47,6 +48,9 @@ struct StageContext {
   ProgressFn progress;                    ///< may be empty
   std::set<std::int64_t> stored_samples;  ///< resume: sample indices already stored
   const std::vector<StageOutcome>& previous;  ///< outcomes of the earlier stages, in order
+  /// A kSplit stage of a shard run: the shard whose index range the stage evaluates (inactive:
+  /// everything). Inactive for every other stage.
+  ShardSpec shard = {};
 };
 
 /// The stage's `axes` setting: uncertain parameter names (default: all of them). Throws
@@ -81,6 +85,17 @@ class Method {
   }
   /// True when the stage flies points on the rig.
   virtual bool needs_rig() const { return false; }
+  /// How the stage divides over cluster shards (docs/cluster.md). Default: one shard runs it
+  /// whole; a stage that flies the rig runs after the merge.
+  virtual ShardRole shard_role() const { return needs_rig() ? ShardRole::kAfterMerge : ShardRole::kWhole; }
+  /// The outcome of the stage from what is stored for it, evaluating nothing: used for a
+  /// completed stage of a resumed campaign and for a split stage after `clearance merge`.
+  /// Default: the stored summary, evaluation count and flags, and the worst_kept() lowest
+  /// failing samples. A kSplit method recomputes its summary from the stored samples and
+  /// estimates, through the same code its Run ends with.
+  virtual StageOutcome Summarize(StageContext& ctx);
+  /// Failing samples the stage hands to later stages (Summarize's default).
+  virtual std::int64_t worst_kept() const { return 0; }
   /// Runs the stage, writing results through ctx.sink as they are produced. Returns its
   /// outcome; status kInterrupted when ctx.stop was set.
   virtual StageOutcome Run(StageContext& ctx) = 0;
@@ -92,7 +107,7 @@ using MethodPtr = std::unique_ptr<Method>;
 /// validating all settings. Throws InputError at the offending stage's node.
 std::vector<MethodPtr> BuildMethods(const CampaignSpec& campaign);
 
-/// Evaluates sample indices [0, total) through `point(index)` -> uncertain vector, in batches
+/// Evaluates sample indices [0, total) (only ctx.shard's share of them in a shard run) through `point(index)` -> uncertain vector, in batches
 /// of `batch` on ctx.jobs threads (1 when the evaluator is not thread-safe), skipping batches
 /// fully stored already, writing each batch to the sink and reporting progress (a batch is
 /// written on a second thread while the next one is evaluated; writes stay in index order, one

@@ -70,9 +70,15 @@ class NominalMethod final : public Method {
   std::int64_t PlannedEvaluations() const override { return 1; }
   std::string SettingsJson() const override { return "{}"; }
   StageOutcome Run(StageContext& ctx) override {
-    StageOutcome out = NewOutcome(ctx, MethodKind::kNominal);
     const Eigen::VectorXd nominal = ctx.campaign.space.Nominal();
     const bool done = EvaluateIndexed(ctx, ctx.evaluator, 1, [&](std::int64_t) { return nominal; }, nullptr);
+    StageOutcome out = Summarize(ctx);
+    out.status = done ? StageStatus::kCompleted : StageStatus::kInterrupted;
+    return out;
+  }
+  StageOutcome Summarize(StageContext& ctx) override {
+    StageOutcome out = NewOutcome(ctx, MethodKind::kNominal);
+    const Eigen::VectorXd nominal = ctx.campaign.space.Nominal();
     const Tally tally = Tally::FromSink(ctx, ctx.evaluator.criterion_names().size());
     out.worst_cases = ctx.sink.WorstSamples(ctx.stage_id, 1);
     JsonWriter w;
@@ -83,7 +89,6 @@ class NominalMethod final : public Method {
     out.summary_json = w.str();
     out.evaluations = tally.n;
     out.criteria_pass = tally.CriteriaPass(ctx.evaluator.criterion_names());
-    out.status = done ? StageStatus::kCompleted : StageStatus::kInterrupted;
     return out;
   }
 };
@@ -111,6 +116,7 @@ class GridMethod final : public Method {
   }
   std::int64_t PlannedEvaluations() const override { return total_; }
   std::string SettingsJson() const override { return settings_; }
+  ShardRole shard_role() const override { return ShardRole::kSplit; }  // by node index
 
   StageOutcome Run(StageContext& ctx) override {
     StageOutcome out = NewOutcome(ctx, MethodKind::kGrid);
@@ -138,6 +144,18 @@ class GridMethod final : public Method {
       if (fresh) tally.Add(batch, nc);
     }, batch_);
     if (!fresh) tally = Tally::FromSink(ctx, nc);
+    out = Outcome(ctx, tally);
+    out.status = done ? StageStatus::kCompleted : StageStatus::kInterrupted;
+    return out;
+  }
+  // Every node stored (this run, an earlier one or the merged shards): the exact tally.
+  StageOutcome Summarize(StageContext& ctx) override {
+    return Outcome(ctx, Tally::FromSink(ctx, ctx.evaluator.criterion_names().size()));
+  }
+
+ private:
+  StageOutcome Outcome(StageContext& ctx, const Tally& tally) const {
+    StageOutcome out = NewOutcome(ctx, MethodKind::kGrid);
     out.worst_cases = ctx.sink.WorstSamples(ctx.stage_id, static_cast<std::int64_t>(keep_worst_));
     JsonWriter w;
     w.BeginObject();
@@ -147,11 +165,9 @@ class GridMethod final : public Method {
     out.summary_json = w.str();
     out.evaluations = tally.n;
     out.criteria_pass = tally.CriteriaPass(ctx.evaluator.criterion_names());
-    out.status = done ? StageStatus::kCompleted : StageStatus::kInterrupted;
     return out;
   }
 
- private:
   std::vector<int> axes_;
   std::vector<int> points_;
   std::int64_t total_ = 0;

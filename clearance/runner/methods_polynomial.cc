@@ -61,6 +61,7 @@ class PolynomialStage final : public Method {
   std::int64_t PlannedEvaluations() const override { return 0; }
   std::string SettingsJson() const override { return settings_; }
   std::vector<std::string> StageCriteria(const CampaignSpec&) const override { return {criterion_}; }
+  std::int64_t worst_kept() const override { return 20; }
 
   StageOutcome Run(StageContext& ctx) override {
     StageOutcome out = NewOutcome(ctx, MethodKind::kPolynomial);
@@ -110,7 +111,7 @@ class PolynomialStage final : public Method {
     }
     ctx.sink.WriteBoxes(ctx.stage_id, boxes);
     if (ctx.progress) ctx.progress(ctx.stage.name, r.evaluations, r.evaluations);
-    out.worst_cases = ctx.sink.WorstSamples(ctx.stage_id, 20);
+    out.worst_cases = ctx.sink.WorstSamples(ctx.stage_id, worst_kept());
     JsonWriter w;
     w.BeginObject();
     w.Key("evaluations").Int(r.evaluations).Key("fit_evaluations").Int(r.fit_evaluations);

@@ -16,6 +16,13 @@
 namespace clearance {
 namespace {
 
+// The same fields from a stored estimate (n is the trial count).
+void WriteEstimate(JsonWriter& w, const ProbabilityRecord& e) {
+  w.BeginObject().Key("passes").Int(e.n > 0 ? e.passes : 0).Key("trials").Int(e.n).Key("probability").Number(e.p_hat);
+  w.Key("ci_lo").Number(e.ci_lo).Key("ci_hi").Number(e.ci_hi).Key("chernoff_accuracy").Number(e.chernoff_eps);
+  w.EndObject();
+}
+
 void WriteEstimate(JsonWriter& w, const prob::CriterionEstimate& e) {
   w.BeginObject().Key("passes").Int(e.passes).Key("trials").Int(e.trials).Key("probability").Number(e.probability);
   w.Key("ci_lo").Number(e.interval.lo).Key("ci_hi").Number(e.interval.hi).Key("chernoff_accuracy").Number(e.chernoff_accuracy);
@@ -84,6 +91,26 @@ class ProbabilisticStage final : public Method {
   std::vector<std::string> StageCriteria(const CampaignSpec& c) const override {
     return workflow_ == prob::kMh1000Workflow ? prob::Mh1000CriterionNames() : c.ModelCriterionNames();
   }
+  // rsra: by sample index (the counter-based sampler draws sample j from (seed, j) in any
+  // shard); the MH1000 workflow is one pipeline (RGS, pole placement, candidates): whole.
+  ShardRole shard_role() const override { return workflow_ == "rsra" ? ShardRole::kSplit : ShardRole::kWhole; }
+  std::int64_t worst_kept() const override { return workflow_ == "rsra" ? keep_worst_ : 0; }
+  StageOutcome Summarize(StageContext& ctx) override {
+    if (workflow_ != "rsra") return Method::Summarize(ctx);
+    // The stored counts (summed over the shards by `clearance merge`) are the estimate: the
+    // probability, interval and Chernoff accuracy are recomputed from them.
+    const prob::RsraOptions o = Options(ctx);
+    std::vector<ProbabilityRecord> probs = ctx.sink.StoredProbabilities(ctx.stage_id);
+    for (ProbabilityRecord& r : probs) {
+      if (r.n <= 0) continue;
+      prob::CriterionEstimate e;
+      e.name = r.criterion;
+      prob::FinishEstimate(r.passes, r.n, r.confidence, o.chernoff_delta, &e);
+      r = prob::ToProbabilityRecord(e, r.candidate, r.rho, r.confidence);
+    }
+    ctx.sink.WriteProbabilities(ctx.stage_id, probs);
+    return Outcome(ctx, probs);
+  }
 
   StageOutcome Run(StageContext& ctx) override {
     return workflow_ == prob::kMh1000Workflow ? RunWorkflow(ctx) : RunRsraStage(ctx);
@@ -98,65 +125,92 @@ class ProbabilisticStage final : public Method {
     o.keep_worst = keep_worst_;
     o.confidence = ctx.campaign.confidence;
     o.criteria = ctx.evaluator.criterion_names();
+    o.chernoff_delta = prob::EffectiveChernoffDelta(o);  // of the whole stage, also in a shard
+    const auto [lo, hi] = ctx.shard.Range(n_);
+    o.first_index = static_cast<std::uint64_t>(lo);
+    o.samples.fixed_n = hi - lo;
     return o;
   }
 
-  StageOutcome RunRsraStage(StageContext& ctx) {
+  // The outcome from the stage's estimates (this run's, or the stored ones): one code path for
+  // a single run, a resumed one and a merged one.
+  StageOutcome Outcome(StageContext& ctx, const std::vector<ProbabilityRecord>& probs) const {
     StageOutcome out = NewOutcome(ctx, MethodKind::kProbabilistic);
+    const auto find = [&](const std::string& criterion, double rho) {
+      ProbabilityRecord none;
+      none.criterion = criterion;
+      none.rho = rho;
+      none.p_hat = NAN;
+      none.chernoff_eps = NAN;
+      for (const auto& r : probs)
+        if (r.criterion == criterion && r.candidate.empty() && r.rho == rho) return r;
+      return none;
+    };
+    const ProbabilityRecord all = find("all", 1.0);
+    JsonWriter w;
+    w.BeginObject().Key("samples").Int(all.n).Key("confidence").Number(ctx.campaign.confidence);
+    w.Key("all");
+    WriteEstimate(w, all);
+    w.Key("criteria").BeginObject();
+    for (const auto& name : ctx.evaluator.criterion_names()) {
+      const ProbabilityRecord e = find(name, 1.0);
+      w.Key(name);
+      WriteEstimate(w, e);
+      out.criteria_pass.emplace_back(name, e.passes == e.n);
+    }
+    w.EndObject();
+    if (!rhos_.empty()) {
+      w.Key("degradation").BeginArray();
+      for (double rho : rhos_) w.BeginObject().Key("rho").Number(rho).Key("all").Number(find("all", rho).p_hat).EndObject();
+      w.EndArray();
+    }
+    w.EndObject();
+    out.summary_json = w.str();
+    out.evaluations = all.n * static_cast<std::int64_t>(1 + rhos_.size());
+    out.worst_cases = ctx.sink.WorstSamples(ctx.stage_id, keep_worst_);
+    return out;
+  }
+
+  StageOutcome RunRsraStage(StageContext& ctx) {
     const Evaluator& ev = ctx.evaluator;
     const prob::EvaluatorFactory factory = [&ev]() -> prob::SampleEvaluator {
       return [&ev](const Eigen::VectorXd& pi, std::vector<CriterionVerdict>& v) { v = ev.Evaluate(pi).verdicts; };
     };
     prob::RsraOptions o = Options(ctx);
+    const std::int64_t planned = o.samples.fixed_n * static_cast<std::int64_t>(1 + rhos_.size());
     std::mutex m;
     std::int64_t done = 0;
-    o.on_samples = [&](std::vector<SampleRecord>&& chunk) {
-      std::lock_guard<std::mutex> lock(m);
-      ctx.sink.WriteSamples(ctx.stage_id, chunk);
-      done += static_cast<std::int64_t>(chunk.size());
-      if (ctx.progress) ctx.progress(ctx.stage.name, done, PlannedEvaluations());
-    };
-    const prob::RsraResult r = prob::RunRsra(ctx.campaign.space, o, factory);
     std::vector<ProbabilityRecord> probs;
-    for (const auto& e : r.criteria) probs.push_back(prob::ToProbabilityRecord(e, "", 1.0, r.confidence));
-    probs.push_back(prob::ToProbabilityRecord(r.all, "", 1.0, r.confidence));
-    JsonWriter w;
-    w.BeginObject().Key("samples").Int(r.num_samples).Key("confidence").Number(r.confidence);
-    w.Key("all");
-    WriteEstimate(w, r.all);
-    w.Key("criteria").BeginObject();
-    for (const auto& e : r.criteria) {
-      w.Key(e.name);
-      WriteEstimate(w, e);
-      out.criteria_pass.emplace_back(e.name, e.passes == e.trials);
-    }
-    w.EndObject();
-    if (!rhos_.empty()) {
-      prob::DegradationOptions d;
-      d.rhos = rhos_;
-      d.amplified = amplified_;
-      d.frozen = frozen_;
-      d.rsra = Options(ctx);
-      d.rsra.on_samples = [&](std::vector<SampleRecord>&& chunk) {
+    if (o.samples.fixed_n > 0) {  // a shard's share may be empty
+      o.on_samples = [&](std::vector<SampleRecord>&& chunk) {
         std::lock_guard<std::mutex> lock(m);
+        ctx.sink.WriteSamples(ctx.stage_id, chunk);
         done += static_cast<std::int64_t>(chunk.size());
-        if (ctx.progress) ctx.progress(ctx.stage.name, done, PlannedEvaluations());
+        if (ctx.progress) ctx.progress(ctx.stage.name, done, planned);
       };
-      const prob::DegradationCurve curve = prob::ComputeDegradation(ctx.campaign.space, d, factory);
-      w.Key("degradation").BeginArray();
-      for (const auto& pt : curve.points) {
-        for (const auto& e : pt.result.criteria) probs.push_back(prob::ToProbabilityRecord(e, "", pt.rho, pt.result.confidence));
-        probs.push_back(prob::ToProbabilityRecord(pt.result.all, "", pt.rho, pt.result.confidence));
-        w.BeginObject().Key("rho").Number(pt.rho).Key("all").Number(pt.result.all.probability).EndObject();
+      const prob::RsraResult r = prob::RunRsra(ctx.campaign.space, o, factory);
+      for (const auto& e : r.criteria) probs.push_back(prob::ToProbabilityRecord(e, "", 1.0, r.confidence));
+      probs.push_back(prob::ToProbabilityRecord(r.all, "", 1.0, r.confidence));
+      if (!rhos_.empty()) {
+        prob::DegradationOptions d;
+        d.rhos = rhos_;
+        d.amplified = amplified_;
+        d.frozen = frozen_;
+        d.rsra = Options(ctx);
+        d.rsra.on_samples = [&](std::vector<SampleRecord>&& chunk) {
+          std::lock_guard<std::mutex> lock(m);
+          done += static_cast<std::int64_t>(chunk.size());
+          if (ctx.progress) ctx.progress(ctx.stage.name, done, planned);
+        };
+        const prob::DegradationCurve curve = prob::ComputeDegradation(ctx.campaign.space, d, factory);
+        for (const auto& pt : curve.points) {
+          for (const auto& e : pt.result.criteria) probs.push_back(prob::ToProbabilityRecord(e, "", pt.rho, pt.result.confidence));
+          probs.push_back(prob::ToProbabilityRecord(pt.result.all, "", pt.rho, pt.result.confidence));
+        }
       }
-      w.EndArray();
+      ctx.sink.WriteProbabilities(ctx.stage_id, probs);
     }
-    w.EndObject();
-    ctx.sink.WriteProbabilities(ctx.stage_id, probs);
-    out.summary_json = w.str();
-    out.evaluations = r.num_samples * static_cast<std::int64_t>(1 + rhos_.size());
-    out.worst_cases = ctx.sink.WorstSamples(ctx.stage_id, keep_worst_);
-    return out;
+    return Outcome(ctx, probs);
   }
 
   StageOutcome RunWorkflow(StageContext& ctx) {

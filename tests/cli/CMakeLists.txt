@@ -28,3 +28,11 @@ clearrig_add_gtest(test_cli_user cli SOURCES user_model_grid_test.cc run_serve_t
 target_include_directories(test_cli_user PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_cli_user PRIVATE CLEARANCE_EXE="$<TARGET_FILE:clearance>")
 add_dependencies(test_cli_user clearance)
+
+# Cluster shards without a cluster: run --shard I/N, merge, and the merged database row by row
+# against a single run (docs/cluster.md; the Slurm test is tests/cluster/).
+clearrig_add_gtest(test_shard_merge cli SOURCES shard_merge_test.cc
+  LIBS clearrig_db nlohmann_json::nlohmann_json TIMEOUT 300)
+target_include_directories(test_shard_merge PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(test_shard_merge PRIVATE CLEARANCE_EXE="$<TARGET_FILE:clearance>")
+add_dependencies(test_shard_merge clearance)

@@ -280,7 +280,8 @@ class DiscardSink final : public clearance::ResultSink {
   void FinishCampaign(std::int64_t, clearance::CampaignStatus) override {}
   std::int64_t BeginStage(const clearance::StageRecord&) override { return ++stages_; }
   std::vector<clearance::StageRecord> Stages(std::int64_t) override { return {}; }
-  void FinishStage(std::int64_t, clearance::StageStatus, const std::string&, std::int64_t) override {}
+  void FinishStage(std::int64_t, clearance::StageStatus, const std::string&, std::int64_t,
+                   const clearance::CriteriaPass&) override {}
   void WriteSamples(std::int64_t, const std::vector<clearance::SampleRecord>& samples) override {
     for (const auto& r : samples) verdicts_ += static_cast<std::int64_t>(r.verdicts.size());
   }
@@ -289,6 +290,7 @@ class DiscardSink final : public clearance::ResultSink {
   void WriteMu(std::int64_t, const std::vector<clearance::MuPointRecord>&) override {}
   std::int64_t WriteHilRun(std::int64_t, const clearance::HilRunRecord&) override { return 1; }
   std::vector<std::int64_t> StoredSampleIndices(std::int64_t) override { return {}; }
+  std::vector<clearance::ProbabilityRecord> StoredProbabilities(std::int64_t) override { return {}; }
   std::vector<std::int64_t> StoredHilPointIndices(std::int64_t) override { return {}; }
   std::vector<clearance::SampleRecord> WorstSamples(std::int64_t, std::int64_t) override { return {}; }
   /// Verdicts received so far.

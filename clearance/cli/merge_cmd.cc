@@ -1,0 +1,258 @@
+// `clearance merge OUT.db SHARD.db...`: joins the databases of a sharded campaign (`clearance run
+// --shard I/N`, docs/cluster.md) into the database a single run of the campaign writes: the same
+// samples, boxes, estimates and mu points, and every summary recomputed by the stage's own
+// Method::Summarize (the code a resumed single run uses).
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <tuple>
+
+#include <nlohmann/json.hpp>
+
+#include "clearance/campaign/campaign.h"
+#include "clearance/cli/command.h"
+#include "clearance/runner/runner.h"
+#include "clearance/util/error.h"
+#include "clearance/util/log.h"
+#include "db/rows.h"
+#include "db/sample_chunks.h"
+#include "db/schema.h"
+#include "db/sqlite_store.h"
+
+namespace clearance::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using clearrig::db::Connection;
+using clearrig::db::Statement;
+
+// One stage row of a shard database.
+struct ShardStage {
+  std::int64_t id = 0;
+  std::string name, status, shard_part;
+  std::size_t np = 0, nc = 0;
+};
+
+// One shard database, opened read-only.
+struct Shard {
+  std::string path;
+  std::unique_ptr<Connection> conn;
+  std::int64_t campaign_id = 0;
+  std::string text_hash, text, source_path, status;
+  int index = 0, count = 0;
+  std::map<int, ShardStage> stages;  // by stage index
+};
+
+InputError FileError(const std::string& path, const std::string& message) {
+  return InputError(path, 0, 0, "", message);
+}
+
+Shard OpenShard(const std::string& path) {
+  if (!fs::is_regular_file(path)) throw FileError(path, "no such shard database");
+  Shard s;
+  s.path = path;
+  try {
+    s.conn = std::make_unique<Connection>(path, /*read_only=*/true);
+    clearrig::db::RequireCurrentSchema(*s.conn);
+  } catch (const std::exception& e) {
+    throw FileError(path, std::string("not a readable ClearRig shard database: ") + e.what());
+  }
+  Statement& c = s.conn->Use(
+      "SELECT id, text_hash, text, source_path, status, shard_index, shard_count FROM campaigns "
+      "WHERE shard_count > 0 ORDER BY id DESC LIMIT 1");
+  if (!c.Step()) {
+    c.Reset();
+    throw FileError(path, "holds no shard run (write shards with clearance run FILE --shard I/N --db FILE)");
+  }
+  s.campaign_id = c.Int(0);
+  s.text_hash = c.Text(1);
+  s.text = c.Text(2);
+  s.source_path = c.Text(3);
+  s.status = c.Text(4);
+  s.index = static_cast<int>(c.Int(5));
+  s.count = static_cast<int>(c.Int(6));
+  c.Reset();
+  Statement& st = s.conn->Use(
+      "SELECT idx, id, name, status, shard_part, parameters, criteria FROM stages WHERE campaign_id = ?1");
+  st.Bind(1, s.campaign_id);
+  while (st.Step()) {
+    ShardStage g;
+    g.id = st.Int(1);
+    g.name = st.Text(2);
+    g.status = st.Text(3);
+    g.shard_part = st.Text(4);
+    g.np = clearrig::db::StoredNames(st.Text(5)).size();
+    g.nc = clearrig::db::StoredNames(st.Text(6)).size();
+    s.stages[static_cast<int>(st.Int(0))] = g;
+  }
+  st.Reset();
+  return s;
+}
+
+// Refuses shards that do not make one whole campaign (exit 2, naming the file).
+void CheckShards(const std::vector<Shard>& shards, const CampaignSpec& spec, const std::vector<StageShardPlan>& plan) {
+  const Shard& first = shards.front();
+  std::map<int, const Shard*> by_index;
+  for (const Shard& s : shards) {
+    if (s.text_hash != first.text_hash)
+      throw FileError(s.path, "is a shard of another campaign text (hash " + s.text_hash.substr(0, 12) + ") than " +
+                                  first.path + " (hash " + first.text_hash.substr(0, 12) + ")");
+    if (s.count != first.count)
+      throw FileError(s.path, "is shard " + std::to_string(s.index) + "/" + std::to_string(s.count) + ", but " +
+                                  first.path + " is one of " + std::to_string(first.count) + " shards");
+    if (auto [it, fresh] = by_index.emplace(s.index, &s); !fresh)
+      throw FileError(s.path, "duplicates shard " + std::to_string(s.index) + "/" + std::to_string(s.count) + " of " +
+                                  it->second->path);
+  }
+  for (int i = 0; i < first.count; ++i)
+    if (!by_index.count(i))
+      throw FileError(first.path, "shard " + std::to_string(i) + "/" + std::to_string(first.count) +
+                                      " is missing (give all " + std::to_string(first.count) + " shard databases)");
+  for (const Shard& s : shards) {
+    const std::string resume = "; finish it: clearance run FILE --shard " + std::to_string(s.index) + "/" +
+                               std::to_string(s.count) + " --db " + s.path + " --resume";
+    for (std::size_t k = 0; k < plan.size(); ++k) {
+      const bool expected = plan[k].RunsIn(ShardSpec{s.index, s.count});
+      const auto it = s.stages.find(static_cast<int>(k));
+      if (!expected) {
+        if (it != s.stages.end())
+          throw FileError(s.path, "holds stage '" + it->second.name + "', which is not this shard's work");
+        continue;
+      }
+      if (it == s.stages.end())
+        throw FileError(s.path, "is incomplete: stage '" + spec.stages[k].name + "' was not run" + resume);
+      if (it->second.status != "completed")
+        throw FileError(s.path, "is incomplete: stage '" + spec.stages[k].name + "' is " + it->second.status + resume);
+      const std::string part = plan[k].role == ShardRole::kSplit ? "split" : "whole";
+      if (it->second.shard_part != part)
+        throw FileError(s.path, "stage '" + spec.stages[k].name + "' is stored as part '" + it->second.shard_part +
+                                    "', expected '" + part + "' (written by another ClearRig version?)");
+    }
+  }
+}
+
+// Copies the shards' results of stage `k` into stored stage `stage_id` of the merged store.
+class Importer {
+ public:
+  Importer(std::vector<Shard>& shards, const std::vector<StageShardPlan>& plan, clearrig::db::SqliteStore& out)
+      : shards_(shards), plan_(plan), out_(out) {}
+
+  void operator()(int k, std::int64_t stage_id) {
+    std::map<std::tuple<std::string, std::string, double>, ProbabilityRecord> sums;  // split: summed counts
+    for (Shard& s : shards_) {
+      const auto it = s.stages.find(k);
+      if (it == s.stages.end()) continue;
+      const ShardStage& g = it->second;
+      Connection& c = *s.conn;
+      clearrig::db::ReadTransaction tx(c);
+      CopySamples(c, g, stage_id);
+      if (plan_[static_cast<std::size_t>(k)].role == ShardRole::kSplit) {
+        for (const ProbabilityRecord& p : clearrig::db::ReadProbabilities(c, g.id)) {
+          auto [pos, fresh] = sums.emplace(std::make_tuple(p.candidate, p.criterion, p.rho), p);
+          if (!fresh) {
+            pos->second.n += p.n;
+            pos->second.passes += p.passes;
+          }
+        }
+        continue;
+      }
+      // A whole stage: everything as its shard stored it, then its final state.
+      out_.WriteBoxes(stage_id, clearrig::db::ReadBoxes(c, g.id));
+      out_.WriteProbabilities(stage_id, clearrig::db::ReadProbabilities(c, g.id));
+      std::vector<MuPointRecord> mu;
+      for (const auto& m : clearrig::db::ReadMuPoints(c, g.id)) mu.push_back({m.design_point, m.curve, m.frequency_rad_s, m.upper, m.lower});
+      if (!mu.empty()) out_.WriteMu(stage_id, mu);
+      Statement& st = c.Use("SELECT summary, evaluations, criteria_pass FROM stages WHERE id = ?1");
+      st.Bind(1, g.id);
+      st.Step();
+      const std::string summary = st.Text(0);
+      const std::int64_t evaluations = st.Int(1);
+      CriteriaPass flags;
+      for (const auto& e : nlohmann::json::parse(st.Text(2))) flags.emplace_back(e[0].get<std::string>(), e[1].get<bool>());
+      st.Reset();
+      out_.FinishStage(stage_id, StageStatus::kCompleted, summary, evaluations, flags);
+    }
+    if (!sums.empty()) {
+      std::vector<ProbabilityRecord> probs;
+      for (auto& kv : sums) probs.push_back(kv.second);  // Summarize recomputes p, interval, accuracy
+      out_.WriteProbabilities(stage_id, probs);
+    }
+  }
+
+ private:
+  void CopySamples(Connection& c, const ShardStage& g, std::int64_t stage_id) {
+    std::vector<SampleRecord> batch;
+    const auto flush = [&] {
+      if (!batch.empty()) out_.WriteSamples(stage_id, batch);
+      batch.clear();
+    };
+    clearrig::db::ForEachSample(c, g.id, g.np, g.nc, [&](SampleRecord&& r) {
+      batch.push_back(std::move(r));
+      if (batch.size() == 4096) flush();
+    });
+    flush();
+  }
+
+  std::vector<Shard>& shards_;
+  const std::vector<StageShardPlan>& plan_;
+  clearrig::db::SqliteStore& out_;
+};
+
+int MergeCommand(const std::string& out_path, const std::vector<std::string>& paths) {
+  if (fs::exists(out_path))
+    throw FileError(out_path, "exists; clearance merge writes a new database (remove it or choose another OUT)");
+  std::vector<Shard> shards;
+  for (const auto& p : paths) shards.push_back(OpenShard(p));
+  const Shard& first = shards.front();
+  CampaignSpec spec = [&] {
+    try {
+      CampaignSpec s = ParseCampaign(first.text, first.source_path);
+      return s;
+    } catch (const std::exception& e) {
+      throw FileError(first.path, std::string("the stored campaign text does not parse with this ClearRig: ") + e.what());
+    }
+  }();
+  const std::vector<MethodPtr> methods = BuildMethods(spec);
+  const std::vector<StageShardPlan> plan = PlanShards(methods, first.count);
+  CheckShards(shards, spec, plan);
+
+  // Written under a temporary name and renamed when complete: OUT exists only whole.
+  const std::string partial = out_path + ".partial";
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(partial + suffix);
+  RunResult r;
+  {
+    clearrig::db::SqliteStore store(partial);
+    Importer import(shards, plan, store);
+    RunOptions opt;
+    opt.import = [&](int k, std::int64_t stage_id) { import(k, stage_id); };
+    r = RunCampaign(spec, methods, store, opt);
+  }
+  fs::rename(partial, out_path);
+  log::Info("merged " + std::to_string(shards.size()) + " shards of campaign '" + spec.name + "' into " + out_path +
+            " (campaign id " + std::to_string(r.campaign_id) + ")");
+  if (!r.skipped.empty()) {
+    std::string names;
+    for (const auto& n : r.skipped) names += (names.empty() ? "" : ", ") + n;
+    log::Info("stages that run after the merge: " + names + "; run them with: clearance run " +
+              (spec.file.empty() ? std::string("FILE") : spec.file) + " --db " + out_path + " --resume");
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterMergeCommand(CLI::App& app) {
+  AddCommand(app, "merge",
+             "Join the shard databases of a sharded campaign (run --shard I/N) into the database of "
+             "a single run",
+             [](CLI::App* cmd) {
+               auto out = std::make_shared<std::string>();
+               auto shards = std::make_shared<std::vector<std::string>>();
+               cmd->add_option("out", *out, "Merged database to write (must not exist)")->required();
+               cmd->add_option("shards", *shards, "Every shard database of the campaign, in any order")->required();
+               return [out, shards] { return MergeCommand(*out, *shards); };
+             });
+}
+
+}  // namespace clearance::cli
