@@ -29,6 +29,7 @@ packages=(
   libcivetweb-dev civetweb
   libgtest-dev libgmock-dev libbenchmark-dev
   chromium wrk curl strace libxml2-utils
+  slurm-wlm munge
 )
 missing=()
 for p in "${packages[@]}"; do
