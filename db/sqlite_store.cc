@@ -84,8 +84,10 @@ SqliteStore::SqliteStore(const std::string& path, StoreOptions options)
   // 16 KiB pages (new files only): chunk blobs span fewer overflow pages and WAL frames, which
   // measured ~30% less CPU per stored sample than 4 KiB (docs/benchmarks.md).
   conn_.Exec("PRAGMA page_size = 16384");
-  conn_.Exec("PRAGMA journal_mode = WAL");
-  conn_.Exec(options.synchronous_full ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = NORMAL");
+  conn_.Exec(options.bulk_load ? "PRAGMA journal_mode = OFF" : "PRAGMA journal_mode = WAL");
+  conn_.Exec(options.bulk_load          ? "PRAGMA synchronous = OFF"
+             : options.synchronous_full ? "PRAGMA synchronous = FULL"
+                                        : "PRAGMA synchronous = NORMAL");
   conn_.Exec("PRAGMA foreign_keys = ON");
   conn_.Exec("PRAGMA cache_size = -65536");  // 64 MiB: keeps the margin index in memory
   Migrate(conn_);
@@ -366,6 +368,45 @@ void SqliteStore::WriteSamples(std::int64_t stage_id, const std::vector<SampleRe
   }
   tx.Commit();
   for (const auto* r : fresh) Insert(stored, r->index);
+}
+
+std::int64_t SqliteStore::ImportSampleChunks(std::int64_t stage_id, Connection& from, std::int64_t from_stage) {
+  std::lock_guard<std::mutex> lock(mu_);
+  const StageShape shape = Shape(stage_id);
+  IntervalSet& stored = Stored(stage_id, shape);
+  std::vector<std::int64_t> added;
+  WriteTransaction tx(conn_);
+  Statement& ins = conn_.Use(
+      "INSERT INTO sample_chunks (stage_id, first_idx, n, failing, data) VALUES (?1, ?2, ?3, ?4, ?5)");
+  Statement& sel = from.Use("SELECT first_idx, n, failing, data FROM sample_chunks WHERE stage_id = ?1 ORDER BY first_idx, id");
+  sel.Bind(1, from_stage);
+  IntervalSet fresh;
+  while (sel.Step()) {
+    const ChunkLayout L{static_cast<std::size_t>(sel.Int(1)), shape.parameters, shape.criteria};
+    std::size_t bytes = 0;
+    const unsigned char* data = sel.Blob(3, &bytes);
+    if (bytes != L.total_bytes())
+      throw std::invalid_argument("'" + from.path() + "': a sample chunk of stage " + std::to_string(from_stage) +
+                                  " does not fit stage " + std::to_string(stage_id) + " (" +
+                                  std::to_string(shape.parameters) + " parameters, " +
+                                  std::to_string(shape.criteria) + " criteria)");
+    for (std::size_t i = 0; i < L.n; ++i) {
+      const auto index = static_cast<std::int64_t>(GetU64(data + 8 * i));
+      if (Contains(stored, index) || Contains(fresh, index))
+        throw std::invalid_argument("'" + from.path() + "': sample " + std::to_string(index) +
+                                    " is already stored for stage " + std::to_string(stage_id));
+      Insert(fresh, index);
+      added.push_back(index);
+    }
+    ins.Bind(1, stage_id).Bind(2, sel.Int(0)).Bind(3, sel.Int(1)).Bind(4, sel.Int(2));
+    ins.BindBlobStatic(5, data, bytes);
+    ins.Run();
+    ins.Reset();
+  }
+  sel.Reset();
+  tx.Commit();
+  for (std::int64_t i : added) Insert(stored, i);
+  return static_cast<std::int64_t>(added.size());
 }
 
 void SqliteStore::WriteBoxes(std::int64_t stage_id, const std::vector<BoxRecord>& boxes) {

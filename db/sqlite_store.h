@@ -24,6 +24,9 @@ inline constexpr const char* kDefaultDbPath = "clearrig.db";
 struct StoreOptions {
   int busy_timeout_ms = 5000;     ///< how long a write waits for another writer's lock (ms)
   bool synchronous_full = false;  ///< fsync every commit (power-loss durability; slower)
+  /// No journal and no fsync: only for a new file that is written whole and then renamed into
+  /// place (`clearance merge` writes OUT.partial this way); a crash leaves a file to delete.
+  bool bulk_load = false;
 };
 
 /// SQLite-backed ResultSink. Thread-safe (calls serialized by a mutex); not copyable. One
@@ -63,6 +66,11 @@ class SqliteStore final : public clearance::ResultSink {
   std::vector<clearance::SampleRecord> WorstSamples(std::int64_t stage_id,
                                                     std::int64_t limit) override;
 
+  /// Copies every stored sample chunk of stage `from_stage` of the database `from` into stage
+  /// `stage_id` as it is (no decoding): the merge of shard databases. Throws
+  /// std::invalid_argument when a chunk does not fit the stage's shape or holds an index
+  /// already stored; the copy is one transaction. Returns the number of samples copied.
+  std::int64_t ImportSampleChunks(std::int64_t stage_id, Connection& from, std::int64_t from_stage);
   /// Runs PRAGMA integrity_check; returns "ok" or SQLite's first problem report.
   std::string IntegrityCheck();
   /// The file path given at open.

@@ -16,7 +16,6 @@
 #include "clearance/util/error.h"
 #include "clearance/util/log.h"
 #include "db/rows.h"
-#include "db/sample_chunks.h"
 #include "db/schema.h"
 #include "db/sqlite_store.h"
 
@@ -181,18 +180,8 @@ class Importer {
   }
 
  private:
-  void CopySamples(Connection& c, const ShardStage& g, std::int64_t stage_id) {
-    std::vector<SampleRecord> batch;
-    const auto flush = [&] {
-      if (!batch.empty()) out_.WriteSamples(stage_id, batch);
-      batch.clear();
-    };
-    clearrig::db::ForEachSample(c, g.id, g.np, g.nc, [&](SampleRecord&& r) {
-      batch.push_back(std::move(r));
-      if (batch.size() == 4096) flush();
-    });
-    flush();
-  }
+  // The shard's chunk rows as they are (the same columnar encoding, no decoding).
+  void CopySamples(Connection& c, const ShardStage& g, std::int64_t stage_id) { out_.ImportSampleChunks(stage_id, c, g.id); }
 
   std::vector<Shard>& shards_;
   const std::vector<StageShardPlan>& plan_;
@@ -222,7 +211,9 @@ int MergeCommand(const std::string& out_path, const std::vector<std::string>& pa
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(partial + suffix);
   RunResult r;
   {
-    clearrig::db::SqliteStore store(partial);
+    clearrig::db::StoreOptions so;
+    so.bulk_load = true;  // a new file, renamed into place when whole
+    clearrig::db::SqliteStore store(partial, so);
     Importer import(shards, plan, store);
     RunOptions opt;
     opt.import = [&](int k, std::int64_t stage_id) { import(k, stage_id); };

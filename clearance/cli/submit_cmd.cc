@@ -62,10 +62,13 @@ std::string ArrayScript(const SubmitArgs& a, const CampaignSpec& spec, const std
   if (!a.partition.empty()) s << "#SBATCH --partition=" << a.partition << "\n";
   s << "# ClearRig: shard ${SLURM_ARRAY_TASK_ID} of " << a.shards << " of campaign '" << spec.name << "' (text hash "
     << spec.hash.substr(0, 16) << "), written by clearance submit.\n"
-    << "# The shard runs as a child so that this script outlives a SIGKILL of it (scancel --signal=KILL,\n"
-    << "# the OOM killer): the task is then requeued and --resume continues from the stored batches.\n"
+    << "# The shard runs as an srun step in the background, so that this script outlives a SIGKILL of it\n"
+    << "# (scancel --signal=KILL JOB_TASK.0, the OOM killer, a crashed process): it then requeues its own\n"
+    << "# task and --resume continues from the stored batches. (scancel --signal=KILL JOB_TASK without a\n"
+    << "# step is a cancel in Slurm: nothing requeues a cancelled task.)\n"
     << "set -u\n"
-    << Quote(exe) << " run " << Quote(file.string()) << " --shard slurm --resume --quiet --jobs \"${SLURM_CPUS_PER_TASK:-1}\" \\\n"
+    << "srun --ntasks=1 --cpus-per-task=\"${SLURM_CPUS_PER_TASK:-1}\" \\\n"
+    << "  " << Quote(exe) << " run " << Quote(file.string()) << " --shard slurm --resume --quiet --jobs \"${SLURM_CPUS_PER_TASK:-1}\" \\\n"
     << "  --db " << Quote(dir.string()) << "/shard-\"${SLURM_ARRAY_TASK_ID}\".db &\n"
     << "child=$!\n"
     << "trap 'kill -TERM \"$child\" 2>/dev/null' TERM INT\n"
@@ -73,6 +76,8 @@ std::string ArrayScript(const SubmitArgs& a, const CampaignSpec& spec, const std
     << "if [ \"$rc\" -eq 137 ]; then\n"
     << "  echo \"clearrig: shard ${SLURM_ARRAY_TASK_ID} was killed (SIGKILL); requeueing it\" >&2\n"
     << "  scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"\n"
+    << "  sleep 300  # the requeue ends this attempt; exiting 137 first would fail afterok of the array\n"
+    << "  exit 1\n"
     << "fi\n"
     << "exit \"$rc\"\n";
   return s.str();
