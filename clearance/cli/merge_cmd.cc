@@ -2,6 +2,7 @@
 // --shard I/N`, docs/cluster.md) into the database a single run of the campaign writes: the same
 // samples, boxes, estimates and mu points, and every summary recomputed by the stage's own
 // Method::Summarize (the code a resumed single run uses).
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -134,19 +135,28 @@ void CheckShards(const std::vector<Shard>& shards, const CampaignSpec& spec, con
 // Copies the shards' results of stage `k` into stored stage `stage_id` of the merged store.
 class Importer {
  public:
-  Importer(std::vector<Shard>& shards, const std::vector<StageShardPlan>& plan, clearrig::db::SqliteStore& out)
-      : shards_(shards), plan_(plan), out_(out) {}
+  Importer(std::vector<Shard>& shards, const std::vector<MethodPtr>& methods, const std::vector<StageShardPlan>& plan,
+           clearrig::db::SqliteStore& out)
+      : shards_(shards), methods_(methods), plan_(plan), out_(out) {}
 
   void operator()(int k, std::int64_t stage_id) {
+    const bool split = plan_[static_cast<std::size_t>(k)].role == ShardRole::kSplit;
     std::map<std::tuple<std::string, std::string, double>, ProbabilityRecord> sums;  // split: summed counts
-    for (Shard& s : shards_) {
+    std::vector<std::string> summaries;
+    std::int64_t evaluations = 0;
+    CriteriaPass flags;
+    for (Shard& s : shards_) {  // in shard order: a split stage's mu points and summaries concatenate
       const auto it = s.stages.find(k);
       if (it == s.stages.end()) continue;
       const ShardStage& g = it->second;
       Connection& c = *s.conn;
       clearrig::db::ReadTransaction tx(c);
-      CopySamples(c, g, stage_id);
-      if (plan_[static_cast<std::size_t>(k)].role == ShardRole::kSplit) {
+      out_.ImportSampleChunks(stage_id, c, g.id);  // the chunk rows as stored, no decoding
+      out_.WriteBoxes(stage_id, clearrig::db::ReadBoxes(c, g.id));
+      std::vector<MuPointRecord> mu;
+      for (const auto& m : clearrig::db::ReadMuPoints(c, g.id)) mu.push_back({m.design_point, m.curve, m.frequency_rad_s, m.upper, m.lower});
+      if (!mu.empty()) out_.WriteMu(stage_id, mu);
+      if (split) {
         for (const ProbabilityRecord& p : clearrig::db::ReadProbabilities(c, g.id)) {
           auto [pos, fresh] = sums.emplace(std::make_tuple(p.candidate, p.criterion, p.rho), p);
           if (!fresh) {
@@ -154,36 +164,38 @@ class Importer {
             pos->second.passes += p.passes;
           }
         }
-        continue;
+      } else {
+        out_.WriteProbabilities(stage_id, clearrig::db::ReadProbabilities(c, g.id));
       }
-      // A whole stage: everything as its shard stored it, then its final state.
-      out_.WriteBoxes(stage_id, clearrig::db::ReadBoxes(c, g.id));
-      out_.WriteProbabilities(stage_id, clearrig::db::ReadProbabilities(c, g.id));
-      std::vector<MuPointRecord> mu;
-      for (const auto& m : clearrig::db::ReadMuPoints(c, g.id)) mu.push_back({m.design_point, m.curve, m.frequency_rad_s, m.upper, m.lower});
-      if (!mu.empty()) out_.WriteMu(stage_id, mu);
       Statement& st = c.Use("SELECT summary, evaluations, criteria_pass FROM stages WHERE id = ?1");
       st.Bind(1, g.id);
       st.Step();
-      const std::string summary = st.Text(0);
-      const std::int64_t evaluations = st.Int(1);
-      CriteriaPass flags;
-      for (const auto& e : nlohmann::json::parse(st.Text(2))) flags.emplace_back(e[0].get<std::string>(), e[1].get<bool>());
+      summaries.push_back(st.Text(0));
+      evaluations += st.Int(1);
+      const auto stored = nlohmann::json::parse(st.Text(2));
       st.Reset();
-      out_.FinishStage(stage_id, StageStatus::kCompleted, summary, evaluations, flags);
+      for (std::size_t i = 0; i < stored.size(); ++i) {  // a criterion is met when every part met it
+        const std::string name = stored[i][0].get<std::string>();
+        const bool met = stored[i][1].get<bool>();
+        if (i < flags.size() && flags[i].first == name) flags[i].second = flags[i].second && met;
+        else if (flags.size() == i) flags.emplace_back(name, met);
+      }
     }
     if (!sums.empty()) {
       std::vector<ProbabilityRecord> probs;
       for (auto& kv : sums) probs.push_back(kv.second);  // Summarize recomputes p, interval, accuracy
       out_.WriteProbabilities(stage_id, probs);
     }
+    // The final state Summarize starts from: a whole stage's as its shard stored it; a split
+    // stage's joined by its method (grid and RSRA recompute theirs from the store).
+    const std::string summary = split ? methods_[static_cast<std::size_t>(k)]->MergeSplitSummaries(summaries)
+                                      : (summaries.empty() ? std::string("{}") : summaries.front());
+    out_.FinishStage(stage_id, StageStatus::kCompleted, summary, evaluations, flags);
   }
 
  private:
-  // The shard's chunk rows as they are (the same columnar encoding, no decoding).
-  void CopySamples(Connection& c, const ShardStage& g, std::int64_t stage_id) { out_.ImportSampleChunks(stage_id, c, g.id); }
-
   std::vector<Shard>& shards_;
+  const std::vector<MethodPtr>& methods_;
   const std::vector<StageShardPlan>& plan_;
   clearrig::db::SqliteStore& out_;
 };
@@ -205,6 +217,7 @@ int MergeCommand(const std::string& out_path, const std::vector<std::string>& pa
   const std::vector<MethodPtr> methods = BuildMethods(spec);
   const std::vector<StageShardPlan> plan = PlanShards(methods, first.count);
   CheckShards(shards, spec, plan);
+  std::sort(shards.begin(), shards.end(), [](const Shard& a, const Shard& b) { return a.index < b.index; });
 
   // Written under a temporary name and renamed when complete: OUT exists only whole.
   const std::string partial = out_path + ".partial";
@@ -214,7 +227,7 @@ int MergeCommand(const std::string& out_path, const std::vector<std::string>& pa
     clearrig::db::StoreOptions so;
     so.bulk_load = true;  // a new file, renamed into place when whole
     clearrig::db::SqliteStore store(partial, so);
-    Importer import(shards, plan, store);
+    Importer import(shards, methods, plan, store);
     RunOptions opt;
     opt.import = [&](int k, std::int64_t stage_id) { import(k, stage_id); };
     r = RunCampaign(spec, methods, store, opt);

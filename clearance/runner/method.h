@@ -94,6 +94,13 @@ class Method {
   /// failing samples. A kSplit method recomputes its summary from the stored samples and
   /// estimates, through the same code its Run ends with.
   virtual StageOutcome Summarize(StageContext& ctx);
+  /// kSplit stages whose summary is not recomputed from the store: the whole stage's summary
+  /// from its shards' summaries, in shard order (`clearance merge` stores it before Summarize).
+  /// Default "{}" (grid and RSRA recompute theirs in Summarize).
+  virtual std::string MergeSplitSummaries(const std::vector<std::string>& shard_summaries) const {
+    (void)shard_summaries;
+    return "{}";
+  }
   /// Failing samples the stage hands to later stages (Summarize's default).
   virtual std::int64_t worst_kept() const { return 0; }
   /// Runs the stage, writing results through ctx.sink as they are produced. Returns its

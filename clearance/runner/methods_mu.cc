@@ -65,44 +65,71 @@ class MuStage final : public Method {
     return study_ == "qtw_robustness" ? std::vector<std::string>{"j_rs", "j_np", "j_rp"} : std::vector<std::string>{"mu"};
   }
   StageOutcome Run(StageContext& ctx) override { return study_ == "qtw_robustness" ? RunQtw(ctx) : RunParametric(ctx); }
+  // qtw_robustness: by design point (schedule x weight set x point, the summary's order); the
+  // parametric study is one LFT analysis over one frequency grid: whole.
+  ShardRole shard_role() const override { return study_ == "qtw_robustness" ? ShardRole::kSplit : ShardRole::kWhole; }
+  // The shards' "points" arrays joined in shard order, as the text the single run writes.
+  std::string MergeSplitSummaries(const std::vector<std::string>& parts) const override {
+    const std::string head = "{\"points\":[", tail = "]}";
+    std::string joined;
+    for (const auto& p : parts) {
+      if (p.size() < head.size() + tail.size() || p.compare(0, head.size(), head) != 0 ||
+          p.compare(p.size() - tail.size(), tail.size(), tail) != 0)
+        throw std::invalid_argument("mu stage: a shard summary is not a points list: " + p.substr(0, 60));
+      const std::string inner = p.substr(head.size(), p.size() - head.size() - tail.size());
+      if (!inner.empty()) joined += (joined.empty() ? "" : ",") + inner;
+    }
+    return head + joined + tail;
+  }
 
  private:
+  // One task per (schedule, weight set, design point), in the order the summary lists them: the
+  // unit a shard run splits (every design point is analysed on its own).
+  struct QtwTask {
+    std::string schedule, weights, point;
+  };
+  std::vector<QtwTask> QtwTasks() const {
+    std::vector<QtwTask> out;
+    for (const auto& sched : schedules_)
+      for (const auto& wset : weights_)
+        for (const auto& p : mu::QtwDesignPoints())
+          if (p.nominal != "90") out.push_back({sched, wset, p.nominal});  // no weight (and no A/B/C gains) at tilt 90
+    return out;
+  }
+
   StageOutcome RunQtw(StageContext& ctx) {
     StageOutcome out = NewOutcome(ctx, MethodKind::kMu);
     JsonWriter w;
     w.BeginObject().Key("points").BeginArray();
     bool all_rs = true, all_np = true, all_rp = true;
-    std::int64_t done = 0;
-    const std::int64_t total = static_cast<std::int64_t>(schedules_.size() * weights_.size());
-    for (const auto& sched : schedules_) {
-      for (const auto& wset : weights_) {
-        if (ctx.stop.load()) break;
-        std::vector<MuPointRecord> recs;
-        for (const mu::QtwRobustnessResult& r : mu::QtwRobustnessStudy(sched, wset, sweep_)) {
-          const std::string id = r.point + "/" + sched + "/" + wset;
-          const auto& cv = r.curves;
-          AddCurve(&recs, id, "l", cv.w_rad_s, cv.l);
-          AddCurve(&recs, id, "w_u", cv.w_rad_s, cv.w_u_mag);
-          AddCurve(&recs, id, "j_rs", cv.w_rad_s, cv.n11_mag);
-          AddCurve(&recs, id, "j_np", cv.w_rad_s, cv.n22_mag);
-          AddCurve(&recs, id, "j_rp", cv.w_rad_s, cv.mu_rp);
-          AddCurve(&recs, id, "s_nominal", cv.w_rad_s, cv.s_nominal);
-          AddCurve(&recs, id, "s_wc", cv.w_rad_s, cv.s_wc);
-          AddCurve(&recs, id, "inv_ws", cv.w_rad_s, cv.w_s_inv);
-          recs.push_back({id, "j_rp_peak", r.j_rp_peak_rad_s, r.j_rp, r.j_rp_lower});
-          w.BeginObject().Key("point").String(r.point).Key("schedule").String(sched).Key("weights").String(wset);
-          w.Key("j_rs").Number(r.j_rs).Key("j_np").Number(r.j_np).Key("j_rp").Number(r.j_rp).Key("j_rp_lower").Number(r.j_rp_lower);
-          w.Key("j_rs_peak_rad_s").Number(r.j_rs_peak_rad_s).Key("j_np_peak_rad_s").Number(r.j_np_peak_rad_s);
-          w.Key("j_rp_peak_rad_s").Number(r.j_rp_peak_rad_s).Key("nominally_stable").Bool(r.nominally_stable).EndObject();
-          all_rs = all_rs && r.j_rs < 1;
-          all_np = all_np && r.j_np < 1;
-          all_rp = all_rp && r.j_rp < 1;
-          ++out.evaluations;
-        }
-        ctx.sink.WriteMu(ctx.stage_id, recs);
-        ++done;
-        if (ctx.progress) ctx.progress(ctx.stage.name, done, total);
-      }
+    const std::vector<QtwTask> tasks = QtwTasks();
+    const auto [first, end] = ctx.shard.Range(static_cast<std::int64_t>(tasks.size()));
+    for (std::int64_t k = first; k < end; ++k) {
+      if (ctx.stop.load()) break;
+      const QtwTask& t = tasks[static_cast<std::size_t>(k)];
+      std::vector<MuPointRecord> recs;
+      const mu::QtwRobustnessResult r = mu::QtwRobustnessAt(t.schedule, t.weights, t.point, sweep_);
+      const std::string id = r.point + "/" + t.schedule + "/" + t.weights;
+      const auto& cv = r.curves;
+      AddCurve(&recs, id, "l", cv.w_rad_s, cv.l);
+      AddCurve(&recs, id, "w_u", cv.w_rad_s, cv.w_u_mag);
+      AddCurve(&recs, id, "j_rs", cv.w_rad_s, cv.n11_mag);
+      AddCurve(&recs, id, "j_np", cv.w_rad_s, cv.n22_mag);
+      AddCurve(&recs, id, "j_rp", cv.w_rad_s, cv.mu_rp);
+      AddCurve(&recs, id, "s_nominal", cv.w_rad_s, cv.s_nominal);
+      AddCurve(&recs, id, "s_wc", cv.w_rad_s, cv.s_wc);
+      AddCurve(&recs, id, "inv_ws", cv.w_rad_s, cv.w_s_inv);
+      recs.push_back({id, "j_rp_peak", r.j_rp_peak_rad_s, r.j_rp, r.j_rp_lower});
+      w.BeginObject().Key("point").String(r.point).Key("schedule").String(t.schedule).Key("weights").String(t.weights);
+      w.Key("j_rs").Number(r.j_rs).Key("j_np").Number(r.j_np).Key("j_rp").Number(r.j_rp).Key("j_rp_lower").Number(r.j_rp_lower);
+      w.Key("j_rs_peak_rad_s").Number(r.j_rs_peak_rad_s).Key("j_np_peak_rad_s").Number(r.j_np_peak_rad_s);
+      w.Key("j_rp_peak_rad_s").Number(r.j_rp_peak_rad_s).Key("nominally_stable").Bool(r.nominally_stable).EndObject();
+      all_rs = all_rs && r.j_rs < 1;
+      all_np = all_np && r.j_np < 1;
+      all_rp = all_rp && r.j_rp < 1;
+      ++out.evaluations;
+      ctx.sink.WriteMu(ctx.stage_id, recs);
+      if (ctx.progress) ctx.progress(ctx.stage.name, k + 1 - first, end - first);
     }
     w.EndArray().EndObject();
     out.summary_json = w.str();

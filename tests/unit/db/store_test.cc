@@ -180,6 +180,43 @@ TEST_F(StoreTest, resume_sees_stored_indices_and_never_duplicates) {
   EXPECT_THROW(store.BeginStage(other), std::invalid_argument);
 }
 
+// clearance merge: the chunk rows of another file's stage copied as stored, their samples read
+// back decoded as written; an index already stored (overlapping shards) or a chunk of another
+// shape is refused and nothing of that copy is stored.
+TEST_F(StoreTest, sample_chunks_import_from_another_database) {
+  const std::string shard = dir_.File("shard.db");
+  std::int64_t shard_stage = 0;
+  {
+    SqliteStore s(shard);
+    const auto cid = s.BeginCampaign(MakeCampaign());
+    shard_stage = s.BeginStage(MakeStage(cid, 0, MethodKind::kGrid));
+    s.WriteSamples(shard_stage, {Sample(4, 30, 4, 100), Sample(5, 20, 4, 100)});
+    s.WriteSamples(shard_stage, {Sample(6, 26, 4, 100)});
+  }
+  SqliteStore store(path_);
+  const auto cid = store.BeginCampaign(MakeCampaign());
+  const auto sid = store.BeginStage(MakeStage(cid, 0, MethodKind::kGrid));
+  store.WriteSamples(sid, {Sample(0, 10, 4, 100)});
+  clearrig::db::Connection from(shard, /*read_only=*/true);
+  EXPECT_EQ(store.ImportSampleChunks(sid, from, shard_stage), 3);
+  EXPECT_EQ(store.StoredSampleIndices(sid), (std::vector<std::int64_t>{0, 4, 5, 6}));
+  const auto worst = store.WorstSamples(sid, 10);  // V 30 and 26 fail, lowest margin first
+  ASSERT_EQ(worst.size(), 2u);
+  EXPECT_EQ(worst[0].index, 4);
+  EXPECT_EQ(worst[0].params, (std::vector<double>{30, 4, 100}));
+  EXPECT_EQ(worst[1].index, 6);
+  EXPECT_DOUBLE_EQ(worst[1].min_margin, -1.0);
+  // the same chunks again: index 4 is stored already
+  EXPECT_THROW(store.ImportSampleChunks(sid, from, shard_stage), std::invalid_argument);
+  EXPECT_EQ(store.StoredSampleIndices(sid).size(), 4u);
+  // a stage of another shape (one criterion) does not take them
+  auto narrow = MakeStage(cid, 1, MethodKind::kGrid);
+  narrow.criterion_names = {"only"};
+  const auto nid = store.BeginStage(narrow);
+  EXPECT_THROW(store.ImportSampleChunks(nid, from, shard_stage), std::invalid_argument);
+  EXPECT_TRUE(store.StoredSampleIndices(nid).empty());
+}
+
 TEST_F(StoreTest, writes_check_sizes_and_ids) {
   SqliteStore store(path_);
   const auto cid = store.BeginCampaign(MakeCampaign());
