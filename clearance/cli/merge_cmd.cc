@@ -221,9 +221,13 @@ int MergeCommand(const std::string& out_path, const std::vector<std::string>& pa
 
   // Written under a temporary name and renamed when complete: OUT exists only whole.
   const std::string partial = out_path + ".partial";
-  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(partial + suffix);
+  const auto remove_partial = [&] {
+    std::error_code ec;
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(partial + suffix, ec);
+  };
+  remove_partial();  // left by a merge that was killed
   RunResult r;
-  {
+  try {
     clearrig::db::StoreOptions so;
     so.bulk_load = true;  // a new file, renamed into place when whole
     clearrig::db::SqliteStore store(partial, so);
@@ -231,6 +235,9 @@ int MergeCommand(const std::string& out_path, const std::vector<std::string>& pa
     RunOptions opt;
     opt.import = [&](int k, std::int64_t stage_id) { import(k, stage_id); };
     r = RunCampaign(spec, methods, store, opt);
+  } catch (...) {
+    remove_partial();  // nothing half-merged is left behind
+    throw;
   }
   fs::rename(partial, out_path);
   log::Info("merged " + std::to_string(shards.size()) + " shards of campaign '" + spec.name + "' into " + out_path +

@@ -257,6 +257,17 @@ TEST_F(ShardMerge, MergeRefusesShardsThatDoNotMakeOneCampaign) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(d + "cut1.db: is incomplete: stage 'monte-carlo' is interrupted"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--shard 1/3"), std::string::npos) << r.err;
+  // A corrupt sample chunk (a truncated blob): refused while merging, nothing left behind.
+  std::filesystem::copy_file(d + "s2.db", d + "bad2.db");
+  {
+    Connection c(d + "bad2.db", false);
+    c.Exec("UPDATE sample_chunks SET data = substr(data, 1, 10) WHERE id = (SELECT min(id) FROM sample_chunks)");
+  }
+  r = Run("merge " + d + "out.db " + d + "s0.db " + d + "s1.db " + d + "bad2.db");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(d + "bad2.db"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(d + "out.db"));
+  EXPECT_FALSE(std::filesystem::exists(d + "out.db.partial"));
   // OUT exists: refused, and left as it was.
   std::filesystem::copy_file(d + "whole.db", d + "keep.db");
   const Dump before = Load(d + "keep.db");
