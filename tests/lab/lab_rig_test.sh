@@ -9,13 +9,18 @@
 #   2. every node's sends (strace sendto/sendmsg) go to the lab subnet or loopback only;
 #   3. the flight computer's link cut mid-run: that run ends as a rig fault (the time is
 #      printed), nothing is stored as pass/fail for it, the link comes back and the campaign
-#      completes; the points flown after it are the loopback verdicts.
+#      completes; the points flown after it are the loopback verdicts;
+#   4. dsrestart: the discovery server killed (SIGKILL) and restarted mid-campaign: the campaign
+#      completes with the loopback verdicts (matched participants keep talking without it);
+#   5. scasrestart: the flight computer's rig-scas killed (SIGKILL) mid-run and started again:
+#      the run in flight ends as a rig fault, never a verdict, the point is retried, the campaign
+#      completes, the later points are the loopback verdicts.
 # Needs root (CAP_NET_ADMIN) and strace: without them it prints SKIPPED and exits 77. Always
 # tears its namespaces down (trap), also on failure.
 #   tests/lab/lab_rig_test.sh CLEARANCE RIG_PLANT RIG_SCAS SOURCE_DIR WORK_DIR [case...]
 set -euo pipefail
 CLEARANCE="$1"; PLANT="$2"; SCAS="$3"; SRC="$4"; WORK="$5"; shift 5
-CASES=("$@"); [ ${#CASES[@]} -gt 0 ] || CASES=(verdicts strace linkdown)
+CASES=("$@"); [ ${#CASES[@]} -gt 0 ] || CASES=(verdicts strace linkdown dsrestart scasrestart)
 export CLEARRIG_LAB_NAME="crl$$"
 export CLEARRIG_LAB_SUBNET="10.77.$(( $$ % 200 + 20 ))"
 LAB="$SRC/deploy/lab/netns-lab.sh"
@@ -60,15 +65,11 @@ grep -q rig_fault "$WORK/loopback.txt" && fail "loopback run has a rig fault: $(
 
 start_lab_rig() {  # TAG: discovery server on ws, rig-plant on plant, rig-scas on fc, under strace
   local tag="$1"
-  "$LAB" exec ws strace -f -qq -e trace=sendto,sendmsg -o "$WORK/$tag-ds.strace" \
-    fastdds discovery -i 0 -l "$WS" -p 11811 > "$WORK/$tag-ds.log" 2>&1 &
-  PIDS+=($!)
-  "$LAB" exec plant strace -f -qq -e trace=sendto,sendmsg -o "$WORK/$tag-plant.strace" \
+  start_ds "$tag"
+  "$LAB" exec plant bash -c "$(declare -f traced); TRACE=$TRACE; traced \"\$@\"" _ "$WORK/$tag-plant.strace" \
     "$PLANT" --domain "$DOMAIN" > "$WORK/$tag-plant.log" 2>&1 &
   PIDS+=($!)
-  "$LAB" exec fc strace -f -qq -e trace=sendto,sendmsg -o "$WORK/$tag-scas.strace" \
-    "$SCAS" --domain "$DOMAIN" > "$WORK/$tag-scas.log" 2>&1 &
-  PIDS+=($!)
+  start_scas "$tag"
 }
 stop_lab_rig() {  # SIGTERM to every process of the three hosts (not to strace), bounded wait
   local h p i
@@ -85,6 +86,36 @@ stop_lab_rig() {  # SIGTERM to every process of the three hosts (not to strace),
   done
   for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null || true; wait "$p" 2>/dev/null || true; done
   PIDS=()
+}
+kill_on() {  # HOST COMM: SIGKILL the processes of HOST whose command name starts with COMM
+  local p
+  for p in $(ip netns pids "${CLEARRIG_LAB_NAME}-$1" 2>/dev/null); do
+    case "$(cat /proc/$p/comm 2>/dev/null)" in "$2"*) kill -KILL "$p" 2>/dev/null || true ;; esac
+  done
+}
+TRACE=1  # 0: the nodes run without strace (the restart cases: lockstep over UDP is ~5x faster)
+traced() {  # FILE CMD...: CMD, under strace (sendto/sendmsg into FILE) when TRACE=1
+  local f="$1"; shift
+  if [ "$TRACE" = 1 ]; then strace -f -qq -e trace=sendto,sendmsg -o "$f" "$@"; else "$@"; fi
+}
+start_ds() {  # TAG
+  "$LAB" exec ws bash -c "$(declare -f traced); TRACE=$TRACE; traced \"\$@\"" _ "$WORK/$1-ds.strace" \
+    fastdds discovery -i 0 -l "$WS" -p 11811 > "$WORK/$1-ds.log" 2>&1 &
+  PIDS+=($!)
+}
+start_scas() {  # TAG
+  "$LAB" exec fc bash -c "$(declare -f traced); TRACE=$TRACE; traced \"\$@\"" _ "$WORK/$1-scas.strace" \
+    "$SCAS" --domain "$DOMAIN" > "$WORK/$1-scas.log" 2>&1 &
+  PIDS+=($!)
+}
+finish_run() {  # PID TAG: bounded wait for the campaign, then its stored verdicts in TAG.txt
+  local i
+  for i in $(seq 2400); do kill -0 "$1" 2>/dev/null || break; sleep 0.1; done
+  kill -0 "$1" 2>/dev/null && { kill -KILL "$1"; tail -20 "$WORK/$2-run.log"; fail "$2: the campaign did not finish within 240 s"; }
+  wait "$1" || { tail -20 "$WORK/$2-run.log"; fail "$2: the campaign failed"; }
+  stop_lab_rig
+  verdicts "$WORK/$2.db" > "$WORK/$2.txt"
+  [ "$(wc -l < "$WORK/$2.txt")" = 3 ] || fail "$2: the campaign stored $(wc -l < "$WORK/$2.txt") points"
 }
 wait_for() {  # PATTERN FILE SECONDS: until a line of FILE matches, else fail
   local i
@@ -163,6 +194,52 @@ for c in "${CASES[@]}"; do
       # its status within a poll; 3 s leaves room for a loaded 2-core machine.
       awk -v a="$t_down" -v b="$t_fault" 'BEGIN { exit !(b - a < 3.0) }' ||
         fail "the rig fault came more than 3 s after the link went down"
+      ;;
+    dsrestart)
+      TRACE=0
+      campaign attach "$WORK/ds.yaml"
+      start_lab_rig ds
+      "$LAB" exec ws "$CLEARANCE" run "$WORK/ds.yaml" --db "$WORK/ds.db" > "$WORK/ds-run.log" 2>&1 &
+      run=$!
+      wait_for "stage 1/1" "$WORK/ds-run.log" 60
+      sleep 1.5
+      kill_on ws fast-discovery
+      kill_on ws fastdds
+      sleep 1
+      for p in $(ip netns pids "${CLEARRIG_LAB_NAME}-ws"); do
+        case "$(cat /proc/$p/comm 2>/dev/null)" in fast-discovery*|fastdds) fail "dsrestart: the discovery server survived SIGKILL" ;; esac
+      done
+      kill -0 "$run" 2>/dev/null || fail "dsrestart: the campaign ended before the discovery server was restarted"
+      start_ds ds2
+      wait_for "Server is running" "$WORK/ds2-ds.log" 20
+      finish_run "$run" ds
+      diff "$WORK/loopback.txt" "$WORK/ds.txt" || fail "dsrestart: verdicts differ from the loopback rig"
+      echo "dsrestart: discovery server killed and restarted mid-campaign; the 3 points are bit-identical to the loopback rig"
+      ;;
+    scasrestart)
+      TRACE=0
+      campaign attach "$WORK/sr.yaml"
+      start_lab_rig sr
+      "$LAB" exec ws "$CLEARANCE" run "$WORK/sr.yaml" --db "$WORK/sr.db" > "$WORK/sr-run.log" 2>&1 &
+      run=$!
+      wait_for "stage 1/1" "$WORK/sr-run.log" 60
+      sleep 1.5
+      kill_on fc rig-scas
+      wait_for "ended as a rig fault" "$WORK/sr-run.log" 30
+      kill -0 "$run" 2>/dev/null || fail "scasrestart: the campaign ended before rig-scas was restarted"
+      start_scas sr2
+      finish_run "$run" sr
+      first="$(head -1 "$WORK/sr.txt" | cut -d'|' -f2)"
+      case "$first" in
+        rig_fault) ;;
+        pass|fail) [ "$(head -1 "$WORK/sr.txt")" = "$(head -1 "$WORK/loopback.txt")" ] ||
+                     fail "scasrestart: the point flown across the restart was stored as $first with another margin than the loopback rig" ;;
+        *) fail "scasrestart: unexpected verdict '$first'" ;;
+      esac
+      diff <(tail -n +2 "$WORK/loopback.txt") <(tail -n +2 "$WORK/sr.txt") ||
+        fail "scasrestart: the points flown after the restart differ from the loopback rig"
+      grep "hil: rig fault" "$WORK/sr-run.log" || true
+      echo "scasrestart: rig-scas killed mid-run and restarted; point 0 stored as $first; points 1-2 identical to the loopback rig"
       ;;
     *) fail "unknown case '$c'" ;;
   esac
