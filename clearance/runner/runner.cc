@@ -125,6 +125,8 @@ RunResult RunCampaign(const CampaignSpec& campaign, const std::vector<MethodPtr>
     outcome.stage_id = stage_id;
     sink.FinishStage(stage_id, outcome.status, outcome.summary_json, outcome.evaluations, outcome.criteria_pass);
     done_before += planned;
+    // A stage taken from the store (resumed, merged) reported no progress of its own.
+    if (outcome.status == StageStatus::kCompleted) sink.UpdateProgress(result.campaign_id, done_before, total);
     result.stages.push_back(std::move(outcome));
     if (result.stages.back().status == StageStatus::kInterrupted) break;
   }
