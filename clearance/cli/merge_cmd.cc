@@ -31,7 +31,6 @@ using clearrig::db::Statement;
 struct ShardStage {
   std::int64_t id = 0;
   std::string name, status, shard_part;
-  std::size_t np = 0, nc = 0;
 };
 
 // One shard database, opened read-only.
@@ -39,7 +38,7 @@ struct Shard {
   std::string path;
   std::unique_ptr<Connection> conn;
   std::int64_t campaign_id = 0;
-  std::string text_hash, text, source_path, status;
+  std::string text_hash, text, source_path;
   int index = 0, count = 0;
   std::map<int, ShardStage> stages;  // by stage index
 };
@@ -59,7 +58,7 @@ Shard OpenShard(const std::string& path) {
     throw FileError(path, std::string("not a readable ClearRig shard database: ") + e.what());
   }
   Statement& c = s.conn->Use(
-      "SELECT id, text_hash, text, source_path, status, shard_index, shard_count FROM campaigns "
+      "SELECT id, text_hash, text, source_path, shard_index, shard_count FROM campaigns "
       "WHERE shard_count > 0 ORDER BY id DESC LIMIT 1");
   if (!c.Step()) {
     c.Reset();
@@ -69,12 +68,11 @@ Shard OpenShard(const std::string& path) {
   s.text_hash = c.Text(1);
   s.text = c.Text(2);
   s.source_path = c.Text(3);
-  s.status = c.Text(4);
-  s.index = static_cast<int>(c.Int(5));
-  s.count = static_cast<int>(c.Int(6));
+  s.index = static_cast<int>(c.Int(4));
+  s.count = static_cast<int>(c.Int(5));
   c.Reset();
   Statement& st = s.conn->Use(
-      "SELECT idx, id, name, status, shard_part, parameters, criteria FROM stages WHERE campaign_id = ?1");
+      "SELECT idx, id, name, status, shard_part FROM stages WHERE campaign_id = ?1");
   st.Bind(1, s.campaign_id);
   while (st.Step()) {
     ShardStage g;
@@ -82,8 +80,6 @@ Shard OpenShard(const std::string& path) {
     g.name = st.Text(2);
     g.status = st.Text(3);
     g.shard_part = st.Text(4);
-    g.np = clearrig::db::StoredNames(st.Text(5)).size();
-    g.nc = clearrig::db::StoredNames(st.Text(6)).size();
     s.stages[static_cast<int>(st.Int(0))] = g;
   }
   st.Reset();
