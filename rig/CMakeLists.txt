@@ -37,6 +37,7 @@ add_library(clearrig_rig
   lab_network.cc
   dds_locators.cc
   dds_self_check.cc
+  dds_peers.cc
   rig_bus.cc
   dds_nodes.cc
   rig_client.cc)

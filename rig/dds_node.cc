@@ -4,6 +4,9 @@
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
+#include <string>
+
+#include <unistd.h>
 
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/log/StdoutErrConsumer.hpp>
@@ -76,7 +79,14 @@ DdsNode::DdsNode(const DdsNodeOptions& options)
     discovery.leaseDuration = DdsDuration(options.lease);
     discovery.leaseDuration_announcementperiod = DdsDuration(options.lease / 4);
   }
-  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options.domain), qos);
+  // Announced to every other participant (SPDP property list), so that a peer listing
+  // (`clearance self-check --peers`) names each node's host and process.
+  char host[256] = {};
+  if (::gethostname(host, sizeof(host) - 1) != 0) host[0] = '\0';
+  qos.properties().properties().emplace_back("clearrig.host", host, true);
+  qos.properties().properties().emplace_back("clearrig.pid", std::to_string(::getpid()), true);
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options.domain), qos, options.listener,
+                                             dds::StatusMask::none());
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create DDS participant from profile '" +
                              options.participant_profile + "' on domain " +

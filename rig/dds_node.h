@@ -52,6 +52,9 @@ struct DdsNodeOptions {
   /// Lab network settings (rig/lab_network.h); unset: from the environment
   /// (LabNetworkFromEnvironment, the loopback profile as loaded when nothing is set).
   std::optional<LabNetwork> network{};
+  /// Optional listener given to the participant at creation (discovery callbacks from the
+  /// first announcement on: `clearance self-check --peers`). Not owned; must outlive the node.
+  eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr;
 };
 
 template <class T>
@@ -84,6 +87,10 @@ class DdsNode {
 
   /// The underlying participant (owned by this node).
   eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
+  /// The publisher and subscriber every writer and reader of this node belongs to (QoS profile
+  /// lookups).
+  eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
   /// The profile file that was loaded.
   const std::string& profile_path() const { return profile_path_; }
   /// Which profile, discovery and interface this participant uses (one line, for the logs).

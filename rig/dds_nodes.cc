@@ -24,6 +24,7 @@ bool TryRealtimePriority() {
 int RunPlantNode(const NodeOptions& options, const std::atomic<bool>& stop) {
   if (options.realtime_priority) TryRealtimePriority();
   RigBus bus(options.dds, BusRole::kPlant);
+  bus.InjectTraceDrop(options.trace_drop);
   PlantNode node(options, bus, stop);
   return node.Run();
 }

@@ -48,6 +48,12 @@ int NodeMain(int argc, char** argv, const char* name, const char* description,
                  "lab: static discovery, the other hosts' IP[,IP] (else $CLEARRIG_LAB_PEERS)");
   app.add_option("--lab-interface", lab_interface,
                  "lab: this host's lab address; UDP binds to it (else $CLEARRIG_LAB_INTERFACE)");
+  std::string trace_drop;
+  if (std::string(name) == "rig-plant") {
+    app.add_option("--inject-trace-drop", trace_drop,
+                   "fault injection: never send trace block BLOCK of the first RUNS runs (0 or none: every run), "
+                   "BLOCK[:RUNS] (else $CLEARRIG_INJECT_TRACE_DROP)");
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -57,6 +63,16 @@ int NodeMain(int argc, char** argv, const char* name, const char* description,
   opt.step_timeout = std::chrono::milliseconds(step_timeout_ms);
   try {
     ExportLabNetwork(discovery_server, lab_peers, lab_interface);
+    if (trace_drop.empty() && std::string(name) == "rig-plant" && std::getenv("CLEARRIG_INJECT_TRACE_DROP") != nullptr) {
+      trace_drop = std::getenv("CLEARRIG_INJECT_TRACE_DROP");
+      if (!trace_drop.empty()) opt.trace_drop = ParseTraceDrop(trace_drop, "CLEARRIG_INJECT_TRACE_DROP");
+    } else if (!trace_drop.empty()) {
+      opt.trace_drop = ParseTraceDrop(trace_drop, "--inject-trace-drop");
+    }
+    if (opt.trace_drop.block >= 0)
+      std::fprintf(stderr, "%s: fault injection: trace block %lld dropped in %s\n", name,
+                   static_cast<long long>(opt.trace_drop.block),
+                   opt.trace_drop.runs == 0 ? "every run" : ("the first " + std::to_string(opt.trace_drop.runs) + " run(s)").c_str());
     std::fprintf(stderr, "%s: DDS %s\n", name,
                  DescribeLabNetwork(LabNetworkFromEnvironment(), opt.dds.participant_profile).c_str());
   } catch (const std::invalid_argument& e) {

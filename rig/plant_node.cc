@@ -182,9 +182,10 @@ void PlantNode::Fly() {
     }
     if (frame && lockstep) {
       ActuatorSample a;
-      if (!AwaitAnswer(run, s.step, a)) {
-        code = kFaultScasSilent;
-        msg = "rig fault: no actuator frame for step " + std::to_string(s.step);
+      bool interrupted = false;
+      if (!AwaitAnswer(run, s.step, a, interrupted)) {
+        code = interrupted ? kFaultAborted : kFaultScasSilent;
+        msg = interrupted ? "aborted" : "rig fault: no actuator frame for step " + std::to_string(s.step);
         break;
       }
       bus_.Trace(a);
@@ -299,7 +300,7 @@ bool PlantNode::DeliverTrace(bool wait, uint32_t& code, std::string& msg) {
 }
 
 // Lockstep: waits for the actuator frame answering `step`. False on timeout / SCAS lost.
-bool PlantNode::AwaitAnswer(uint64_t run, uint64_t step, ActuatorSample& answer) {
+bool PlantNode::AwaitAnswer(uint64_t run, uint64_t step, ActuatorSample& answer, bool& interrupted) {
   const auto t0 = Clock::now();
   const auto deadline = t0 + opt_.step_timeout;
   for (;;) {
@@ -312,15 +313,25 @@ bool PlantNode::AwaitAnswer(uint64_t run, uint64_t step, ActuatorSample& answer)
     }
     if (Clock::now() > deadline || stop_) return false;
     bus_.WaitActuators(std::chrono::milliseconds(50));
+    if (Clock::now() - t0 > std::chrono::milliseconds(50)) {
+      // A long wait (a slow SCAS or a lab link, not the ~0.1 ms of a normal step): the driver's
+      // ABORT ends it at once, and the status goes on, so that the driver's next run does not
+      // find this plant silent (or still in this run) for up to the step timeout.
+      if (Interrupted(run, true)) {
+        interrupted = true;
+        return false;
+      }
+      MaybeStatus();
+    }
     if (Clock::now() - t0 > std::chrono::milliseconds(600) && bus_.AliveActuatorWriters() == 0) {
       return false;  // liveliness lost (lease 0.5 s): no need to wait the whole timeout
     }
   }
 }
 
-bool PlantNode::Interrupted(uint64_t run) {
+bool PlantNode::Interrupted(uint64_t run, bool every_step) {
   // Cheap: commands every 256 steps (SIGTERM is checked every step, at the loop's top).
-  if ((plant_.step() & 0xff) != 0) return false;
+  if (!every_step && (plant_.step() & 0xff) != 0) return false;
   ControlMsg m;
   while (bus_.Take(m)) {
     if (m.command == RunCommand::kShutdown) shutdown_ = true;

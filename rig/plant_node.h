@@ -38,8 +38,8 @@ class PlantNode {
   void Handle(const ControlMsg& m);
   void Fly();
   bool DeliverTrace(bool wait, uint32_t& code, std::string& msg);
-  bool AwaitAnswer(uint64_t run, uint64_t step, ActuatorSample& answer);
-  bool Interrupted(uint64_t run);
+  bool AwaitAnswer(uint64_t run, uint64_t step, ActuatorSample& answer, bool& interrupted);
+  bool Interrupted(uint64_t run, bool every_step = false);
   void Announce(const std::string& msg);
   void MaybeStatus();
   void PublishStatus(const char* msg);

@@ -190,4 +190,25 @@ bool BitIdentical(const Recording& a, const Recording& b) {
   return true;
 }
 
+ClockOffsetBounds ClockOffset(const Recording& rec) {
+  ClockOffsetBounds b;
+  const bool lockstep = rec.config.mode == StepMode::kLockstep;
+  const auto diff = [](uint64_t a, uint64_t s) { return static_cast<int64_t>(a - s); };  // modular: any order
+  std::size_t si = 0;
+  for (const ActuatorSample& a : rec.actuators) {
+    while (si < rec.sensors.size() && rec.sensors[si].step < a.step) ++si;
+    if (si == rec.sensors.size()) break;
+    if (rec.sensors[si].step != a.step) continue;  // an answer to no recorded frame: no bound
+    const int64_t up = diff(a.timestamp_ns, rec.sensors[si].timestamp_ns);
+    b.hi_ns = b.valid ? std::min(b.hi_ns, up) : up;
+    b.valid = true;
+    if (lockstep && si + 1 < rec.sensors.size()) {
+      const int64_t down = diff(a.timestamp_ns, rec.sensors[si + 1].timestamp_ns);
+      b.lo_ns = b.has_lower ? std::max(b.lo_ns, down) : down;
+      b.has_lower = true;
+    }
+  }
+  return b;
+}
+
 }  // namespace clearrig::rig

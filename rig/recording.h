@@ -3,6 +3,7 @@
 // sampled-data reference, and replay of a recorded run through the SCAS law. No transport
 // (files: rig/recording_file.h).
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,22 @@ std::string TraceGaps(const Recording& rec, uint64_t steps, bool final_answer = 
 /// (SCAS silent, aborted, pilot missing, trace lost, loop stall), a trace that ends before the
 /// run's last step, or a gap in it (TraceGaps).
 std::string JudgeRunEnd(Recording& rec, uint32_t plant_code, const std::string& plant_msg, uint64_t traced_steps);
+
+/// What a run's trace says about the SCAS host's CLOCK_MONOTONIC minus the plant host's
+/// (docs/icd.md "Hosts whose clocks differ"). Plain struct.
+struct ClockOffsetBounds {
+  bool valid = false;       ///< an answer to at least one frame is in the trace
+  bool has_lower = false;   ///< lockstep: a frame written after an answer bounds it from below
+  int64_t lo_ns = 0;        ///< offset >= lo_ns (when has_lower)
+  int64_t hi_ns = 0;        ///< offset <= hi_ns
+};
+/// Bounds on the offset theta = SCAS clock - plant clock from causality alone (the method of
+/// NTP's offset interval, Mills RFC 5905 sec. 8, with no symmetry assumption): the answer to
+/// frame k is written after frame k, so theta <= min_k (t_a(k) - t_s(k)); in lockstep the
+/// next frame k' is written after answer k was taken, so theta >= max_k (t_a(k) - t_s(k')).
+/// The interval's width is at least the shortest round trip. Timestamps are each writer's
+/// timestamp_ns; answers are matched to frames by step.
+ClockOffsetBounds ClockOffset(const Recording& rec);
 
 /// The same sampled-data system flown in-process without transport: PlantEmulator and
 /// ScasStepper in lockstep (actuator frame k applied from step k on). Throws

@@ -2,6 +2,8 @@
 
 #include <time.h>
 
+#include <cstdio>
+
 #include <thread>
 
 namespace clearrig::rig {
@@ -98,6 +100,7 @@ void RigBus::BeginTrace(uint64_t run_id) {
   trace_msg_->num_pilots(0);
   trace_msg_->last(false);
   trace_pending_ = false;
+  ++traces_begun_;
 }
 
 void RigBus::TraceSteps(uint64_t steps) {
@@ -149,9 +152,12 @@ uint64_t RigBus::trace_seq() const { return trace_msg_ ? trace_msg_->seq() : 0; 
 bool RigBus::WriteTrace() {
   auto& b = *trace_msg_;
   b.timestamp_ns(MonotonicNs());
-  // Keep-all history with max_blocking_time 0 (profile): a write that finds no room returns at
-  // once; the block stays pending and is written again (the plant decides how long to wait).
-  if (!trace_w_->Write(b)) {
+  if (trace_drop_.Drops(b.seq(), traces_begun_)) {
+    std::fprintf(stderr, "rig-plant: fault injection: trace block %llu of run %llu dropped\n",
+                 static_cast<unsigned long long>(b.seq()), static_cast<unsigned long long>(b.run_id()));
+  } else if (!trace_w_->Write(b)) {
+    // Keep-all history with max_blocking_time 0 (profile): a write that finds no room returns at
+    // once; the block stays pending and is written again (the plant decides how long to wait).
     trace_pending_ = true;
     return false;
   }

@@ -101,6 +101,10 @@ class RigBus final : public PlantPort, public ScasPort {
   bool WaitMatched(std::chrono::milliseconds timeout, const std::atomic<bool>* stop = nullptr) override;
   /// The participant node.
   DdsNode& node() { return *node_; }
+  /// Plant, fault injection (rig-plant --inject-trace-drop): trace block `block` of each of the
+  /// next `runs` runs (0: every run) is dropped as if the network had lost it past reliability:
+  /// counted as written, never sent. The driver must end such a run as a rig fault.
+  void InjectTraceDrop(const TraceDropInjection& drop) { trace_drop_ = drop; }
 
  private:
   bool WriteTrace();  // writes the block being filled; starts the next when it was accepted
@@ -126,6 +130,8 @@ class RigBus final : public PlantPort, public ScasPort {
   std::unique_ptr<idl::PlantConfig> config_msg_;
   std::unique_ptr<idl::TraceBlock> trace_msg_;  // ~16 kB: the block being filled / taken
   bool trace_pending_ = false;                  // the block is full (or last) and not yet accepted
+  TraceDropInjection trace_drop_;               // fault injection: a block never sent
+  int traces_begun_ = 0;                        // runs traced by this bus
   std::chrono::nanoseconds actuator_deadline_{0};  // current actuator deadline (0 = infinite)
   idl::SensorFrame sensor_msg_;
   idl::ActuatorFrame actuator_msg_;

@@ -195,6 +195,13 @@ clearance::HilRunRecord RigFlier::Fly(const Eigen::VectorXd& u, const clearance:
     runs.Key("frames").Int(static_cast<long long>(rec.sensors.size())).Key("wall_s").Number(wall);
     runs.Key("steps_per_s").Number(wall > 0 ? static_cast<double>(rec.sensors.size() * static_cast<std::size_t>(rec.config.frame_divider)) / wall : 0.0);
     if (!rec.message.empty()) runs.Key("message").String(rec.message);
+    // SCAS host's clock minus the plant host's, from causality (docs/icd.md): provenance of a
+    // run flown across hosts; nothing is judged on it.
+    if (const ClockOffsetBounds off = ClockOffset(rec); off.valid) {
+      runs.Key("scas_clock_offset_ns").BeginObject().Key("lo");
+      if (off.has_lower) runs.Int(static_cast<long long>(off.lo_ns)); else runs.Null();
+      runs.Key("hi").Int(static_cast<long long>(off.hi_ns)).EndObject();
+    }
     if (rec.outcome == RunOutcome::kRigFault) {
       runs.EndObject();
       faulted = true;

@@ -13,6 +13,7 @@ namespace clearrig::rig {
 struct NodeOptions : NodeSettings {
   DdsNodeOptions dds;                     ///< domain, profile
   bool realtime_priority = false;         ///< try SCHED_FIFO + mlockall (when permitted)
+  TraceDropInjection trace_drop;          ///< plant: fault injection (--inject-trace-drop)
 };
 
 /// Runs the plant node until SHUTDOWN, `stop` or the idle timeout. Returns the process exit code.

@@ -147,4 +147,21 @@ void ValidateRunConfig(RunConfig& c) {
   Require(c.q_output >= 0 && c.q_output < p, "q_output", "no such sensor");
 }
 
+TraceDropInjection ParseTraceDrop(const std::string& text, const std::string& what) {
+  const auto bad = [&] {
+    return std::invalid_argument(what + ": '" + text + "' is not BLOCK[:RUNS] (block index >= 0, runs >= 0)");
+  };
+  const auto number = [&](const std::string& part, long long limit) {
+    if (part.empty() || part.size() > 9 || part.find_first_not_of("0123456789") != std::string::npos) throw bad();
+    const long long v = std::stoll(part);
+    if (v > limit) throw bad();
+    return v;
+  };
+  TraceDropInjection d;
+  const auto colon = text.find(':');
+  d.block = number(text.substr(0, colon), 100000000);
+  if (colon != std::string::npos) d.runs = static_cast<int>(number(text.substr(colon + 1), 1000000));
+  return d;
+}
+
 }  // namespace clearrig::rig

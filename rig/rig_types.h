@@ -55,6 +55,20 @@ struct FaultSpec {
   bool ActiveAt(uint64_t k) const { return k >= start_step && (end_step == 0 || k < end_step); }
 };
 
+/// Fault injection into the rig itself (not the aircraft): a trace block the plant counts as
+/// written but never sends, as a lab link that lost it past reliability would. Tests the
+/// driver's trace-integrity rule (such a run is a rig fault, never a verdict). Plain struct.
+struct TraceDropInjection {
+  int64_t block = -1;  ///< block index in a run (TraceBlock.seq); < 0: no injection
+  int runs = 0;        ///< the first `runs` runs of the node are affected; 0: every run
+  /// True when block `seq` of the node's `run`-th run (from 1) is dropped.
+  bool Drops(uint64_t seq, int run) const {
+    return block >= 0 && seq == static_cast<uint64_t>(block) && (runs == 0 || run <= runs);
+  }
+};
+/// Parses "BLOCK[:RUNS]" (BLOCK >= 0, RUNS >= 0). Throws std::invalid_argument naming `what`.
+TraceDropInjection ParseTraceDrop(const std::string& text, const std::string& what);
+
 /// Sensor model of one output channel (units of the channel). Plain struct.
 struct SensorModel {
   double noise_std = 0.0;  ///< white Gaussian noise standard deviation

@@ -6,21 +6,30 @@
 # workstation. Checks:
 #   1. the demo's hil_transition points flown across the namespaces store verdicts and margins
 #      bit-identical to the same campaign on the loopback rig (mode local);
-#   2. every node's sends (strace sendto/sendmsg) go to the lab subnet or loopback only;
-#   3. the flight computer's link cut mid-run: that run ends as a rig fault (the time is
-#      printed), nothing is stored as pass/fail for it, the link comes back and the campaign
-#      completes; the points flown after it are the loopback verdicts;
+#   2. every node's sends (strace sendto/sendmsg) go to the lab subnet or loopback only, and
+#      `clearance self-check --peers` on the workstation lists the plant and the SCAS on their
+#      hosts' lab addresses with every endpoint matching the profile;
+#   3. the flight computer's link cut mid-run: that run ends as a rig fault within 3 s (the
+#      time is printed), nothing is stored as pass/fail for it; the link comes back, the point
+#      is retried and the campaign completes with the loopback verdicts;
 #   4. dsrestart: the discovery server killed (SIGKILL) and restarted mid-campaign: the campaign
 #      completes with the loopback verdicts (matched participants keep talking without it);
 #   5. scasrestart: the flight computer's rig-scas killed (SIGKILL) mid-run and started again:
 #      the run in flight ends as a rig fault, never a verdict, the point is retried, the campaign
-#      completes, the later points are the loopback verdicts.
+#      completes, the later points are the loopback verdicts;
+#   6. tracedrop: rig-plant drops trace block 2 of its first two runs (--inject-trace-drop 2:2,
+#      a block lost on the link past reliability): the point's run and its retry end as rig
+#      faults naming the block, the point is stored as rig_fault, never pass/fail; the later
+#      points are the loopback verdicts;
+#   7. clockskew: the flight computer's CLOCK_MONOTONIC 5000 s ahead of the plant's (a time
+#      namespace): verdicts bit-identical to the loopback rig, and every run's causal clock
+#      offset interval (docs/icd.md) holds +5000 s across the lab and 0 on the loopback rig.
 # Needs root (CAP_NET_ADMIN) and strace: without them it prints SKIPPED and exits 77. Always
 # tears its namespaces down (trap), also on failure.
 #   tests/lab/lab_rig_test.sh CLEARANCE RIG_PLANT RIG_SCAS SOURCE_DIR WORK_DIR [case...]
 set -euo pipefail
 CLEARANCE="$1"; PLANT="$2"; SCAS="$3"; SRC="$4"; WORK="$5"; shift 5
-CASES=("$@"); [ ${#CASES[@]} -gt 0 ] || CASES=(verdicts strace linkdown dsrestart scasrestart)
+CASES=("$@"); [ ${#CASES[@]} -gt 0 ] || CASES=(verdicts strace linkdown dsrestart scasrestart tracedrop clockskew)
 export CLEARRIG_LAB_NAME="crl$$"
 export CLEARRIG_LAB_SUBNET="10.77.$(( $$ % 200 + 20 ))"
 LAB="$SRC/deploy/lab/netns-lab.sh"
@@ -63,11 +72,13 @@ verdicts "$WORK/loopback.db" > "$WORK/loopback.txt"
 [ "$(wc -l < "$WORK/loopback.txt")" = 3 ] || fail "loopback run stored $(wc -l < "$WORK/loopback.txt") points, expected 3"
 grep -q rig_fault "$WORK/loopback.txt" && fail "loopback run has a rig fault: $(cat "$WORK/loopback.txt")"
 
+PLANT_ARGS=()  # extra rig-plant arguments (fault injection)
+SCAS_WRAP=()   # a command rig-scas runs under (a time namespace)
 start_lab_rig() {  # TAG: discovery server on ws, rig-plant on plant, rig-scas on fc, under strace
   local tag="$1"
   start_ds "$tag"
   "$LAB" exec plant bash -c "$(declare -f traced); TRACE=$TRACE; traced \"\$@\"" _ "$WORK/$tag-plant.strace" \
-    "$PLANT" --domain "$DOMAIN" > "$WORK/$tag-plant.log" 2>&1 &
+    "$PLANT" --domain "$DOMAIN" "${PLANT_ARGS[@]}" > "$WORK/$tag-plant.log" 2>&1 &
   PIDS+=($!)
   start_scas "$tag"
 }
@@ -105,7 +116,7 @@ start_ds() {  # TAG
 }
 start_scas() {  # TAG
   "$LAB" exec fc bash -c "$(declare -f traced); TRACE=$TRACE; traced \"\$@\"" _ "$WORK/$1-scas.strace" \
-    "$SCAS" --domain "$DOMAIN" > "$WORK/$1-scas.log" 2>&1 &
+    "${SCAS_WRAP[@]}" "$SCAS" --domain "$DOMAIN" > "$WORK/$1-scas.log" 2>&1 &
   PIDS+=($!)
 }
 finish_run() {  # PID TAG: bounded wait for the campaign, then its stored verdicts in TAG.txt
@@ -121,6 +132,20 @@ wait_for() {  # PATTERN FILE SECONDS: until a line of FILE matches, else fail
   local i
   for i in $(seq $(( $3 * 10 ))); do grep -q "$1" "$2" 2>/dev/null && return 0; sleep 0.1; done
   fail "no '$1' in $2 within $3 s"
+}
+offsets() {  # DB -> "lo hi" of every run's scas_clock_offset_ns (ns)
+  sqlite3 "$1" "SELECT json_extract(r.value, '\$.scas_clock_offset_ns.lo'), json_extract(r.value, '\$.scas_clock_offset_ns.hi')
+                FROM hil_runs, json_each(hil_runs.details, '\$.runs') AS r ORDER BY hil_runs.point_index, r.key" | tr '|' ' '
+}
+check_offsets() {  # DB THETA_NS TAG: every run's interval holds THETA, narrower than 50 ms
+  local n
+  n="$(offsets "$1" | wc -l)"
+  [ "$n" -ge 3 ] || fail "$3: $n runs with a clock offset in $1"
+  offsets "$1" | awk -v th="$2" -v tag="$3" '
+    { if ($1 == "" || $2 == "" || $1 > th || $2 < th || $2 - $1 > 50e6) { printf "FAIL: %s: run %d: offset interval [%s, %s] ns does not hold %s within 50 ms\n", tag, NR, $1, $2, th; bad = 1 }
+      w = $2 - $1; if (NR == 1 || w < wmin) wmin = w; if (w > wmax) wmax = w }
+    END { if (!bad) printf "%s: %d runs, clock offset interval holds %.0f s, width %.3f..%.3f ms\n", tag, NR, th / 1e9, wmin / 1e6, wmax / 1e6; exit bad }' ||
+    exit 1
 }
 check_sends() {  # FILE...: every IPv4 destination is in the lab subnet or 127.0.0.1
   local bad
@@ -139,6 +164,17 @@ for c in "${CASES[@]}"; do
       [ -f "$WORK/lab.txt" ] && continue
       campaign attach "$WORK/lab.yaml"
       start_lab_rig lab
+      # The workstation lists the rig it discovers: both nodes, on their hosts' lab addresses,
+      # every endpoint matching the profile.
+      "$LAB" exec ws "$CLEARANCE" self-check --peers --domain "$DOMAIN" --wait 5 --expect plant,scas > "$WORK/lab-peers.txt" 2>&1 ||
+        { cat "$WORK/lab-peers.txt"; fail "self-check --peers from the workstation"; }
+      PLANT_IP="$("$LAB" addr plant)"; FC_IP="$("$LAB" addr fc)"
+      awk -v ip="UDPv4:[$PLANT_IP]" '/^  plant /{p=1; next} /^  [a-z]/{p=0} p && index($0, ip){f=1} END{exit !f}' "$WORK/lab-peers.txt" ||
+        { cat "$WORK/lab-peers.txt"; fail "self-check --peers: the plant is not listed on $PLANT_IP"; }
+      awk -v ip="UDPv4:[$FC_IP]" '/^  scas /{p=1; next} /^  [a-z]/{p=0} p && index($0, ip){f=1} END{exit !f}' "$WORK/lab-peers.txt" ||
+        { cat "$WORK/lab-peers.txt"; fail "self-check --peers: the SCAS is not listed on $FC_IP"; }
+      grep -q "0 endpoint mismatch" "$WORK/lab-peers.txt" || { cat "$WORK/lab-peers.txt"; fail "self-check --peers: mismatches"; }
+      echo "self-check --peers: plant on $PLANT_IP, SCAS on $FC_IP, every endpoint matches the profile"
       "$LAB" exec ws "$CLEARANCE" run "$WORK/lab.yaml" --db "$WORK/lab.db" --quiet > "$WORK/lab-run.log" 2>&1 ||
         { tail -30 "$WORK/lab-run.log" "$WORK"/lab-*.log; fail "lab run"; }
       stop_lab_rig
@@ -152,9 +188,11 @@ for c in "${CASES[@]}"; do
       ;;
     linkdown)
       # The flight computer's link goes down while the first point flies: that run is a rig
-      # fault, never a verdict; the link comes back, the campaign completes, and the points flown
-      # after it are the loopback verdicts. (Known gap, docs/lab.md: the immediate retry of the
-      # cut point faults too, "plant: scas silent"; the rig is whole again for the next point.)
+      # fault, never a verdict; the link comes back while the driver heals the rig (it waits for
+      # the nodes up to its node timeout, 15 s), the point is retried and stored as the loopback
+      # verdict, and the campaign completes with the loopback verdicts. Untraced nodes (the
+      # sends are checked in case strace): a traced lab point takes ~50 s, an untraced one ~5 s.
+      TRACE=0
       campaign attach "$WORK/cut.yaml"
       start_lab_rig cut
       "$LAB" exec ws "$CLEARANCE" run "$WORK/cut.yaml" --db "$WORK/cut.db" > "$WORK/cut-run.log" 2>&1 &
@@ -163,32 +201,26 @@ for c in "${CASES[@]}"; do
       sleep 1.5
       t_down=$(date +%s.%N)
       "$LAB" link fc down
-      # "rig: run N ended as a rig fault" comes when the driver learns of the fault; "hil: rig
-      # fault" only after it healed the rig (an attached rig: waiting for the nodes up to the
-      # node timeout, here with the SCAS host still cut off).
+      # "rig: run N ended as a rig fault" comes when the driver learns of the fault, before it
+      # heals the rig; "hil: rig fault ... retrying once" once the heal found both nodes again.
       wait_for "ended as a rig fault" "$WORK/cut-run.log" 30
       t_fault=$(date +%s.%N)
+      sleep 2
+      "$LAB" link fc up
+      t_up=$(date +%s.%N)
       wait_for "hil: rig fault" "$WORK/cut-run.log" 60
       t_healed=$(date +%s.%N)
-      sleep 1
-      "$LAB" link fc up
-      for i in $(seq 1200); do kill -0 "$run" 2>/dev/null || break; sleep 0.1; done
-      kill -0 "$run" 2>/dev/null && { kill -KILL "$run"; fail "the campaign did not finish within 120 s after the link came back"; }
+      for i in $(seq 2400); do kill -0 "$run" 2>/dev/null || break; sleep 0.1; done
+      kill -0 "$run" 2>/dev/null && { kill -KILL "$run"; fail "the campaign did not finish within 240 s after the link came back"; }
       wait "$run" || { tail -20 "$WORK/cut-run.log"; fail "campaign with the link cut failed"; }
       stop_lab_rig
       verdicts "$WORK/cut.db" > "$WORK/cut.txt"
-      [ "$(wc -l < "$WORK/cut.txt")" = 3 ] || fail "the campaign with the link cut stored $(wc -l < "$WORK/cut.txt") points"
-      first="$(head -1 "$WORK/cut.txt" | cut -d'|' -f2)"
-      case "$first" in
-        rig_fault) ;;
-        pass|fail) [ "$(head -1 "$WORK/cut.txt")" = "$(head -1 "$WORK/loopback.txt")" ] ||
-                     fail "the point flown across the cut link was stored as $first with another margin than the loopback rig: $(head -1 "$WORK/cut.txt")" ;;
-        *) fail "unexpected verdict '$first'" ;;
-      esac
-      diff <(tail -n +2 "$WORK/loopback.txt") <(tail -n +2 "$WORK/cut.txt") ||
-        fail "the points flown after the link came back differ from the loopback rig"
-      grep "hil: rig fault" "$WORK/cut-run.log"
-      awk -v a="$t_down" -v b="$t_fault" -v c="$t_healed" -v f="$first" 'BEGIN { printf "linkdown: rig fault %.2f s after the link went down (heal gave up %.2f s after it); point 0 stored as %s; points 1-2 identical to the loopback rig\n", b - a, c - a, f }'
+      grep "rig fault" "$WORK/cut-run.log"
+      diff "$WORK/loopback.txt" "$WORK/cut.txt" ||
+        fail "linkdown: the stored verdicts differ from the loopback rig (the cut point must be retried once the link is back)"
+      [ "$(grep -c 'ended as a rig fault' "$WORK/cut-run.log")" = 1 ] ||
+        fail "linkdown: the retry after the link came back was a rig fault too"
+      awk -v a="$t_down" -v b="$t_fault" -v u="$t_up" -v c="$t_healed" 'BEGIN { printf "linkdown: rig fault %.2f s after the link went down; link up %.2f s after it, rig healed and the point retried %.2f s after the link came back; all 3 points identical to the loopback rig\n", b - a, u - a, c - u }'
       # The bound (docs/lab.md): the SCAS's actuator liveliness lease (0.5 s) runs out, the
       # lockstep plant gives up 0.6 s into a wait once no live writer is left, the driver takes
       # its status within a poll; 3 s leaves room for a loaded 2-core machine.
@@ -240,6 +272,40 @@ for c in "${CASES[@]}"; do
         fail "scasrestart: the points flown after the restart differ from the loopback rig"
       grep "hil: rig fault" "$WORK/sr-run.log" || true
       echo "scasrestart: rig-scas killed mid-run and restarted; point 0 stored as $first; points 1-2 identical to the loopback rig"
+      ;;
+    tracedrop)
+      TRACE=0
+      PLANT_ARGS=(--inject-trace-drop 2:2)
+      campaign attach "$WORK/td.yaml"
+      start_lab_rig td
+      PLANT_ARGS=()
+      "$LAB" exec ws "$CLEARANCE" run "$WORK/td.yaml" --db "$WORK/td.db" > "$WORK/td-run.log" 2>&1 &
+      finish_run $! td
+      grep -q "fault injection: trace block 2 of run" "$WORK/td-plant.log" || fail "tracedrop: rig-plant dropped no block"
+      [ "$(head -1 "$WORK/td.txt" | cut -d'|' -f2)" = rig_fault ] ||
+        fail "tracedrop: the point whose trace lost a block was stored as $(head -1 "$WORK/td.txt")"
+      fault="$(sqlite3 "$WORK/td.db" "SELECT fault FROM hil_runs WHERE point_index = 0")"
+      case "$fault" in *"block 2 missing"*) ;; *) fail "tracedrop: the stored fault does not name the block: $fault" ;; esac
+      [ "$(grep -c 'trace incomplete: block 2 missing' "$WORK/td-run.log")" -ge 2 ] ||
+        fail "tracedrop: the run and its retry were not both rig faults on the lost block"
+      diff <(tail -n +2 "$WORK/loopback.txt") <(tail -n +2 "$WORK/td.txt") ||
+        fail "tracedrop: the points flown after the injection differ from the loopback rig"
+      echo "tracedrop: point 0 stored as rig_fault ($fault); points 1-2 identical to the loopback rig"
+      ;;
+    clockskew)
+      TRACE=0
+      command -v unshare >/dev/null && unshare -T --monotonic 1 true 2>/dev/null ||
+        { echo "clockskew: SKIPPED (no time namespaces: unshare -T)"; continue; }
+      SCAS_WRAP=(unshare -T --fork --monotonic 5000)
+      campaign attach "$WORK/ck.yaml"
+      start_lab_rig ck
+      SCAS_WRAP=()
+      "$LAB" exec ws "$CLEARANCE" run "$WORK/ck.yaml" --db "$WORK/ck.db" > "$WORK/ck-run.log" 2>&1 &
+      finish_run $! ck
+      diff "$WORK/loopback.txt" "$WORK/ck.txt" || fail "clockskew: verdicts differ from the loopback rig"
+      check_offsets "$WORK/loopback.db" 0 "clockskew: loopback rig (one clock)"
+      check_offsets "$WORK/ck.db" 5000000000000 "clockskew: flight computer 5000 s ahead"
+      echo "clockskew: verdicts bit-identical to the loopback rig with the flight computer's clock 5000 s ahead"
       ;;
     *) fail "unknown case '$c'" ;;
   esac

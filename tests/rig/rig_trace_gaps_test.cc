@@ -3,6 +3,9 @@
 // and pilot command by construction); each test removes what a slow driver could lose.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
+
 #include "rig/recording.h"
 #include "tests/rig/rig_fixture.h"
 
@@ -80,6 +83,47 @@ TEST(TraceGaps, frames_an_injected_frame_drop_withholds_are_not_missing) {
   const rig::Recording r = rig::SimulateOffline(c);
   ASSERT_EQ(r.sensors.size(), 250u);
   EXPECT_EQ(rig::TraceGaps(r, 300), "");
+}
+
+// ClockOffset: frames written on the plant's clock, answers on a SCAS clock theta ahead (or
+// behind); true write times T_k of frame k, answer latency L_k, next frame G_k later.
+TEST(ClockOffset, lockstep_bounds_are_the_causal_interval_around_the_true_offset) {
+  for (const int64_t theta : {int64_t{5000} * 1000000000, int64_t{0}, int64_t{-3} * 1000000000}) {
+    rig::Recording r = Complete(200);
+    int64_t t = 7000000000;  // plant clock at frame 0
+    int64_t min_l = INT64_MAX, min_back = INT64_MAX;
+    for (std::size_t k = 0; k < r.sensors.size(); ++k) {
+      const int64_t l = 20000 + static_cast<int64_t>((k * 7919) % 40000);  // 20..60 us
+      const int64_t g = 100000 + static_cast<int64_t>((k * 104729) % 50000);  // next frame 100..150 us on
+      r.sensors[k].timestamp_ns = static_cast<uint64_t>(t);
+      r.actuators[k].timestamp_ns = static_cast<uint64_t>(t + l + theta);
+      min_l = std::min(min_l, l);
+      if (k + 1 < r.sensors.size()) min_back = std::min(min_back, g - l);
+      t += g;
+    }
+    const rig::ClockOffsetBounds b = rig::ClockOffset(r);
+    ASSERT_TRUE(b.valid);
+    ASSERT_TRUE(b.has_lower);
+    EXPECT_EQ(b.hi_ns, theta + min_l);
+    EXPECT_EQ(b.lo_ns, theta - min_back);
+    EXPECT_LE(b.lo_ns, theta);
+    EXPECT_GE(b.hi_ns, theta);
+  }
+}
+
+TEST(ClockOffset, real_time_has_only_the_upper_bound_and_an_empty_trace_none) {
+  rig::Recording r = Complete(50);
+  r.config.mode = rig::StepMode::kRealtime;
+  for (std::size_t k = 0; k < r.sensors.size(); ++k) {
+    r.sensors[k].timestamp_ns = 1000000 * (k + 1);
+    r.actuators[k].timestamp_ns = 1000000 * (k + 1) + 250000 + 1000 * k;
+  }
+  const rig::ClockOffsetBounds b = rig::ClockOffset(r);
+  EXPECT_TRUE(b.valid);
+  EXPECT_FALSE(b.has_lower);
+  EXPECT_EQ(b.hi_ns, 250000);
+  r.actuators.clear();
+  EXPECT_FALSE(rig::ClockOffset(r).valid);
 }
 
 }  // namespace
