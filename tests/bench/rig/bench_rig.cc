@@ -8,6 +8,14 @@
 //     against a bare clock_nanosleep absolute-deadline loop in this process.
 // Every DDS participant is created from the project's loopback profile (DdsNode) on a domain
 // derived from the pid. Counts and durations are bounded (flags).
+//
+// Across a lab network (issue 25, tests/bench/lab/bench_lab.sh): --plant-prefix, --scas-prefix
+// and --peer-prefix start rig-plant, rig-scas and bench_rig_peer through a command that must
+// exec them (e.g. "deploy/lab/netns-lab.sh exec plant": another network namespace with its lab
+// settings); this process, the driver and the ping side, takes its own lab settings from the
+// environment (DdsNode, rig/lab_network.h). The nodes are checked to be the spawned pids, and
+// each node's packets per step on its namespace's interfaces are reported (/proc/PID/net/dev),
+// so a "network" figure that never touched the network shows.
 #include <sched.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -23,6 +31,8 @@
 #include <dirent.h>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -68,10 +78,74 @@ Quantiles Summarise(std::vector<double> ns) {
   return q;
 }
 
+/// Packets (received + sent) of the network namespace a process is in, from /proc/PID/net/dev:
+/// on its loopback and on every other interface (in a lab namespace: its lab link).
+struct NetPackets {
+  uint64_t lo = 0, other = 0;
+  bool ok = false;  ///< false: the file could not be read
+};
+NetPackets ReadNetPackets(pid_t pid) {
+  NetPackets n;
+  std::ifstream f("/proc/" + std::to_string(pid) + "/net/dev");
+  std::string line;
+  std::getline(f, line);  // two header lines
+  std::getline(f, line);
+  while (std::getline(f, line)) {
+    const size_t colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    std::string name = line.substr(0, colon);
+    name.erase(0, name.find_first_not_of(' '));
+    std::istringstream in(line.substr(colon + 1));
+    uint64_t v[10] = {};
+    for (uint64_t& x : v) in >> x;  // rx bytes packets errs drop fifo frame compressed multicast, tx bytes packets
+    const uint64_t packets = v[1] + v[9];
+    (name == "lo" ? n.lo : n.other) += packets;
+    n.ok = true;
+  }
+  return n;
+}
+/// Packets per unit (step, round trip) between two readings; {-1, -1} when either failed.
+std::pair<double, double> PacketsPer(const NetPackets& a, const NetPackets& b, double units) {
+  if (!a.ok || !b.ok || units <= 0) return {-1, -1};
+  return {static_cast<double>(b.other - a.other) / units, static_cast<double>(b.lo - a.lo) / units};
+}
+/// The network namespace of a process ("net:[4026531840]"), or "?".
+std::string NetNamespace(pid_t pid) {
+  char buf[64] = {};
+  const std::string link = "/proc/" + std::to_string(pid) + "/ns/net";
+  const ssize_t n = ::readlink(link.c_str(), buf, sizeof buf - 1);
+  return n > 0 ? std::string(buf, static_cast<size_t>(n)) : std::string("?");
+}
+/// The command name of a process, or "?".
+std::string Comm(pid_t pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/comm");
+  std::string c;
+  return std::getline(f, c) ? c : std::string("?");
+}
+
+/// Words of a command prefix split at spaces ("deploy/lab/netns-lab.sh exec plant" -> 3
+/// words; no quoting: a path with a space cannot be given). Empty: no prefix.
+std::vector<std::string> SplitWords(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  std::string w;
+  while (in >> w) out.push_back(w);
+  return out;
+}
+/// `prefix` then `argv`.
+std::vector<std::string> Prefixed(const std::vector<std::string>& prefix, const std::vector<std::string>& argv) {
+  std::vector<std::string> out = prefix;
+  out.insert(out.end(), argv.begin(), argv.end());
+  return out;
+}
+
 /// One ping-pong measurement: round trips per second and round-trip latency.
 struct PingPong {
   double per_s = 0;
   Quantiles rtt;
+  /// The peer's namespace packets per round trip (other interfaces, loopback); -1: not read.
+  std::pair<double, double> peer_packets{-1, -1};
+  std::string peer_netns;  ///< the peer's network namespace
 };
 
 // ---- pipe ping-pong --------------------------------------------------------------------------
@@ -135,7 +209,7 @@ PingPong PipePingPong(size_t n, size_t ping_bytes, size_t pong_bytes) {
   ::close(to_parent[0]);
   int st = 0;
   ::waitpid(pid, &st, 0);
-  return {static_cast<double>(n) / s, Summarise(rtt)};
+  return {static_cast<double>(n) / s, Summarise(rtt), {-1, -1}, ""};
 }
 
 // ---- bare clock_nanosleep loop --------------------------------------------------------------
@@ -175,8 +249,10 @@ JitterFigures BareSleepLoop(double rate_hz, double seconds, bool slack_1ns) {
 
 /// SensorFrame ping on clearrig/bench/ping, ActuatorFrame pong from bench_rig_peer, `n` times.
 /// Waits exactly like rig-plant's lockstep wait (Take until empty, else Reader::Wait).
-PingPong DdsPingPong(int domain, size_t n) {
-  rig::ChildProcess peer = rig::ChildProcess::Spawn({CLEARRIG_BENCH_PEER, std::to_string(domain), "120"});
+/// With `prefix` the peer is started through it (another namespace; the prefix must exec).
+PingPong DdsPingPong(int domain, size_t n, const std::vector<std::string>& prefix = {}) {
+  rig::ChildProcess peer =
+      rig::ChildProcess::Spawn(Prefixed(prefix, {CLEARRIG_BENCH_PEER, std::to_string(domain), "120"}));
   rig::DdsNode node({domain, "", rig::kLoopbackProfile, "bench_rig"});
   auto ping = node.MakeWriter<idl::SensorFrame>("clearrig/bench/ping");
   auto pong = node.MakeReader<idl::ActuatorFrame>("clearrig/bench/pong");
@@ -208,6 +284,7 @@ PingPong DdsPingPong(int domain, size_t n) {
   for (int i = 0; i < 1000; ++i) exchange(k++, std::chrono::seconds(3));  // warm-up
   std::vector<double> rtt;
   rtt.reserve(n);
+  const NetPackets net0 = ReadNetPackets(peer.pid());
   const int64_t start = NowNs();
   for (size_t i = 0; i < n; ++i) {
     const int64_t t0 = NowNs();
@@ -215,10 +292,13 @@ PingPong DdsPingPong(int domain, size_t n) {
     rtt.push_back(static_cast<double>(NowNs() - t0));
   }
   const double sec = static_cast<double>(NowNs() - start) / 1e9;
+  const NetPackets net1 = ReadNetPackets(peer.pid());
+  PingPong result{static_cast<double>(n) / sec, Summarise(rtt), PacketsPer(net0, net1, static_cast<double>(n)),
+                  NetNamespace(peer.pid())};
   s.step(std::numeric_limits<uint64_t>::max());
   ping->Write(s);
   if (!peer.Wait(std::chrono::milliseconds(3000))) peer.Stop();
-  return {static_cast<double>(n) / sec, Summarise(rtt)};
+  return result;
 }
 
 // ---- the rig ------------------------------------------------------------------------------
@@ -289,12 +369,52 @@ struct LockstepFigures {
   Quantiles to_scas;          // sensor frame k write -> actuator frame k write
   double cpu_ms_per_kstep[3] = {0, 0, 0};  // plant, scas, driver
   double ctx_per_step[3] = {0, 0, 0};      // context switches per step: plant, scas, driver
+  // Packets per step of the plant's and the SCAS's namespace: {other interfaces, loopback}.
+  std::pair<double, double> packets_per_step[2] = {{-1, -1}, {-1, -1}};
   bool complete = false;
 };
 
-LockstepFigures FlyLockstep(rig::RigClient& client, rig::LocalRig& local, uint64_t steps, rig::Recording* keep) {
+/// rig-plant and rig-scas: a LocalRig's children (the default), or, with command prefixes,
+/// started through them with the arguments LocalRig gives (another namespace per node).
+class BenchNodes {
+ public:
+  BenchNodes(int domain, const std::vector<std::string>& plant_prefix, const std::vector<std::string>& scas_prefix) {
+    if (plant_prefix.empty() && scas_prefix.empty()) {
+      rig::LocalRigOptions lo;
+      lo.plant_exe = CLEARRIG_RIG_PLANT;
+      lo.scas_exe = CLEARRIG_RIG_SCAS;
+      lo.dds.domain = domain;
+      local_ = std::make_unique<rig::LocalRig>(lo);
+      return;
+    }
+    auto args = [&](const char* exe, const char* name) {
+      return std::vector<std::string>{exe, "--domain", std::to_string(domain), "--name", name, "--exit-with-parent"};
+    };
+    plant_ = rig::ChildProcess::Spawn(Prefixed(plant_prefix, args(CLEARRIG_RIG_PLANT, "rig-plant")), {}, true);
+    scas_ = rig::ChildProcess::Spawn(Prefixed(scas_prefix, args(CLEARRIG_RIG_SCAS, "rig-scas")), {}, true);
+  }
+  /// True when the nodes were started through prefixes.
+  bool prefixed() const { return local_ == nullptr; }
+  pid_t plant_pid() { return local_ ? local_->plant().pid() : plant_.pid(); }  ///< the plant process
+  pid_t scas_pid() { return local_ ? local_->scas().pid() : scas_.pid(); }     ///< the SCAS process
+  /// After ShutdownNodes: waits for prefixed nodes to exit (SIGTERM, then SIGKILL after 3 s).
+  void Stop() {
+    if (local_) return;  // LocalRig stops its nodes on destruction
+    for (rig::ChildProcess* c : {&plant_, &scas_}) {
+      if (!c->Wait(std::chrono::milliseconds(3000))) c->Stop();
+    }
+  }
+
+ private:
+  std::unique_ptr<rig::LocalRig> local_;
+  rig::ChildProcess plant_, scas_;
+};
+
+LockstepFigures FlyLockstep(rig::RigClient& client, BenchNodes& nodes, uint64_t steps, rig::Recording* keep) {
   const rig::RunConfig c = QtwPoint(steps, rig::StepMode::kLockstep, 1000.0);
-  const pid_t pids[3] = {local.plant().pid(), local.scas().pid(), ::getpid()};
+  const pid_t pids[3] = {nodes.plant_pid(), nodes.scas_pid(), ::getpid()};
+  NetPackets net0[2], net1[2];
+  for (int i = 0; i < 2; ++i) net0[i] = ReadNetPackets(pids[i]);
   double cpu0[3], cpu1[3];
   uint64_t cs0[3], cs1[3];
   for (int i = 0; i < 3; ++i) {
@@ -308,8 +428,10 @@ LockstepFigures FlyLockstep(rig::RigClient& client, rig::LocalRig& local, uint64
     cpu1[i] = i == 2 ? SelfCpuS() : ProcessCpuS(pids[i]);
     cs1[i] = ContextSwitches(pids[i]);
   }
+  for (int i = 0; i < 2; ++i) net1[i] = ReadNetPackets(pids[i]);
   LockstepFigures f;
   f.wall_s = wall;
+  for (int i = 0; i < 2; ++i) f.packets_per_step[i] = PacketsPer(net0[i], net1[i], static_cast<double>(steps));
   f.complete = rec.outcome == rig::RunOutcome::kCompleted && rec.sensors.size() == steps && rec.actuators.size() == steps;
   if (!f.complete) {
     std::fprintf(stderr, "lockstep run incomplete: %s (%zu sensors, %zu actuators)\n", rec.message.c_str(),
@@ -384,6 +506,15 @@ int main(int argc, char** argv) {
   app.add_option("--pings", pings, "round trips of each bare ping-pong")->check(CLI::Range(100, 1000000));
   app.add_option("--rt-seconds", rt_seconds, "duration of each real-time measurement (s)")->check(CLI::Range(0.5, 30.0));
   app.add_flag("--no-rt", no_rt, "skip the real-time jitter part");
+  std::string plant_prefix, scas_prefix, peer_prefix, figures_path;
+  bool no_inprocess = false;
+  app.add_option("--plant-prefix", plant_prefix,
+                 "start rig-plant through this command, words split at spaces, which must exec it "
+                 "(e.g. \"deploy/lab/netns-lab.sh exec plant\"); default: a local child");
+  app.add_option("--scas-prefix", scas_prefix, "the same for rig-scas (e.g. \"deploy/lab/netns-lab.sh exec fc\")");
+  app.add_option("--peer-prefix", peer_prefix, "the same for bench_rig_peer of the bare Fast DDS ping-pong");
+  app.add_option("--figures", figures_path, "also write the figures as NAME VALUE lines to this file");
+  app.add_flag("--no-inprocess", no_inprocess, "skip the in-process transport part");
   CLI11_PARSE(app, argc, argv);
 
   const int domain = test::TestDomain();
@@ -402,26 +533,34 @@ int main(int argc, char** argv) {
       bare_default_slack[i] = BareSleepLoop(rates[i], rt_seconds, false);
     }
   }
-  const PingPong dds = DdsPingPong(domain, pings);
+  const PingPong dds = DdsPingPong(domain, pings, SplitWords(peer_prefix));
 
-  rig::LocalRigOptions lo;
-  lo.plant_exe = CLEARRIG_RIG_PLANT;
-  lo.scas_exe = CLEARRIG_RIG_SCAS;
-  lo.dds.domain = domain;
-  rig::LocalRig local(lo);
+  BenchNodes nodes(domain, SplitWords(plant_prefix), SplitWords(scas_prefix));
   rig::RigClientOptions co;
   co.dds.domain = domain;
   rig::RigClient client(co);
-  if (!client.WaitForNodes(std::chrono::seconds(15))) {
-    std::fprintf(stderr, "rig nodes not seen\n");
+  // Started through a prefix, the nodes must be the spawned processes (node id = pid): the CPU,
+  // context-switch and packet figures read their /proc entries.
+  const bool seen = nodes.prefixed()
+                        ? client.WaitForNodes(std::chrono::seconds(20), static_cast<uint32_t>(nodes.plant_pid()),
+                                              static_cast<uint32_t>(nodes.scas_pid()))
+                        : client.WaitForNodes(std::chrono::seconds(15));
+  if (!seen) {
+    std::fprintf(stderr, "rig nodes not seen%s\n",
+                 nodes.prefixed() ? " with the spawned pids within 20 s (does each prefix exec its command?)" : "");
     return 1;
   }
-  FlyLockstep(client, local, 2000, nullptr);  // warm-up (discovery, first-run allocations)
+  std::printf("bench_rig: network namespaces: driver %s, rig-plant %s (pid %d, %s), rig-scas %s (pid %d, %s), "
+              "bench_rig_peer %s\n",
+              NetNamespace(::getpid()).c_str(), NetNamespace(nodes.plant_pid()).c_str(), static_cast<int>(nodes.plant_pid()),
+              Comm(nodes.plant_pid()).c_str(), NetNamespace(nodes.scas_pid()).c_str(), static_cast<int>(nodes.scas_pid()),
+              Comm(nodes.scas_pid()).c_str(), dds.peer_netns.c_str());
+  FlyLockstep(client, nodes, 2000, nullptr);  // warm-up (discovery, first-run allocations)
   std::vector<LockstepFigures> runs;
   rig::Recording first, other;
   bool identical = true;
   for (int r = 0; r < reps; ++r) {
-    runs.push_back(FlyLockstep(client, local, steps, r == 0 ? &first : &other));
+    runs.push_back(FlyLockstep(client, nodes, steps, r == 0 ? &first : &other));
     if (!runs.back().complete) return 1;
     if (r > 0) identical = identical && rig::BitIdentical(first, other);
   }
@@ -435,7 +574,7 @@ int main(int argc, char** argv) {
   // discretisation) and the judging of the trace, median.
   std::vector<double> inproc_rate;
   bool inproc_identical = true;
-  {
+  if (!no_inprocess) {
     rig::InProcessRunPort port;
     const rig::RunConfig c = QtwPoint(steps, rig::StepMode::kLockstep, 1000.0);
     for (int r = 0; r < std::max(reps, 5); ++r) {
@@ -447,13 +586,14 @@ int main(int argc, char** argv) {
     }
     std::sort(inproc_rate.begin(), inproc_rate.end());
   }
-  const double inproc = inproc_rate[inproc_rate.size() / 2];
+  const double inproc = inproc_rate.empty() ? 0.0 : inproc_rate[inproc_rate.size() / 2];
 
   RealtimeFigures rt[2];
   if (!no_rt) {
     for (int i = 0; i < 2; ++i) rt[i] = FlyRealtime(client, rates[i], rt_seconds);
   }
   client.ShutdownNodes();
+  nodes.Stop();
 
   std::printf("\nLockstep (QTW tilt 15, %llu steps x %d runs, median run by rate; message %zu B ping / %zu B pong)\n",
               static_cast<unsigned long long>(steps), reps, ping_bytes, pong_bytes);
@@ -477,18 +617,29 @@ int main(int argc, char** argv) {
                 f.cpu_ms_per_kstep[0], f.cpu_ms_per_kstep[1], f.cpu_ms_per_kstep[2], f.ctx_per_step[0],
                 f.ctx_per_step[1], f.ctx_per_step[2]);
   }
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const auto& p = runs[i].packets_per_step;
+    std::printf("run %zu: packets/step (rx+tx, whole namespace) rig-plant %.2f off loopback, %.2f loopback; "
+                "rig-scas %.2f off loopback, %.2f loopback\n",
+                i, p[0].first, p[0].second, p[1].first, p[1].second);
+  }
+  std::printf("bare DDS ping-pong: bench_rig_peer packets/round trip (rx+tx, whole namespace) %.2f off loopback, "
+              "%.2f loopback\n",
+              dds.peer_packets.first, dds.peer_packets.second);
   std::printf("lockstep runs bit-identical: %s; goal >= 10000 steps/s: %s\n", identical ? "yes" : "NO",
               rig_fig.steps_per_s >= 10000 ? "met" : "missed");
-  std::printf("\nIn-process transport (rig mode inprocess; same run, median of %zu, wall incl. setup)\n", inproc_rate.size());
-  std::printf("| path | steps/s |\n|---|---|\n");
-  std::printf("| in-process lockstep (the node loops on the in-process bus, no middleware) | %.0f |\n", inproc);
-  std::printf("| DDS rig lockstep, in the loop (median run) | %.0f |\n", rig_fig.steps_per_s);
-  std::printf("| DDS rig lockstep, Fly wall incl. setup (median run) | %.0f |\n", static_cast<double>(steps) / rig_fig.wall_s);
-  std::printf("| bare pipe ping-pong (round trips/s, the multi-process floor) | %.0f |\n", pipe.per_s);
-  std::printf("ratios: in-process / DDS lockstep %.1f (in the loop), %.1f (wall); in-process / pipe floor %.1f; "
-              "in-process frames bit-identical to the DDS run: %s; goal >= 20x DDS lockstep: %s\n",
-              inproc / rig_fig.steps_per_s, inproc * rig_fig.wall_s / static_cast<double>(steps), inproc / pipe.per_s,
-              inproc_identical ? "yes" : "NO", inproc >= 20.0 * rig_fig.steps_per_s ? "met" : "missed");
+  if (!no_inprocess) {
+    std::printf("\nIn-process transport (rig mode inprocess; same run, median of %zu, wall incl. setup)\n", inproc_rate.size());
+    std::printf("| path | steps/s |\n|---|---|\n");
+    std::printf("| in-process lockstep (the node loops on the in-process bus, no middleware) | %.0f |\n", inproc);
+    std::printf("| DDS rig lockstep, in the loop (median run) | %.0f |\n", rig_fig.steps_per_s);
+    std::printf("| DDS rig lockstep, Fly wall incl. setup (median run) | %.0f |\n", static_cast<double>(steps) / rig_fig.wall_s);
+    std::printf("| bare pipe ping-pong (round trips/s, the multi-process floor) | %.0f |\n", pipe.per_s);
+    std::printf("ratios: in-process / DDS lockstep %.1f (in the loop), %.1f (wall); in-process / pipe floor %.1f; "
+                "in-process frames bit-identical to the DDS run: %s; goal >= 20x DDS lockstep: %s\n",
+                inproc / rig_fig.steps_per_s, inproc * rig_fig.wall_s / static_cast<double>(steps), inproc / pipe.per_s,
+                inproc_identical ? "yes" : "NO", inproc >= 20.0 * rig_fig.steps_per_s ? "met" : "missed");
+  }
   if (!no_rt) {
     std::printf("\nReal time (%.1f s each; lateness = wake-up - absolute deadline)\n", rt_seconds);
     std::printf("| rate | bare clock_nanosleep (1 ns slack) p50 / p99 (us) | rig-plant p50 / p99 (us) | ratio p50 / p99 | "
@@ -507,5 +658,48 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("loadavg at end %s\n", LoadAvg().c_str());
+  if (!figures_path.empty()) {
+    std::map<std::string, double> fig = {
+        {"rig_steps_per_s", rig_fig.steps_per_s},
+        {"rig_cycle_p50_us", rig_fig.cycle.p50_us},
+        {"rig_cycle_p99_us", rig_fig.cycle.p99_us},
+        {"rig_to_scas_p50_us", rig_fig.to_scas.p50_us},
+        {"rig_plant_packets_per_step", rig_fig.packets_per_step[0].first},
+        {"rig_plant_lo_packets_per_step", rig_fig.packets_per_step[0].second},
+        {"rig_scas_packets_per_step", rig_fig.packets_per_step[1].first},
+        {"rig_cpu_ms_per_kstep_plant", rig_fig.cpu_ms_per_kstep[0]},
+        {"rig_cpu_ms_per_kstep_scas", rig_fig.cpu_ms_per_kstep[1]},
+        {"rig_cpu_ms_per_kstep_driver", rig_fig.cpu_ms_per_kstep[2]},
+        {"rig_identical", identical ? 1.0 : 0.0},
+        {"dds_per_s", dds.per_s},
+        {"dds_p50_us", dds.rtt.p50_us},
+        {"dds_p99_us", dds.rtt.p99_us},
+        {"dds_peer_packets_per_rt", dds.peer_packets.first},
+        {"dds_peer_lo_packets_per_rt", dds.peer_packets.second},
+        {"pipe_per_s", pipe.per_s},
+    };
+    for (size_t i = 0; i < runs.size(); ++i) fig["rig_steps_per_s_run" + std::to_string(i)] = runs[i].steps_per_s;
+    if (!no_inprocess) fig["inprocess_steps_per_s"] = inproc;
+    if (!no_rt) {
+      for (int i = 0; i < 2; ++i) {
+        const std::string r = std::to_string(static_cast<int>(rates[i]));
+        fig["rt" + r + "_plant_p50_us"] = rt[i].plant.p50_us;
+        fig["rt" + r + "_plant_p99_us"] = rt[i].plant.p99_us;
+        fig["rt" + r + "_plant_late"] = static_cast<double>(rt[i].plant.late);
+        fig["rt" + r + "_plant_overruns"] = static_cast<double>(rt[i].plant.overruns);
+        fig["rt" + r + "_plant_loops"] = static_cast<double>(rt[i].plant.loops);
+        fig["rt" + r + "_complete"] = rt[i].complete ? 1.0 : 0.0;
+        fig["rt" + r + "_frame_dev_p99_us"] = rt[i].frame_period_dev.p99_us;
+        fig["rt" + r + "_bare_p50_us"] = bare[i].p50_us;
+        fig["rt" + r + "_bare_p99_us"] = bare[i].p99_us;
+      }
+    }
+    std::ofstream out(figures_path);
+    for (const auto& [name, value] : fig) out << name << ' ' << value << '\n';
+    if (!out) {
+      std::fprintf(stderr, "cannot write %s\n", figures_path.c_str());
+      return 1;
+    }
+  }
   return identical ? 0 : 1;
 }

@@ -1,4 +1,6 @@
-// Echo peer of bench_rig's bare Fast DDS ping-pong (always on the project's loopback profile).
+// Echo peer of bench_rig's bare Fast DDS ping-pong (always a DdsNode on the project's profile:
+// loopback, or the lab settings of its environment when bench_rig starts it in another
+// namespace, rig/lab_network.h).
 //   bench_rig_peer DOMAIN SECONDS
 // Answers every SensorFrame on clearrig/bench/ping with an ActuatorFrame of the same run and
 // step on clearrig/bench/pong; QoS are those of clearrig/sensors and clearrig/actuators (DdsNode
