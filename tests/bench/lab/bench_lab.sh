@@ -189,6 +189,15 @@ for s in $(seq "$SETS"); do
        "| $(ratio "$(fig "$L" rt500_plant_p99_us)" "$(fig "$H" rt500_plant_p99_us)") |"
 done
 echo
+echo "| set | path | CPU ms / 1000 lockstep steps (median run): rig-plant, rig-scas, driver | machine softirq ms / 1000 steps |"
+echo "|---|---|---|---|"
+for s in $(seq "$SETS"); do
+  for kind in host lab; do
+    F="$WORK/set$s-$kind.fig"
+    echo "| $s | $kind | $(f1 "$(fig "$F" rig_cpu_ms_per_kstep_plant)"), $(f1 "$(fig "$F" rig_cpu_ms_per_kstep_scas)"), $(f1 "$(fig "$F" rig_cpu_ms_per_kstep_driver)") | $(f1 "$(fig "$F" rig_softirq_ms_per_kstep)") |"
+  done
+done
+echo
 echo "bench_lab: single lockstep runs (steps/s):"
 for s in $(seq "$SETS"); do
   for kind in host lab; do

@@ -355,6 +355,16 @@ uint64_t ContextSwitches(pid_t pid) {
   ::closedir(d);
   return total;
 }
+/// CPU time (s) the whole machine spent in softirq (/proc/stat): where the kernel's network
+/// receive path (veth, bridge, UDP) runs, often not charged to any process.
+double MachineSoftirqS() {
+  std::ifstream f("/proc/stat");
+  std::string cpu;
+  uint64_t v[7] = {};  // user nice system idle iowait irq softirq
+  f >> cpu;
+  for (uint64_t& x : v) f >> x;
+  return cpu == "cpu" ? static_cast<double>(v[6]) / static_cast<double>(::sysconf(_SC_CLK_TCK)) : 0.0;
+}
 double SelfCpuS() {
   rusage ru{};
   ::getrusage(RUSAGE_SELF, &ru);
@@ -371,6 +381,7 @@ struct LockstepFigures {
   double ctx_per_step[3] = {0, 0, 0};      // context switches per step: plant, scas, driver
   // Packets per step of the plant's and the SCAS's namespace: {other interfaces, loopback}.
   std::pair<double, double> packets_per_step[2] = {{-1, -1}, {-1, -1}};
+  double softirq_ms_per_kstep = 0;  // the whole machine's softirq CPU per 1000 steps
   bool complete = false;
 };
 
@@ -415,6 +426,7 @@ LockstepFigures FlyLockstep(rig::RigClient& client, BenchNodes& nodes, uint64_t 
   const pid_t pids[3] = {nodes.plant_pid(), nodes.scas_pid(), ::getpid()};
   NetPackets net0[2], net1[2];
   for (int i = 0; i < 2; ++i) net0[i] = ReadNetPackets(pids[i]);
+  const double softirq0 = MachineSoftirqS();
   double cpu0[3], cpu1[3];
   uint64_t cs0[3], cs1[3];
   for (int i = 0; i < 3; ++i) {
@@ -429,8 +441,10 @@ LockstepFigures FlyLockstep(rig::RigClient& client, BenchNodes& nodes, uint64_t 
     cs1[i] = ContextSwitches(pids[i]);
   }
   for (int i = 0; i < 2; ++i) net1[i] = ReadNetPackets(pids[i]);
+  const double softirq1 = MachineSoftirqS();
   LockstepFigures f;
   f.wall_s = wall;
+  f.softirq_ms_per_kstep = (softirq1 - softirq0) * 1e3 / (static_cast<double>(steps) / 1e3);
   for (int i = 0; i < 2; ++i) f.packets_per_step[i] = PacketsPer(net0[i], net1[i], static_cast<double>(steps));
   f.complete = rec.outcome == rig::RunOutcome::kCompleted && rec.sensors.size() == steps && rec.actuators.size() == steps;
   if (!f.complete) {
@@ -620,8 +634,8 @@ int main(int argc, char** argv) {
   for (size_t i = 0; i < runs.size(); ++i) {
     const auto& p = runs[i].packets_per_step;
     std::printf("run %zu: packets/step (rx+tx, whole namespace) rig-plant %.2f off loopback, %.2f loopback; "
-                "rig-scas %.2f off loopback, %.2f loopback\n",
-                i, p[0].first, p[0].second, p[1].first, p[1].second);
+                "rig-scas %.2f off loopback, %.2f loopback; machine softirq CPU ms/1000 steps %.1f\n",
+                i, p[0].first, p[0].second, p[1].first, p[1].second, runs[i].softirq_ms_per_kstep);
   }
   std::printf("bare DDS ping-pong: bench_rig_peer packets/round trip (rx+tx, whole namespace) %.2f off loopback, "
               "%.2f loopback\n",
@@ -670,6 +684,7 @@ int main(int argc, char** argv) {
         {"rig_cpu_ms_per_kstep_plant", rig_fig.cpu_ms_per_kstep[0]},
         {"rig_cpu_ms_per_kstep_scas", rig_fig.cpu_ms_per_kstep[1]},
         {"rig_cpu_ms_per_kstep_driver", rig_fig.cpu_ms_per_kstep[2]},
+        {"rig_softirq_ms_per_kstep", rig_fig.softirq_ms_per_kstep},
         {"rig_identical", identical ? 1.0 : 0.0},
         {"dds_per_s", dds.per_s},
         {"dds_p50_us", dds.rtt.p50_us},
