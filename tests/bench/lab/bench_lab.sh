@@ -72,8 +72,9 @@ unset CLEARRIG_LAB_INTERFACE CLEARRIG_LAB_PEERS CLEARRIG_DISCOVERY_SERVER
 mkdir -p "$WORK"
 # One bench_lab at a time: a crbench lab that exists while we hold the lock is a leftover of a
 # killed run (SIGKILL skips the trap) and ours to remove.
-exec 9> "$WORK/.lock"
-flock -n 9 || { echo "bench_lab: another bench_lab.sh holds $WORK/.lock" >&2; exit 1; }
+LOCK=/tmp/clearrig-bench-lab.lock
+exec 9> "$LOCK"
+flock -n 9 || { echo "bench_lab: another bench_lab.sh holds $LOCK" >&2; exit 1; }
 if ip netns list 2>/dev/null | awk '{print $1}' | grep -qx "${CLEARRIG_LAB_NAME}-br"; then
   echo "bench_lab: removing a leftover '$CLEARRIG_LAB_NAME' lab"
   "$LAB" down
