@@ -14,7 +14,11 @@
 # The lab is ALWAYS torn down (trap on exit, also on failure and Ctrl-C).
 #
 #   sudo tests/bench/lab/bench_lab.sh [--build DIR] [--sets N] [--steps N] [--reps N]
-#                                     [--pings N] [--rt-seconds S] [--work DIR]
+#                                     [--pings N] [--rt-seconds S] [--work DIR] [--strace]
+# --strace: every bench_rig runs under strace (sendto/sendmsg of it and its children), checked
+# afterwards: host runs send to 127.0.0.1 only, lab runs to the lab subnet or 127.0.0.1, some to
+# the subnet, no IPv6. A check of the network rules, not a measurement: tracing every send slows
+# the lockstep several times.
 #
 # Network: the host runs use the loopback profile (127.0.0.1 only, shared memory); the lab runs
 # only the lab namespaces' addresses (their only route is the lab subnet; the bridge has no
@@ -26,8 +30,8 @@ set -euo pipefail
 
 SRC="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)"
 BUILD="$SRC/build"
-SETS=1 STEPS=20000 REPS=3 PINGS=20000 RT_SECONDS=3 WORK=""
-usage() { echo "usage: bench_lab.sh [--build DIR] [--sets 1..5] [--steps 1000..200000] [--reps 1..9] [--pings 1000..200000] [--rt-seconds 0.5..10] [--work DIR]" >&2; exit 2; }
+SETS=1 STEPS=20000 REPS=3 PINGS=20000 RT_SECONDS=3 WORK="" STRACE=0
+usage() { echo "usage: bench_lab.sh [--build DIR] [--sets 1..5] [--steps 1000..200000] [--reps 1..9] [--pings 1000..200000] [--rt-seconds 0.5..10] [--work DIR] [--strace]" >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) BUILD="$2"; shift 2 ;;
@@ -37,6 +41,7 @@ while [ $# -gt 0 ]; do
     --pings) PINGS="$2"; shift 2 ;;
     --rt-seconds) RT_SECONDS="$2"; shift 2 ;;
     --work) WORK="$2"; shift 2 ;;
+    --strace) STRACE=1; shift ;;
     -h|--help) usage ;;
     *) echo "bench_lab: unknown argument '$1'" >&2; usage ;;
   esac
@@ -122,6 +127,7 @@ BENCH_ARGS=(--steps "$STEPS" --reps "$REPS" --pings "$PINGS" --rt-seconds "$RT_S
 run_bench() {  # TAG KIND(host|lab): one bench_rig run, figures in WORK/TAG.fig, output in WORK/TAG.log
   local tag="$1" kind="$2" rc=0
   local cmd=(timeout -k 10 "$LIMIT_S")
+  [ "$STRACE" = 1 ] && cmd+=(strace -f -qq -e trace=sendto,sendmsg -o "$WORK/$tag.strace")
   if [ "$kind" = lab ]; then
     cmd+=("$LAB" exec ws "$BENCH" "${BENCH_ARGS[@]}" --figures "$WORK/$tag.fig"
           --plant-prefix "$LAB exec plant" --scas-prefix "$LAB exec fc" --peer-prefix "$LAB exec fc")
@@ -155,9 +161,27 @@ for s in $(seq "$SETS"); do
 done
 echo "bench_lab: done $(date -u '+%Y-%m-%d %H:%M:%S UTC'), load average $(cut -d' ' -f1-3 /proc/loadavg)"
 
-# Sanity: the lab run must have crossed the link (UDP packets on the plant's and the peer's lab
-# interface every step), the host run must not have (shared memory, nothing off loopback).
 status=0
+if [ "$STRACE" = 1 ]; then
+  dests() { grep -ho 'sin_addr=inet_addr("[0-9.]*")' "$@" | sed 's/.*("\(.*\)")/\1/' | sort | uniq -c; }
+  for s in $(seq "$SETS"); do
+    for kind in host lab; do
+      f="$WORK/set$s-$kind.strace"
+      allowed='^127\.0\.0\.1$'
+      [ "$kind" = lab ] && allowed="^127\.0\.0\.1\$|^${CLEARRIG_LAB_SUBNET//./\\.}\."
+      echo "bench_lab: set $s $kind: IPv4 send destinations: $(dests "$f" | awk '{ printf "%s x%s ", $2, $1 }')"
+      bad="$(dests "$f" | awk '{ print $2 }' | grep -Ev "$allowed" || true)"
+      [ -z "$bad" ] || { echo "bench_lab: set $s $kind: sends outside the allowed addresses: $bad" >&2; status=1; }
+      if grep -q 'sin6_' "$f"; then echo "bench_lab: set $s $kind: IPv6 sends" >&2; status=1; fi
+      if [ "$kind" = lab ] && ! dests "$f" | awk '{ print $2 }' | grep -q "^${CLEARRIG_LAB_SUBNET}\."; then
+        echo "bench_lab: set $s lab: no send to the lab subnet" >&2; status=1
+      fi
+    done
+  done
+fi
+
+# Sanity: the lab run must have crossed the link (UDP packets on the plant's and the peer's lab
+# interface every step).
 echo
 echo "| set | path | lockstep steps/s (median of $REPS) | step p50 / p99 (us) | bare DDS ping-pong round trips/s | p50 / p99 (us) | rig / bare (rate) | plant link packets / step | peer link packets / round trip | 500 Hz plant lateness p50 / p99 (us), late / overruns | 1 kHz p50 / p99 (us) |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
@@ -171,7 +195,10 @@ for s in $(seq "$SETS"); do
          "| $(f1 "$(fig "$F" rt500_plant_p50_us)") / $(f1 "$(fig "$F" rt500_plant_p99_us)"), $(f0 "$(fig "$F" rt500_plant_late)") / $(f0 "$(fig "$F" rt500_plant_overruns)") of $(f0 "$(fig "$F" rt500_plant_loops)")" \
          "| $(f1 "$(fig "$F" rt1000_plant_p50_us)") / $(f1 "$(fig "$F" rt1000_plant_p99_us)") |"
     [ "$(fig "$F" rig_identical)" = 1 ] || { echo "bench_lab: set $s $kind: lockstep runs not bit-identical" >&2; status=1; }
-    [ "$(fig "$F" rt500_complete)" = 1 ] || { echo "bench_lab: set $s $kind: the 500 Hz run was incomplete" >&2; status=1; }
+    if [ "$(fig "$F" rt500_complete)" != 1 ]; then
+      echo "bench_lab: set $s $kind: the 500 Hz run was incomplete (rig fault: see $WORK/set$s-$kind.log)" >&2
+      [ "$STRACE" = 1 ] || status=1  # traced, real time is not expected to hold
+    fi
   done
   L="$WORK/set$s-lab.fig" H="$WORK/set$s-host.fig"
   awk -v p="$(fig "$L" rig_plant_packets_per_step)" -v q="$(fig "$L" dds_peer_packets_per_rt)" 'BEGIN { exit !(p >= 1 && q >= 1) }' ||
