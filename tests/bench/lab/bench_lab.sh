@@ -127,7 +127,8 @@ BENCH_ARGS=(--steps "$STEPS" --reps "$REPS" --pings "$PINGS" --rt-seconds "$RT_S
 run_bench() {  # TAG KIND(host|lab): one bench_rig run, figures in WORK/TAG.fig, output in WORK/TAG.log
   local tag="$1" kind="$2" rc=0
   local cmd=(timeout -k 10 "$LIMIT_S")
-  [ "$STRACE" = 1 ] && cmd+=(strace -f -qq -e trace=sendto,sendmsg -o "$WORK/$tag.strace")
+  # shellcheck disable=SC2054  # the comma belongs to strace's -e argument
+  if [ "$STRACE" = 1 ]; then cmd+=(strace -f -qq -e trace=sendto,sendmsg -o "$WORK/$tag.strace"); fi
   if [ "$kind" = lab ]; then
     cmd+=("$LAB" exec ws "$BENCH" "${BENCH_ARGS[@]}" --figures "$WORK/$tag.fig"
           --plant-prefix "$LAB exec plant" --scas-prefix "$LAB exec fc" --peer-prefix "$LAB exec fc")
