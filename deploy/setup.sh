@@ -24,7 +24,7 @@ done
 packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libyaml-cpp-dev libmuparser-dev libcli11-dev nlohmann-json3-dev
-  libsqlite3-dev sqlite3
+  libsqlite3-dev sqlite3 libssl-dev openssl
   libfastrtps-dev fastddsgen fastdds-tools default-jre-headless
   libcivetweb-dev civetweb
   libgtest-dev libgmock-dev libbenchmark-dev

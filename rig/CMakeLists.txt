@@ -38,6 +38,7 @@ add_library(clearrig_rig
   dds_locators.cc
   dds_self_check.cc
   dds_peers.cc
+  dds_security.cc
   rig_bus.cc
   dds_nodes.cc
   rig_client.cc)
@@ -45,7 +46,8 @@ clearrig_set_warnings(clearrig_rig)
 target_include_directories(clearrig_rig PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(clearrig_rig PRIVATE CLEARRIG_DDS_PROFILE_PATH="${CLEARRIG_DDS_PROFILE}"
                                                 CLEARRIG_RIG_BIN_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-target_link_libraries(clearrig_rig PUBLIC clearrig_rig_sim clearrig_idl)
+find_package(OpenSSL REQUIRED)  # DDS-Security: the identity certificate's validity, checked before Fast DDS loads it
+target_link_libraries(clearrig_rig PUBLIC clearrig_rig_sim clearrig_idl PRIVATE OpenSSL::Crypto)
 
 # The rig behind the runner's hil stages: the campaign's rig section, RigFlier, CampaignRig.
 add_library(clearrig_rig_campaign rig_flier.cc)

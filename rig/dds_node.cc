@@ -1,5 +1,7 @@
 #include "rig/dds_node.h"
 
+#include "rig/dds_security.h"
+
 #include <algorithm>
 #include <cstdlib>
 #include <memory>
@@ -85,12 +87,21 @@ DdsNode::DdsNode(const DdsNodeOptions& options)
   if (::gethostname(host, sizeof(host) - 1) != 0) host[0] = '\0';
   qos.properties().properties().emplace_back("clearrig.host", host, true);
   qos.properties().properties().emplace_back("clearrig.pid", std::to_string(::getpid()), true);
+  const std::string security_dir = options.security_dir ? *options.security_dir : SecurityDirFromEnvironment();
+  if (!security_dir.empty()) {
+    ApplySecurity(security_dir, options.security_role, options.name, qos);  // throws naming a missing file
+    secure_ = true;
+    network_description_ += ", DDS-Security role " + options.security_role + " (" + security_dir + ")";
+  }
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options.domain), qos, options.listener,
                                              dds::StatusMask::none());
   if (participant_ == nullptr) {
-    throw std::runtime_error("cannot create DDS participant from profile '" +
-                             options.participant_profile + "' on domain " +
-                             std::to_string(options.domain));
+    throw std::runtime_error("cannot create DDS participant from profile '" + options.participant_profile +
+                             "' on domain " + std::to_string(options.domain) +
+                             (secure_ ? " with DDS-Security role " + options.security_role + " from " + security_dir +
+                                            " (an expired or foreign certificate, or permissions not signed by its CA: "
+                                            "see the security log lines above)"
+                                      : std::string()));
   }
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

@@ -55,6 +55,11 @@ struct DdsNodeOptions {
   /// Optional listener given to the participant at creation (discovery callbacks from the
   /// first announcement on: `clearance self-check --peers`). Not owned; must outlive the node.
   eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr;
+  /// DDS-Security (rig/dds_security.h): the role whose identity and permissions this
+  /// participant uses (plant, scas, driver, selfcheck, monitor) ...
+  std::string security_role{};
+  /// ... from this directory; unset: CLEARRIG_SECURITY_DIR; empty: plain DDS.
+  std::optional<std::string> security_dir{};
 };
 
 template <class T>
@@ -93,6 +98,8 @@ class DdsNode {
   eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
   /// The profile file that was loaded.
   const std::string& profile_path() const { return profile_path_; }
+  /// True when the participant runs DDS-Security.
+  bool secure() const { return secure_; }
   /// Which profile, discovery and interface this participant uses (one line, for the logs).
   const std::string& network_description() const { return network_description_; }
 
@@ -108,6 +115,7 @@ class DdsNode {
   std::string profile_path_;
   std::string network_description_;
   bool shared_memory_ = true;
+  bool secure_ = false;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -240,6 +240,12 @@ PeerReport DiscoverPeers(const DdsNodeOptions& options, std::chrono::millisecond
   Listener listener;
   DdsNodeOptions o = options;
   o.listener = &listener;
+  if (o.security_role.empty()) o.security_role = "monitor";
+  // A discovery server tells a plain client only of the participants it shares topics with,
+  // and this one has none: listen as a super client, which hears of every participant.
+  LabNetwork net = options.network ? *options.network : LabNetworkFromEnvironment();
+  net.observer = true;
+  o.network = net;
   DdsNode node(o);
   const auto t0 = std::chrono::steady_clock::now();
   std::this_thread::sleep_for(listen);

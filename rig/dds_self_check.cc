@@ -15,6 +15,7 @@ bool DdsSelfCheck(std::ostream& log, const DdsNodeOptions& options) {
   try {
     DdsNodeOptions opt = options;
     if (opt.name == "clearrig") opt.name = "clearrig-selfcheck";
+    if (opt.security_role.empty()) opt.security_role = "selfcheck";
     DdsNode node(opt);
     log << "dds: profile " << node.profile_path() << " (" << opt.participant_profile << "), domain "
         << opt.domain << "\n";

@@ -118,8 +118,9 @@ void ExportLabNetwork(const std::string& discovery_server, const std::string& pe
 
 void ApplyLabNetwork(const LabNetwork& net, eprosima::fastdds::dds::DomainParticipantQos& qos) {
   if (net.discovery == LabNetwork::Discovery::kLoopback) return;
-  // UDP: the profile's UDPv4 transports are replaced by one bound to the lab address; shared
-  // memory (if the profile has it) stays for participants of the same host.
+  // UDP: the profile's UDPv4 transports are replaced by one bound to the lab address. The
+  // shared-memory transport (if the profile has it) stays loaded, but the unicast locators below
+  // are UDP only, so it is announced to no one: within a host too the lab modes talk UDP.
   auto& transports = qos.transport().user_transports;
   std::shared_ptr<eprosima::fastdds::rtps::UDPv4TransportDescriptor> proto;
   for (auto it = transports.begin(); it != transports.end();) {
@@ -154,7 +155,7 @@ void ApplyLabNetwork(const LabNetwork& net, eprosima::fastdds::dds::DomainPartic
     builtin.initialPeersList.push_back(Udp(net.interface, 0));  // participants of this host
     return;
   }
-  discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+  discovery.discoveryProtocol = net.observer ? rtps::DiscoveryProtocol_t::SUPER_CLIENT : rtps::DiscoveryProtocol_t::CLIENT;
   discovery.m_DiscoveryServers.clear();
   for (std::size_t id = 0; id < net.servers.size(); ++id) {
     rtps::RemoteServerAttributes server;
@@ -176,15 +177,15 @@ std::string DescribeLabNetwork(const LabNetwork& net, const std::string& profile
       std::string peers;
       for (const auto& p : net.peers) peers += (peers.empty() ? "" : ",") + p;
       return "discovery static peers " + peers + ", interface " + net.interface +
-             " (profile " + profile + " QoS; UDP between hosts, shared memory within a host, no multicast)";
+             " (profile " + profile + " QoS; UDPv4 only, no multicast)";
     }
     case LabNetwork::Discovery::kServer: {
       std::string servers;
       for (std::size_t i = 0; i < net.servers.size(); ++i)
         servers += (i ? ";" : "") + net.servers[i].first + ":" +
                    std::to_string(net.servers[i].second) + " (id " + std::to_string(i) + ")";
-      return "discovery server " + servers + ", interface " + net.interface + " (profile " +
-             profile + " QoS; UDP between hosts, shared memory within a host, no multicast)";
+      return std::string(net.observer ? "discovery server (super client) " : "discovery server ") + servers + ", interface " + net.interface + " (profile " +
+             profile + " QoS; UDPv4 only, no multicast)";
     }
   }
   return "";

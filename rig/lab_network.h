@@ -9,8 +9,10 @@
 //   server    Fast DDS Discovery Server client of CLEARRIG_DISCOVERY_SERVER (IP:PORT[;IP:PORT],
 //             the `fastdds discovery -i N` servers in that order), UDPv4 bound to
 //             CLEARRIG_LAB_INTERFACE, no multicast.
-// Shared memory stays on in the lab modes: Fast DDS uses it only between participants of one
-// host, and UDP between hosts.
+// The lab modes talk UDPv4 only: the participant announces only its UDP locators (the lab
+// address), so participants of one host use UDP over 127.0.0.1 too (`self-check --peers`
+// lists the locators; measured on the namespace lab, 2026-12-20). The profile's shared-memory
+// transport stays loaded but carries nothing.
 
 #include <cstdint>
 #include <string>
@@ -30,6 +32,9 @@ struct LabNetwork {
   std::string interface;                                     ///< own IPv4 address (lab modes)
   std::vector<std::string> peers;                            ///< kPeers: other hosts' IPv4
   std::vector<std::pair<std::string, std::uint16_t>> servers;  ///< kServer: IP, port by id
+  /// kServer: a Fast DDS SUPER_CLIENT, to which the servers forward every participant's and
+  /// endpoint's discovery data, not only those it shares a topic with (`self-check --peers`).
+  bool observer = false;
 };
 
 /// Parses "IP:PORT[;IP:PORT...]" (a server list, ids in order). Throws std::invalid_argument
@@ -53,8 +58,8 @@ void ExportLabNetwork(const std::string& discovery_server, const std::string& pe
 void ApplyLabNetwork(const LabNetwork& net, eprosima::fastdds::dds::DomainParticipantQos& qos);
 
 /// One line for the logs: "discovery loopback (profile clearrig_loopback)",
-/// "discovery server 10.77.77.1:11811 (id 0), interface 10.77.77.2, UDP between hosts, SHM
-/// within a host", ...
+/// "discovery server 10.77.77.1:11811 (id 0), interface 10.77.77.2 (profile ... QoS; UDPv4
+/// only, no multicast)", ...
 std::string DescribeLabNetwork(const LabNetwork& net, const std::string& profile);
 
 }  // namespace clearrig::rig

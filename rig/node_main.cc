@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "rig/dds_security.h"
 #include "rig/lab_network.h"
 
 namespace clearrig::rig {
@@ -48,6 +49,9 @@ int NodeMain(int argc, char** argv, const char* name, const char* description,
                  "lab: static discovery, the other hosts' IP[,IP] (else $CLEARRIG_LAB_PEERS)");
   app.add_option("--lab-interface", lab_interface,
                  "lab: this host's lab address; UDP binds to it (else $CLEARRIG_LAB_INTERFACE)");
+  std::string security_dir;
+  app.add_option("--security", security_dir,
+                 "DDS-Security: the directory of deploy/security/make-pki.sh (else $CLEARRIG_SECURITY_DIR; unset: plain DDS)");
   std::string trace_drop;
   if (std::string(name) == "rig-plant") {
     app.add_option("--inject-trace-drop", trace_drop,
@@ -63,6 +67,9 @@ int NodeMain(int argc, char** argv, const char* name, const char* description,
   opt.step_timeout = std::chrono::milliseconds(step_timeout_ms);
   try {
     ExportLabNetwork(discovery_server, lab_peers, lab_interface);
+    ExportSecurityDir(security_dir);
+    if (!SecurityDirFromEnvironment().empty())
+      std::fprintf(stderr, "%s: DDS-Security on (%s)\n", name, SecurityDirFromEnvironment().c_str());
     if (trace_drop.empty() && std::string(name) == "rig-plant" && std::getenv("CLEARRIG_INJECT_TRACE_DROP") != nullptr) {
       trace_drop = std::getenv("CLEARRIG_INJECT_TRACE_DROP");
       if (!trace_drop.empty()) opt.trace_drop = ParseTraceDrop(trace_drop, "CLEARRIG_INJECT_TRACE_DROP");

@@ -8,8 +8,17 @@
 
 namespace clearrig::rig {
 
+namespace {
+// The DDS-Security role of a bus (its identity and permissions, deploy/security/make-pki.sh).
+DdsNodeOptions WithSecurityRole(DdsNodeOptions o, BusRole role) {
+  if (o.security_role.empty())
+    o.security_role = role == BusRole::kPlant ? "plant" : role == BusRole::kScas ? "scas" : "driver";
+  return o;
+}
+}  // namespace
+
 RigBus::RigBus(const DdsNodeOptions& options, BusRole role)
-    : node_(std::make_unique<DdsNode>(options)), config_msg_(std::make_unique<idl::PlantConfig>()) {
+    : node_(std::make_unique<DdsNode>(WithSecurityRole(options, role))), config_msg_(std::make_unique<idl::PlantConfig>()) {
   auto& n = *node_;
   switch (role) {
     case BusRole::kPlant:

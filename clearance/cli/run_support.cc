@@ -1,5 +1,6 @@
 #include "clearance/cli/run_support.h"
 
+#include "rig/dds_security.h"
 #include "rig/rig_flier.h"
 
 namespace clearance::cli {
@@ -14,6 +15,8 @@ void AddCommonRunOptions(CLI::App* cmd, RunArgs* a) {
   cmd->add_option("--junit", a->junit, "Write a JUnit XML report to this file");
   cmd->add_option("--dds-profile", a->dds_profile, "Fast DDS XML profile for the rig (default: loopback profile)");
   cmd->add_option("--domain", a->domain, "DDS domain of the rig")->check(CLI::Range(0, 232));
+  cmd->add_option("--security", a->security,
+                  "DDS-Security for the rig: the directory of deploy/security/make-pki.sh (else $CLEARRIG_SECURITY_DIR)");
 }
 
 RigSession StartRigIfNeeded(const CampaignSpec& spec, const std::vector<MethodPtr>& methods, const RunArgs& a,
@@ -22,6 +25,7 @@ RigSession StartRigIfNeeded(const CampaignSpec& spec, const std::vector<MethodPt
   bool needed = false;
   for (const auto& m : methods) needed = needed || m->needs_rig();
   if (!needed) return {};
+  clearrig::rig::ExportSecurityDir(a.security);  // the driver and the nodes it starts inherit it
   clearrig::rig::RigStartOptions o;
   o.profile_path = a.dds_profile;
   o.domain = a.domain;

@@ -35,6 +35,7 @@ struct RunArgs {
   std::string dds_profile;       ///< DDS profile file for the rig ("" = default loopback)
   int domain = -1;               ///< DDS domain for the rig (-1 = campaign/default)
   std::string shard;             ///< --shard I/N or slurm ("" = the whole campaign)
+  std::string security;          ///< DDS-Security directory of the rig ("" = $CLEARRIG_SECURITY_DIR)
 };
 
 /// Adds --db, --jobs, --resume, --json, --quiet, --serve, --listen, --junit, --dds-profile, --domain.

@@ -5,6 +5,7 @@
 
 #include "clearance/cli/command.h"
 #include "rig/dds_peers.h"
+#include "rig/dds_security.h"
 #include "rig/dds_self_check.h"
 #include "rig/lab_network.h"
 
@@ -18,6 +19,7 @@ struct SelfCheckArgs {
   bool json = false;
   std::string expect;  // roles that must be found, "plant,scas"
   std::string discovery_server, lab_peers, lab_interface;
+  std::string security_dir;
 };
 
 int RunPeers(const SelfCheckArgs& a) {
@@ -66,9 +68,12 @@ void RegisterSelfCheckCommand(CLI::App& app) {
                                "lab: Fast DDS discovery servers IP:PORT[;IP:PORT] (else $CLEARRIG_DISCOVERY_SERVER)");
                cmd->add_option("--lab-peers", a->lab_peers, "lab: static discovery, the other hosts' IP[,IP] (else $CLEARRIG_LAB_PEERS)");
                cmd->add_option("--lab-interface", a->lab_interface, "lab: this host's lab address (else $CLEARRIG_LAB_INTERFACE)");
+               cmd->add_option("--security", a->security_dir,
+                               "DDS-Security directory (deploy/security/make-pki.sh; else $CLEARRIG_SECURITY_DIR)");
                return [a] {
                  try {
                    clearrig::rig::ExportLabNetwork(a->discovery_server, a->lab_peers, a->lab_interface);
+                   clearrig::rig::ExportSecurityDir(a->security_dir);
                    (void)clearrig::rig::LabNetworkFromEnvironment();  // a bad value: exit 2 naming it
                  } catch (const std::invalid_argument& e) {
                    std::cerr << "clearance self-check: " << e.what() << "\n";
