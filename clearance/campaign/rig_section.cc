@@ -55,6 +55,11 @@ RigSection ParseRigSection(const YamlView& rig) {
   s.progress_timeout_s = rig.Double("progress_timeout_s", 5.0);
   if (!(s.progress_timeout_s > 0.0 && s.progress_timeout_s <= 600.0)) throw rig.Get("progress_timeout_s").Error("expected 0 < progress_timeout_s <= 600");
   s.realtime_priority = rig.Bool("realtime_priority", false);
+  if (rig.Has("security")) {
+    s.security_required = rig.Get("security").AsEnum({"required", "optional"}) == "required";
+    if (s.security_required && s.mode == RigMode::kInProcess)
+      throw rig.Get("security").Error("mode inprocess has no DDS to secure (security: required needs mode local or attach)");
+  }
   if (auto sensors = rig.Find("sensors")) {
     if (!sensors->IsMap()) throw sensors->Error("expected a map: plant output name -> {noise_std, bias, quantum, delay_steps}");
     for (const std::string& ch : sensors->Keys()) {

@@ -84,6 +84,9 @@ struct RigSection {
   double node_timeout_s = 15.0;       ///< wait for both nodes READY (s)
   double progress_timeout_s = 5.0;    ///< longest time without frames (s)
   bool realtime_priority = false;     ///< local nodes try SCHED_FIFO + mlockall
+  /// `security: required`: the run refuses to fly without DDS-Security (--security DIR or
+  /// CLEARRIG_SECURITY_DIR); `optional` (default): secure when a directory is given.
+  bool security_required = false;
   std::optional<YamlView> node;       ///< the section (for located errors); empty when absent
 
   /// True for mode attach.

@@ -26,6 +26,10 @@ RigSession StartRigIfNeeded(const CampaignSpec& spec, const std::vector<MethodPt
   for (const auto& m : methods) needed = needed || m->needs_rig();
   if (!needed) return {};
   clearrig::rig::ExportSecurityDir(a.security);  // the driver and the nodes it starts inherit it
+  if (spec.rig.security_required && clearrig::rig::SecurityDirFromEnvironment().empty() && spec.rig.node)
+    throw spec.rig.node->Get("security").Error(
+        "security: required, but no DDS-Security directory was given (--security DIR or CLEARRIG_SECURITY_DIR; "
+        "deploy/security/make-pki.sh makes one)");
   clearrig::rig::RigStartOptions o;
   o.profile_path = a.dds_profile;
   o.domain = a.domain;

@@ -6,9 +6,10 @@
 #                                     both as identity CA and as permissions CA
 #   ROLE.key, ROLE.pem                one identity per node role (CN=clearrig-ROLE), signed by the CA
 #   governance.xml, governance.smime  domains 0-232: authenticated participants only, join access
-#                                     control, discovery, liveliness and RTPS messages encrypted,
-#                                     every clearrig/ topic read/write access controlled, its data
-#                                     and metadata encrypted (AES-GCM)
+#                                     control, discovery, liveliness and every RTPS message
+#                                     authenticated (signed: AES-GMAC), every clearrig/ topic
+#                                     read/write access controlled, its data encrypted (AES-GCM)
+#                                     and its submessages signed
 #   permissions-ROLE.xml, .smime      what ROLE may publish and subscribe (docs/icd.md), default deny
 # Roles: plant, scas, driver (the campaign runner), selfcheck (`clearance self-check`), monitor
 # (`clearance self-check --peers`: joins, reads status only). Validity: from now for N days
@@ -90,18 +91,19 @@ done
 
 cat > "$DIR/governance.xml" <<'XML'
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- ClearRig rig governance (deploy/security/make-pki.sh): every participant authenticated,
-     discovery, liveliness and every RTPS message encrypted, every clearrig/ topic under read and
-     write access control with its data and metadata encrypted. -->
+<!-- ClearRig rig governance (deploy/security/make-pki.sh): every participant authenticated;
+     discovery, liveliness and every RTPS message signed (authenticated, not secret: what is
+     secret is the topic data); every clearrig/ topic under read and write access control, its
+     data encrypted and its submessages signed. -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="omg_shared_ca_governance.xsd">
   <domain_access_rules>
     <domain_rule>
       <domains><id_range><min>0</min><max>232</max></id_range></domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
-      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
-      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>ENCRYPT</rtps_protection_kind>
+      <discovery_protection_kind>SIGN</discovery_protection_kind>
+      <liveliness_protection_kind>SIGN</liveliness_protection_kind>
+      <rtps_protection_kind>SIGN</rtps_protection_kind>
       <topic_access_rules>
         <topic_rule>
           <topic_expression>clearrig/*</topic_expression>
@@ -109,7 +111,7 @@ cat > "$DIR/governance.xml" <<'XML'
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <metadata_protection_kind>SIGN</metadata_protection_kind>
           <data_protection_kind>ENCRYPT</data_protection_kind>
         </topic_rule>
       </topic_access_rules>

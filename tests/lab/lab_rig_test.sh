@@ -23,13 +23,17 @@
 #      points are the loopback verdicts;
 #   7. clockskew: the flight computer's CLOCK_MONOTONIC 5000 s ahead of the plant's (a time
 #      namespace): verdicts bit-identical to the loopback rig, and every run's causal clock
-#      offset interval (docs/icd.md) holds +5000 s across the lab and 0 on the loopback rig.
+#      offset interval (docs/icd.md) holds +5000 s across the lab and 0 on the loopback rig;
+#   8. secure: DDS-Security (deploy/security/make-pki.sh, static peers discovery): the nodes and
+#      the workstation with their identities give the loopback verdicts; a participant without
+#      a certificate on the workstation discovers the rig's participants but none of their
+#      endpoints.
 # Needs root (CAP_NET_ADMIN) and strace: without them it prints SKIPPED and exits 77. Always
 # tears its namespaces down (trap), also on failure.
 #   tests/lab/lab_rig_test.sh CLEARANCE RIG_PLANT RIG_SCAS SOURCE_DIR WORK_DIR [case...]
 set -euo pipefail
 CLEARANCE="$1"; PLANT="$2"; SCAS="$3"; SRC="$4"; WORK="$5"; shift 5
-CASES=("$@"); [ ${#CASES[@]} -gt 0 ] || CASES=(verdicts strace linkdown dsrestart scasrestart tracedrop clockskew)
+CASES=("$@"); [ ${#CASES[@]} -gt 0 ] || CASES=(verdicts strace linkdown dsrestart scasrestart tracedrop clockskew secure)
 export CLEARRIG_LAB_NAME="crl$$"
 export CLEARRIG_LAB_SUBNET="10.77.$(( $$ % 200 + 20 ))"
 LAB="$SRC/deploy/lab/netns-lab.sh"
@@ -306,6 +310,26 @@ for c in "${CASES[@]}"; do
       check_offsets "$WORK/loopback.db" 0 "clockskew: loopback rig (one clock)"
       check_offsets "$WORK/ck.db" 5000000000000 "clockskew: flight computer 5000 s ahead"
       echo "clockskew: verdicts bit-identical to the loopback rig with the flight computer's clock 5000 s ahead"
+      ;;
+    secure)
+      TRACE=0
+      bash "$SRC/deploy/security/make-pki.sh" "$WORK/pki" > /dev/null
+      export CLEARRIG_LAB_DISCOVERY=peers  # a discovery server of its own would need an identity too
+      PLANT_ARGS=(--security "$WORK/pki")
+      campaign attach "$WORK/sec.yaml"
+      "$LAB" exec plant "$PLANT" --domain "$DOMAIN" "${PLANT_ARGS[@]}" > "$WORK/sec-plant.log" 2>&1 & PIDS+=($!)
+      "$LAB" exec fc "$SCAS" --domain "$DOMAIN" --security "$WORK/pki" > "$WORK/sec-scas.log" 2>&1 & PIDS+=($!)
+      PLANT_ARGS=()
+      "$LAB" exec ws "$CLEARANCE" self-check --peers --domain "$DOMAIN" --wait 5 --json > "$WORK/sec-rogue.json" 2> "$WORK/sec-rogue.err" ||
+        { cat "$WORK/sec-rogue.err"; fail "secure: self-check --peers without an identity"; }
+      n_ep="$({ grep -o '"topic"' "$WORK/sec-rogue.json" || true; } | wc -l)"
+      [ "$n_ep" = 0 ] || { cat "$WORK/sec-rogue.json"; fail "secure: a participant without a certificate discovered $n_ep rig endpoints across the lab"; }
+      "$LAB" exec ws "$CLEARANCE" run "$WORK/sec.yaml" --db "$WORK/sec.db" --security "$WORK/pki" > "$WORK/sec-run.log" 2>&1 &
+      finish_run $! sec
+      unset CLEARRIG_LAB_DISCOVERY
+      diff "$WORK/loopback.txt" "$WORK/sec.txt" || fail "secure: verdicts across the secure lab differ from the loopback rig"
+      grep -q "DDS-Security on" "$WORK/sec-plant.log" || fail "secure: rig-plant does not say it runs secure"
+      echo "secure: the 3 points across the secure lab are bit-identical to the loopback rig; without a certificate: 0 rig endpoints"
       ;;
     *) fail "unknown case '$c'" ;;
   esac

@@ -4,3 +4,10 @@ clearrig_add_gtest(test_rig_security security
   LIBS clearrig_rig
   TIMEOUT 180)
 target_include_directories(test_rig_security PRIVATE ${PROJECT_SOURCE_DIR})
+
+# Whole rigs: a secure local rig's verdicts equal the plain rig's; a participant without a
+# certificate sees no endpoint of a secure rig; missing files refused (shell, real processes).
+add_test(NAME security_campaign
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_campaign_test.sh $<TARGET_FILE:clearance>
+          $<TARGET_FILE:rig-plant> $<TARGET_FILE:rig-scas> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/security_campaign_work)
+set_tests_properties(security_campaign PROPERTIES LABELS security TIMEOUT 240 SKIP_RETURN_CODE 77)

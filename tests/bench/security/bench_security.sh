@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# DDS-Security cost (issue 17): the same hil campaign (tests/lab/lab_transition.yaml.in, 3 points
+# x 3 runs, lockstep 200 Hz) on the plain and on the secure local rig, alternating, SETS times.
+# Per run: lockstep steps/s of every rig run (the flier's steps_per_s: plant -> SCAS -> plant
+# round trips with the trace recorded) and the campaign's wall time (node start, discovery and,
+# secure, authentication included). Prints the medians and the secure/plain ratios of each set.
+#   tests/bench/security/bench_security.sh CLEARANCE SOURCE_DIR [SETS]
+set -euo pipefail
+CLEARANCE="$1"; SRC="$2"; SETS="${3:-2}"
+[[ "$SETS" =~ ^[1-9]$ ]] || { echo "bench_security: SETS is 1..9" >&2; exit 2; }
+export FASTRTPS_DEFAULT_PROFILES_FILE="$SRC/deploy/dds/profiles.xml"
+unset CLEARRIG_SECURITY_DIR
+WORK="$(mktemp -d)"; trap 'rm -rf "$WORK"' EXIT
+bash "$SRC/deploy/security/make-pki.sh" "$WORK/pki" > /dev/null
+sed -e "s/RIG_MODE/local/" -e '/RIG_DOMAIN/d' "$SRC/tests/lab/lab_transition.yaml.in" > "$WORK/c.yaml"
+median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+run() {  # MODE DB -> "steps_per_s_median wall_s"
+  local extra=() t0 t1
+  [ "$1" = secure ] && extra=(--security "$WORK/pki")
+  t0=$(date +%s.%N)
+  "$CLEARANCE" run "$WORK/c.yaml" --db "$2" --quiet "${extra[@]}" > "$2.log" 2>&1 || { tail "$2.log"; exit 1; }
+  t1=$(date +%s.%N)
+  local sps
+  sps="$(sqlite3 "$2" "SELECT json_extract(r.value, '\$.steps_per_s') FROM hil_runs, json_each(hil_runs.details, '\$.runs') AS r" | median)"
+  echo "$sps $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }')"
+}
+echo "bench_security: $(date -u +%Y-%m-%dT%H:%M:%SZ), load $(cut -d' ' -f1-3 /proc/loadavg), $SETS sets"
+printf '%-4s %-14s %-14s %-8s %-10s %-10s %-8s\n' set plain_steps/s secure_steps/s ratio plain_wall secure_wall ratio
+for s in $(seq "$SETS"); do
+  if [ $((s % 2)) = 1 ]; then read -r ps pw < <(run plain "$WORK/p$s.db"); read -r ss sw < <(run secure "$WORK/s$s.db")
+  else read -r ss sw < <(run secure "$WORK/s$s.db"); read -r ps pw < <(run plain "$WORK/p$s.db"); fi
+  cmp <(sqlite3 "$WORK/p$s.db" "SELECT verdict, printf('%.17g', margin) FROM hil_runs ORDER BY point_index") \
+      <(sqlite3 "$WORK/s$s.db" "SELECT verdict, printf('%.17g', margin) FROM hil_runs ORDER BY point_index") > /dev/null ||
+    { echo "bench_security: set $s: secure verdicts differ from plain" >&2; exit 1; }
+  awk -v s="$s" -v ps="$ps" -v ss="$ss" -v pw="$pw" -v sw="$sw" \
+    'BEGIN { printf "%-4s %-14.0f %-14.0f %-8.3f %-10.2f %-10.2f %-8.2f\n", s, ps, ss, ss / ps, pw, sw, sw / pw }'
+done
+echo "load at end $(cut -d' ' -f1-3 /proc/loadavg)"
