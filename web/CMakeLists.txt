@@ -22,3 +22,13 @@ target_include_directories(clearrig_web PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(clearrig_web PRIVATE CLEARRIG_VERSION="${CLEARRIG_VERSION}")
 target_link_libraries(clearrig_web PUBLIC nlohmann_json::nlohmann_json
                       PRIVATE clearrig_compare clearrig_db clearance_geometry civetweb::civetweb Threads::Threads)
+
+# TLS for `clearance serve` on Debian 12 (web/tls_shim/ssl_shim.c says why): a shared object with
+# the soname libssl.so that server.cc loads before CivetWeb initialises TLS.
+find_package(OpenSSL REQUIRED)
+add_library(clearrig_ssl_shim SHARED tls_shim/ssl_shim.cc)
+set_target_properties(clearrig_ssl_shim PROPERTIES NO_SONAME ON LINK_FLAGS "-Wl,-soname,libssl.so")
+target_link_libraries(clearrig_ssl_shim PRIVATE OpenSSL::SSL)
+add_dependencies(clearrig_web clearrig_ssl_shim)
+target_compile_definitions(clearrig_web PRIVATE CLEARRIG_SSL_SHIM="$<TARGET_FILE:clearrig_ssl_shim>")
+target_link_libraries(clearrig_web PRIVATE ${CMAKE_DL_LIBS})

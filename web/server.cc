@@ -1,11 +1,16 @@
 #include "web/server.h"
 
 #include <arpa/inet.h>
+#include <dlfcn.h>
+#include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <iostream>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -131,7 +136,9 @@ Server::Server(ServerOptions options, std::shared_ptr<DataSource> data)
 
 Server::~Server() { Stop(); }
 
-std::string Server::url() const { return "http://" + host_ + ":" + std::to_string(port_) + "/"; }
+std::string Server::url() const {
+  return std::string(options_.tls_cert.empty() ? "http://" : "https://") + host_ + ":" + std::to_string(port_) + "/";
+}
 
 void Server::Start() {
   if (ctx_ != nullptr) throw std::logic_error("Server::Start: already running");
@@ -139,6 +146,12 @@ void Server::Start() {
   if (!addr.loopback && options_.token.empty())
     throw std::invalid_argument("token: listening on non-loopback address '" + options_.listen +
                                 "' requires a bearer token (--token)");
+  const bool tls = !options_.tls_cert.empty() || !options_.tls_key.empty();
+  if (tls && (options_.tls_cert.empty() || options_.tls_key.empty()))
+    throw std::invalid_argument("tls: --tls-cert and --tls-key go together");
+  if (!addr.loopback && !tls && !options_.insecure)
+    throw std::invalid_argument("tls: listening on non-loopback address '" + options_.listen +
+                                "' requires TLS (--tls-cert FILE --tls-key FILE) or an explicit --insecure");
   if (!options_.token.empty() &&
       (options_.token.size() < 8 || options_.token.find_first_of(" \t\r\n") != std::string::npos))
     throw std::invalid_argument("token: must be at least 8 characters without whitespace");
@@ -157,11 +170,56 @@ void Server::Start() {
                                options_.version.empty() ? CLEARRIG_VERSION : options_.version);
 
   std::call_once(g_library_once, [] { mg_init_library(0); });
+  std::string spec = addr.spec;
+  if (tls) {
+    // CivetWeb (1.15, OpenSSL loaded at run time) reads key and certificate from one file.
+    static std::once_flag tls_once;
+    static std::string shim_error;
+    std::call_once(tls_once, [] {
+      // Before CivetWeb's dlopen("libssl.so"): web/tls_shim/ssl_shim.cc says why.
+      std::string path = CLEARRIG_SSL_SHIM;
+      if (::access(path.c_str(), R_OK) != 0) {  // an installed binary: the shim next to it
+        char exe[4096] = {};
+        const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+        std::string dir = n > 0 ? std::string(exe, static_cast<std::size_t>(n)) : std::string();
+        dir = dir.substr(0, dir.rfind('/') + 1);
+        path = dir + "libclearrig_ssl_shim.so";
+      }
+      if (::dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL) == nullptr) {
+        const char* e = ::dlerror();
+        shim_error = path + ": " + (e != nullptr ? e : "cannot load");
+        return;
+      }
+      mg_init_library(MG_FEATURES_TLS);
+    });
+    if (!shim_error.empty()) throw std::runtime_error("tls: cannot load the OpenSSL 3 shim " + shim_error);
+    if (mg_check_feature(MG_FEATURES_TLS) == 0) throw std::runtime_error("tls: this CivetWeb has no TLS support");
+    std::string pem;
+    for (const std::string* f : {&options_.tls_key, &options_.tls_cert}) {
+      std::ifstream in(*f);
+      if (!in) throw std::invalid_argument("tls: cannot read '" + *f + "'");
+      std::stringstream ss;
+      ss << in.rdbuf();
+      if (ss.str().find("-----BEGIN") == std::string::npos) throw std::invalid_argument("tls: '" + *f + "' is not PEM");
+      pem += ss.str() + "\n";
+    }
+    char path[] = "/tmp/clearrig-tls-XXXXXX";
+    const int fd = ::mkstemp(path);  // mode 0600
+    if (fd < 0) throw std::runtime_error("tls: cannot create a private key file in /tmp");
+    const bool written = ::write(fd, pem.data(), pem.size()) == static_cast<ssize_t>(pem.size());
+    ::close(fd);
+    tls_pem_ = path;
+    if (!written) {
+      ::unlink(path);
+      throw std::runtime_error("tls: cannot write " + tls_pem_);
+    }
+    spec += "s";
+  }
   const std::string threads = std::to_string(options_.threads);
   const std::string timeout = std::to_string(options_.request_timeout_ms);
   const std::string max_size = std::to_string(options_.max_request_size);
   // No document_root: CivetWeb serves no file; every request goes to HandleRequest.
-  const char* config[] = {"listening_ports",    addr.spec.c_str(),
+  const char* config[] = {"listening_ports",    spec.c_str(),
                           "num_threads",        threads.c_str(),
                           "request_timeout_ms", timeout.c_str(),
                           "max_request_size",   max_size.c_str(),
@@ -171,6 +229,9 @@ void Server::Start() {
                           // Headers and body go out in two writes; without TCP_NODELAY, Nagle
                           // plus delayed ACK stalls every keep-alive response by ~40 ms.
                           "tcp_nodelay",        "1",
+                          // Plain HTTP: the list ends here (CivetWeb stops at the first null name).
+                          tls ? "ssl_certificate" : nullptr, tls_pem_.c_str(),
+                          "ssl_protocol_version", "4",  // TLS 1.2 and later only
                           nullptr};
   mg_callbacks callbacks{};
   callbacks.http_error = HandleCivetError;
@@ -182,9 +243,15 @@ void Server::Start() {
   ctx_ = mg_start2(&init, &error);
   if (ctx_ == nullptr) {
     api_.reset();
+    if (!tls_pem_.empty()) ::unlink(tls_pem_.c_str());
+    tls_pem_.clear();
     throw std::runtime_error("listen: cannot serve on '" + options_.listen + "': " +
                              (error_text[0] ? error_text : "CivetWeb failed to start"));
   }
+  // CivetWeb read key and certificate at start: the private copy goes now (not at Stop, which a
+  // crash would skip).
+  if (!tls_pem_.empty()) ::unlink(tls_pem_.c_str());
+  tls_pem_.clear();
   mg_set_request_handler(ctx_, "/", HandleRequest, api_.get());
   mg_server_port ports[4];
   const int n = mg_get_server_ports(ctx_, 4, ports);
@@ -197,6 +264,8 @@ void Server::Stop() {
   mg_stop(ctx_);
   ctx_ = nullptr;
   port_ = 0;
+  if (!tls_pem_.empty()) ::unlink(tls_pem_.c_str());
+  tls_pem_.clear();
 }
 
 int ServeForever(const ServerOptions& options, std::atomic<bool>& stop, std::ostream& out) {

@@ -34,6 +34,10 @@ struct ServerOptions {
   int request_timeout_ms = 10000;         ///< per-request read/write timeout (ms, 100..600000)
   std::int64_t max_request_size = 16384;  ///< largest request line + headers (bytes, 1 KiB..1 MiB)
   std::string version;    ///< version string reported by /api/v1/health ("" = build version)
+  std::string tls_cert;   ///< PEM certificate (chain): serve HTTPS (with tls_key)
+  std::string tls_key;    ///< PEM private key of tls_cert
+  /// Off loopback a token and TLS are required; true allows plain HTTP there (token still required).
+  bool insecure = false;
 };
 
 /// True for a loopback host: 127.0.0.0/8, "localhost" or "[::1]".
@@ -71,6 +75,7 @@ class Server {
   std::shared_ptr<DataSource> data_;
   std::unique_ptr<Api> api_;
   mg_context* ctx_ = nullptr;
+  std::string tls_pem_;  // key + certificate in one private file, as CivetWeb reads them (removed on Stop)
   int port_ = 0;
   std::string host_;
 };

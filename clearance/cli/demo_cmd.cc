@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "clearance/cli/command.h"
+#include "web/server.h"
 #include "clearance/cli/run_support.h"
 #include "clearance/util/log.h"
 
@@ -14,7 +15,7 @@
 
 namespace clearance::cli {
 
-int ServeUntilSignal(const std::string& db, const std::string& listen, const std::string& token);
+int ServeUntilSignal(const clearrig::web::ServerOptions& o);
 
 void RegisterDemoCommand(CLI::App& app) {
   AddCommand(app, "demo", "Run the demo campaigns into a database, then serve them on http://127.0.0.1:8080",
@@ -47,7 +48,10 @@ void RegisterDemoCommand(CLI::App& app) {
                  }
                  if (*no_serve) return kExitOk;
                  std::cout << "demo results in " << a->db << "; dashboard at http://" << a->listen << "/ (Ctrl-C to stop)" << std::endl;
-                 return ServeUntilSignal(a->db, a->listen, "");
+                 clearrig::web::ServerOptions so;
+                 so.db_path = a->db;
+                 so.listen = a->listen;
+                 return ServeUntilSignal(so);
                };
              });
 }

@@ -13,11 +13,7 @@ extern "C" void OnServeSignal(int) { g_serve_stop.store(true); }
 }  // namespace
 
 /// Serves `db` on `listen` until SIGINT/SIGTERM; returns the exit code.
-int ServeUntilSignal(const std::string& db, const std::string& listen, const std::string& token) {
-  clearrig::web::ServerOptions o;
-  o.db_path = db;
-  o.listen = listen;
-  o.token = token;
+int ServeUntilSignal(const clearrig::web::ServerOptions& o) {
   g_serve_stop = false;
   std::signal(SIGINT, OnServeSignal);
   std::signal(SIGTERM, OnServeSignal);
@@ -29,13 +25,15 @@ int ServeUntilSignal(const std::string& db, const std::string& listen, const std
 
 void RegisterServeCommand(CLI::App& app) {
   AddCommand(app, "serve", "Serve the results in a database as JSON (/api/v1) and the dashboard (/)", [](CLI::App* cmd) {
-    auto db = std::make_shared<std::string>("clearance.db");
-    auto listen = std::make_shared<std::string>("127.0.0.1:8080");
-    auto token = std::make_shared<std::string>();
-    cmd->add_option("--db", *db, "SQLite database path")->capture_default_str();
-    cmd->add_option("--listen", *listen, "HOST:PORT (loopback unless --token is given)")->capture_default_str();
-    cmd->add_option("--token", *token, "Bearer token required on every request (needed off loopback)");
-    return [db, listen, token] { return ServeUntilSignal(*db, *listen, *token); };
+    auto o = std::make_shared<clearrig::web::ServerOptions>();
+    o->db_path = "clearance.db";
+    cmd->add_option("--db", o->db_path, "SQLite database path")->capture_default_str();
+    cmd->add_option("--listen", o->listen, "HOST:PORT (off loopback: --token and TLS, or --insecure)")->capture_default_str();
+    cmd->add_option("--token", o->token, "Bearer token required on every request (needed off loopback)");
+    cmd->add_option("--tls-cert", o->tls_cert, "PEM certificate: serve HTTPS (with --tls-key; needed off loopback)");
+    cmd->add_option("--tls-key", o->tls_key, "PEM private key of --tls-cert");
+    cmd->add_flag("--insecure", o->insecure, "allow plain HTTP off loopback (the token is still required)");
+    return [o] { return ServeUntilSignal(*o); };
   });
 }
 

@@ -8,7 +8,11 @@
 #      DDS-Security design) but not one of their endpoints; with the monitor identity it lists
 #      the plant and the SCAS with every endpoint matching;
 #   3. a node whose directory lacks a file refuses to start (exit 1) naming the file; a missing
-#      directory is bad input (exit 2) naming --security.
+#      directory is bad input (exit 2) naming --security;
+#   4. `clearance serve` over TLS (--tls-cert/--tls-key): HTTPS answers with the token (200) and
+#      refuses without it (401), plain HTTP gets no answer on that port, no copy of the key is
+#      left in /tmp; off loopback without TLS (and without --insecure) it refuses to start
+#      (exit 2) before binding anything.
 #   tests/security/security_campaign_test.sh CLEARANCE RIG_PLANT RIG_SCAS SOURCE_DIR WORK_DIR
 set -euo pipefail
 CLEARANCE="$1"; PLANT="$2"; SCAS="$3"; SRC="$4"; WORK="$5"
@@ -74,4 +78,24 @@ rc=0; "$SCAS" --domain "$DOMAIN" --security "$WORK/no-such-dir" > "$WORK/nodir.l
 [ "$rc" = 2 ] || fail "rig-scas --security with a missing directory exited $rc, expected 2"
 grep -q -- "--security: '$WORK/no-such-dir' is not a directory" "$WORK/nodir.log" || { cat "$WORK/nodir.log"; fail "--security not named"; }
 echo "missing: a node without its permissions file exits 1 naming it; a missing directory exits 2 naming --security"
+
+# 4. HTTPS
+command -v curl >/dev/null || { echo "SKIPPED (part 4): curl is not installed"; echo PASS; exit 0; }
+openssl req -x509 -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -keyout "$WORK/tls.key" -out "$WORK/tls.pem" \
+  -days 2 -subj "/CN=127.0.0.1" -addext "subjectAltName=IP:127.0.0.1" 2>/dev/null
+before="$({ ls /tmp/clearrig-tls-* 2>/dev/null || true; } | wc -l)"
+"$CLEARANCE" serve --db "$WORK/secure.db" --listen 127.0.0.1:0 --token "tok-$$-secret" --tls-cert "$WORK/tls.pem" \
+  --tls-key "$WORK/tls.key" > "$WORK/serve.log" 2>&1 & PIDS+=($!)
+for i in $(seq 50); do grep -q "serving https://" "$WORK/serve.log" && break; sleep 0.1; done
+url="$(grep -o 'https://127.0.0.1:[0-9]*/' "$WORK/serve.log")" || { cat "$WORK/serve.log"; fail "serve did not say it serves https"; }
+code() { curl -s -m 5 -o /dev/null -w '%{http_code}' "$@" || true; }
+[ "$(code --cacert "$WORK/tls.pem" -H "Authorization: Bearer tok-$$-secret" "${url}api/v1/campaigns")" = 200 ] || fail "HTTPS with the token"
+[ "$(code --cacert "$WORK/tls.pem" "${url}api/v1/campaigns")" = 401 ] || fail "HTTPS without the token was not refused with 401"
+[ "$(code "http://${url#https://}api/v1/campaigns")" = 000 ] || fail "plain HTTP got an answer on the TLS port"
+curl -s -m 5 --cacert "$WORK/tls.pem" -H "Authorization: Bearer tok-$$-secret" "${url}api/v1/campaigns" | grep -q '"lab-transition"' ||
+  fail "HTTPS: the campaign is not listed"
+[ "$({ ls /tmp/clearrig-tls-* 2>/dev/null || true; } | wc -l)" = "$before" ] || fail "a copy of the TLS key was left in /tmp"
+rc=0; "$CLEARANCE" serve --db "$WORK/secure.db" --listen 10.255.255.1:8080 --token "tok-$$-secret" > "$WORK/offlo.log" 2>&1 || rc=$?
+[ "$rc" = 2 ] && grep -q "requires TLS" "$WORK/offlo.log" || { cat "$WORK/offlo.log"; fail "off loopback without TLS: exit $rc"; }
+echo "tls: HTTPS 200 with the token, 401 without, no answer to plain HTTP; off loopback without TLS refused (exit 2)"
 echo PASS
