@@ -166,7 +166,10 @@ std::int64_t ParseCount(std::string_view s, std::int64_t lo, std::int64_t hi,
   std::int64_t v = 0;
   for (char c : s) {
     if (c < '0' || c > '9') Bad(what, Quote(s) + " is not an integer in " + range);
-    v = v * 10 + (c - '0');
+    const int d = c - '0';
+    if (v > (std::numeric_limits<std::int64_t>::max() - d) / 10)
+      Bad(what, Quote(s) + " is outside " + range);
+    v = v * 10 + d;
   }
   if (v < lo || v > hi) Bad(what, Quote(s) + " is outside " + range);
   return v;

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -242,6 +244,23 @@ TEST(WebQueryTest, ParsesDecodesAndRejects) {
     EXPECT_NE(std::string(e.what()).find("limit"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("[1, 500]"), std::string::npos);
   }
+}
+
+// Found by tests/fuzz/fuzz_query (UBSan: signed overflow in ParseCount): 19 digits can exceed
+// int64; such a count is refused whatever the bounds, never wrapped into them.
+TEST(WebQueryTest, ACountBeyondTheInt64RangeIsRefusedNotWrapped) {
+  constexpr std::int64_t kMin = std::numeric_limits<std::int64_t>::min();
+  constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+  EXPECT_EQ(ParseCount("9223372036854775807", 0, kMax, "n"), kMax);
+  for (const char* s : {"9223372036854775808", "9223372038574856707", "9999999999999999999"}) {
+    try {
+      const std::int64_t v = ParseCount(s, kMin, kMax, "n");
+      ADD_FAILURE() << s << " was accepted as " << v;
+    } catch (const HttpError& e) {
+      EXPECT_EQ(e.status(), 400) << s;
+    }
+  }
+  EXPECT_THROW(ParseCount("9223372038574856707", 0, 10000, "limit"), HttpError);
 }
 
 }  // namespace
