@@ -74,11 +74,24 @@ YamlView YamlView::At(std::size_t i) const {
   return YamlView(node_[i], file_, path_ + "[" + std::to_string(i) + "]");
 }
 
+namespace {
+
+// The text of map key `key`; throws InputError at it when it is a map or a list (a tag glued to
+// a key, "{!sector: {...}}", or a complex key "? [a, b]": as<std::string>() would throw
+// yaml-cpp's TypedBadConversion).
+std::string KeyOf(const YAML::Node& key, const std::string& file, const std::string& path) {
+  if (key.IsNull()) return "null";  // as yaml-cpp's as<std::string>() spells it
+  if (!key.IsScalar()) throw YamlView(key, file, path).Error("a map key must be a plain scalar");
+  return key.Scalar();
+}
+
+}  // namespace
+
 std::vector<std::string> YamlView::Keys() const {
   if (!node_.IsMap()) throw Error("expected a map");
   std::vector<std::string> keys;
   for (const auto& kv : node_) {
-    keys.push_back(kv.first.as<std::string>());
+    keys.push_back(KeyOf(kv.first, file_, path_));
     used_->insert(keys.back());
   }
   return keys;
@@ -180,7 +193,7 @@ void YamlView::Finish() const {
   if (!node_.IsMap()) return;
   std::vector<std::string> known(used_->begin(), used_->end());
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = KeyOf(kv.first, file_, path_);
     if (used_->count(key)) continue;
     std::string msg = "unknown key '" + key + "'";
     const std::string close = ClosestMatch(key, known);

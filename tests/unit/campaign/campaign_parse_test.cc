@@ -185,6 +185,21 @@ TEST(CampaignParse, EveryValidationErrorNamesFileLineAndField) {
   ExpectErrors(cases);
 }
 
+// Found by tests/fuzz/fuzz_campaign: a map key that is itself a map or a list (a tag glued to
+// the key, "{!sector: {...}}", or a YAML complex key "? [a, b]") escaped as yaml-cpp's
+// TypedBadConversion instead of a located InputError.
+TEST(CampaignParse, AMapKeyThatIsNotAScalarIsALocatedError) {
+  const std::string v = kValid;
+  const std::vector<BadCase> cases = {
+      {"tagged key swallowing its map", Replace(v, "{sector: {zeta_min: 0.1}}", "{!sector: {zeta_min: 0.1}}"),
+       "a map key must be a plain scalar"},
+      {"complex key at the top", v + "? [a, b]\n: 1\n", "a map key must be a plain scalar"},
+      {"complex key in a parameter", Replace(v, "    nominal: 1.0", "    ? {x: 1}\n    : 2"),
+       "a map key must be a plain scalar"},
+  };
+  ExpectErrors(cases);
+}
+
 TEST(CampaignParse, UserExpressionModelWithStaticFeedback) {
   const CampaignSpec c = ParseCampaign(kValidUser, "user.yaml");
   EXPECT_FALSE(c.builtin_model);
