@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "clearance/lti/discretize.h"
+
 namespace clearrig::rig {
 
 static_assert(idl::kMaxStates == kMaxStates && idl::kMaxInputs == kMaxInputs &&
@@ -209,6 +211,11 @@ RunConfig FromIdl(const idl::PlantConfig& m) {
   c.theta_output = static_cast<int>(m.theta_output());
   c.q_output = static_cast<int>(m.q_output());
   ValidateRunConfig(c);  // finiteness and consistency; throws std::invalid_argument
+  // Finite entries can still overflow once discretized at the plant rate (|A| dt ~ 1e170): the
+  // plant would integrate infinities and NaN. Refused here, at the edge, as non-finite ones are.
+  const clearance::DiscreteStateSpace plant = clearance::DiscretizeZoh(c.model, c.dt_s());
+  Need(plant.a.allFinite() && plant.b.allFinite(), "a",
+       "the model does not discretize to finite matrices at plant_rate_hz");
   return c;
 }
 

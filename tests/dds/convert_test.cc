@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <string>
 
 #include <cmath>
 #include <limits>
@@ -109,6 +110,27 @@ TEST(Convert, non_finite_model_entry_is_rejected_on_both_sides) {
   idl::PlantConfig m = rig::ToIdl(SmallConfig());
   m.b()[1][0] = std::numeric_limits<double>::infinity();
   EXPECT_THROW(rig::FromIdl(m), std::invalid_argument);
+}
+
+// Found by tests/fuzz/fuzz_dds_messages: a PlantConfig with finite but absurd entries
+// (|A| ~ 1e173 at 500 Hz) was accepted, and the plant then integrated a discretized model full of
+// infinities and NaN. Such a config is refused at the edge like a non-finite one.
+TEST(Convert, a_config_whose_plant_does_not_discretize_to_finite_matrices_is_refused) {
+  idl::PlantConfig m = rig::ToIdl(SmallConfig());
+  m.a()[0][0] = 5e173;
+  try {
+    (void)rig::FromIdl(m);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("PlantConfig.a"), std::string::npos) << e.what();
+  }
+  m = rig::ToIdl(SmallConfig());
+  m.a()[1][1] = 1e200;
+  EXPECT_THROW((void)rig::FromIdl(m), std::invalid_argument);
+  // A stiff but representable plant still passes.
+  m = rig::ToIdl(SmallConfig());
+  m.a()[0][0] = -1e4;
+  EXPECT_NO_THROW((void)rig::FromIdl(m));
 }
 
 TEST(Convert, out_of_bounds_counts_are_rejected) {
