@@ -29,9 +29,9 @@ printf '%-4s %-14s %-14s %-8s %-10s %-10s %-8s\n' set plain_steps/s secure_steps
 for s in $(seq "$SETS"); do
   if [ $((s % 2)) = 1 ]; then read -r ps pw < <(run plain "$WORK/p$s.db"); read -r ss sw < <(run secure "$WORK/s$s.db")
   else read -r ss sw < <(run secure "$WORK/s$s.db"); read -r ps pw < <(run plain "$WORK/p$s.db"); fi
-  cmp <(sqlite3 "$WORK/p$s.db" "SELECT verdict, printf('%.17g', margin) FROM hil_runs ORDER BY point_index") \
-      <(sqlite3 "$WORK/s$s.db" "SELECT verdict, printf('%.17g', margin) FROM hil_runs ORDER BY point_index") > /dev/null ||
-    { echo "bench_security: set $s: secure verdicts differ from plain" >&2; exit 1; }
+  q="SELECT point_index, verdict, printf('%.17g', margin), fault FROM hil_runs ORDER BY point_index"
+  diff <(sqlite3 "$WORK/p$s.db" "$q") <(sqlite3 "$WORK/s$s.db" "$q") >&2 ||
+    { echo "bench_security: set $s: secure verdicts differ from plain (above: < plain, > secure)" >&2; exit 1; }
   awk -v s="$s" -v ps="$ps" -v ss="$ss" -v pw="$pw" -v sw="$sw" \
     'BEGIN { printf "%-4s %-14.0f %-14.0f %-8.3f %-10.2f %-10.2f %-8.2f\n", s, ps, ss, ss / ps, pw, sw, sw / pw }'
 done
