@@ -70,12 +70,12 @@ int NodeMain(int argc, char** argv, const char* name, const char* description,
     ExportSecurityDir(security_dir);
     if (!SecurityDirFromEnvironment().empty())
       std::fprintf(stderr, "%s: DDS-Security on (%s)\n", name, SecurityDirFromEnvironment().c_str());
+    const char* trace_drop_what = "--inject-trace-drop";
     if (trace_drop.empty() && std::string(name) == "rig-plant" && std::getenv("CLEARRIG_INJECT_TRACE_DROP") != nullptr) {
       trace_drop = std::getenv("CLEARRIG_INJECT_TRACE_DROP");
-      if (!trace_drop.empty()) opt.trace_drop = ParseTraceDrop(trace_drop, "CLEARRIG_INJECT_TRACE_DROP");
-    } else if (!trace_drop.empty()) {
-      opt.trace_drop = ParseTraceDrop(trace_drop, "--inject-trace-drop");
+      trace_drop_what = "CLEARRIG_INJECT_TRACE_DROP";
     }
+    if (!trace_drop.empty()) opt.trace_drop = ParseTraceDrop(trace_drop, trace_drop_what);
     if (opt.trace_drop.block >= 0)
       std::fprintf(stderr, "%s: fault injection: trace block %lld dropped in %s\n", name,
                    static_cast<long long>(opt.trace_drop.block),
