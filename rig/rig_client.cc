@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "clearance/util/log.h"
+#include "rig/node_lifecycle.h"
 
 namespace clearrig::rig {
 
@@ -236,6 +237,22 @@ Recording RigClient::Fly(RunConfig config) {
     // lockstep loop it only records (bench_rig, docs/benchmarks.md). Blocks queue meanwhile in
     // the keep-all histories (256 blocks in the reader, 256 in the plant's writer).
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  if (plant_code == kFaultScasSilent) {
+    // The plant heard no answer: say what the SCAS last said of this run (its own fault, e.g. a
+    // pilot command that never arrived, or nothing at all), after one status period.
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    PollStatus();
+    std::string scas_said;
+    for (const auto& [id, v] : nodes_) {
+      if (v.status.kind != NodeKind::kScas) continue;
+      char line[200];
+      std::snprintf(line, sizeof(line), "%s%s %s '%s' at step %llu", scas_said.empty() ? "" : "; ",
+                    v.status.run_id == run ? "in this run" : "not in this run", NodeStateName(v.status.state),
+                    NameOf(v.status.message).c_str(), static_cast<unsigned long long>(v.status.step));
+      scas_said += line;
+    }
+    plant_msg += " (SCAS status: " + (scas_said.empty() ? std::string("none heard") : scas_said) + ")";
   }
   // The one rule for a run's end (rig/recording.h), shared with the in-process rig.
   if (const std::string why = JudgeRunEnd(rec, plant_code, plant_msg, traced_steps); !why.empty()) return fault(why);

@@ -38,9 +38,11 @@ target_compile_definitions(test_rig_slow PRIVATE CLEARRIG_RIG_PLANT="$<TARGET_FI
                                                  CLEARRIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(test_rig_slow PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(test_rig_slow rig-plant rig-scas rig_test_driver clearance)
-foreach(part IN ITEMS "SlowDriver.*" "SlowNode.*" "Sigterm.*")
+foreach(part IN ITEMS "SlowDriver.*" "SlowNode.*" "Sigterm.*" "CpuLoad.*")
   string(REGEX REPLACE "\\..*" "" part_name "${part}")
   add_test(NAME test_rig_slow_${part_name} COMMAND test_rig_slow --gtest_color=no --gtest_filter=${part})
   set_tests_properties(test_rig_slow_${part_name} PROPERTIES LABELS rig TIMEOUT 600
     ENVIRONMENT "CLEARRIG_SOURCE_DIR=${PROJECT_SOURCE_DIR};CLEARRIG_BINARY_DIR=${PROJECT_BINARY_DIR};FASTRTPS_DEFAULT_PROFILES_FILE=${CLEARRIG_DDS_PROFILE}")
 endforeach()
+# The CPU-load scenario brings its own load (three busy loops): nothing else beside it.
+set_tests_properties(test_rig_slow_CpuLoad PROPERTIES RUN_SERIAL TRUE)

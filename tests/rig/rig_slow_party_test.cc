@@ -75,10 +75,18 @@ TEST(SlowDriver, a_real_time_run_whose_driver_falls_behind_ends_as_a_rig_fault_n
   EXPECT_GE(trace_faults, kRepetitions * 3 / 4) << t.Summary() << ", " << trace_faults << " of them the trace";
 }
 
-TEST(SlowDriver, runs_under_cpu_load_are_the_quiet_ones) {
-  // GIVEN three busy processes on two cores for the whole scenario (bounded: killed at the end)
+// Its own ctest entry, run alone (tests/rig/CMakeLists.txt): its fault bound is for the load
+// it makes, not for that plus another rig test's (seen in a fresh-clone ctest -j2 next to
+// SlowNode: a first fault at step 47, then every run after the restart "no actuator frame for
+// step 0"; the rig-fault message now carries the SCAS's last status for that case).
+TEST(CpuLoad, runs_under_cpu_load_are_the_quiet_ones) {
+  // GIVEN three busy processes on two cores for the whole scenario (bounded: 120 s at most, and
+  // killed at the end: timeout(1) passes the SIGTERM on to its loop; a shell around timeout did
+  // not, and its loops outlived the test by up to 90 s, loading the tests after it)
   std::vector<rig::ChildProcess> hogs;
-  for (int k = 0; k < 3; ++k) hogs.push_back(rig::ChildProcess::Spawn({"/bin/sh", "-c", "timeout 120 sh -c 'while :; do :; done'"}));
+  for (int k = 0; k < 3; ++k) {
+    hogs.push_back(rig::ChildProcess::Spawn({"/usr/bin/timeout", "120", "/bin/sh", "-c", "while :; do :; done"}));
+  }
   test::SlowRig rig;
   test::Tally t;
   for (int i = 0; i < kRepetitions; ++i) {

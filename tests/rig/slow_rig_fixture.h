@@ -119,6 +119,10 @@ inline void ExpectQuietOrFault(const rig::Recording& rec, Tally& t, const std::s
   if (rec.outcome == rig::RunOutcome::kRigFault) {
     ++t.faults;
     std::printf("  %s: rig fault: %s\n", what.c_str(), rec.message.c_str());
+    // An unanswered frame names what the SCAS last said (its state in which run), or "none heard".
+    if (rec.message.find("no actuator frame") != std::string::npos) {
+      EXPECT_NE(rec.message.find("(SCAS status: "), std::string::npos) << what << ": " << rec.message;
+    }
     return;
   }
   const rig::Recording off = rig::SimulateOffline(rec.config);
