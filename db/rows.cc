@@ -259,7 +259,7 @@ std::optional<HilRunDetail> ReadHilRunDetail(Connection& c, std::int64_t run_id)
   Statement& s = c.Use(
       "SELECT r.id, r.stage_id, s.campaign_id, r.point_index, r.point_label, r.params, "
       "r.verdict, r.margin, r.verdicts, r.model_pass, r.model_margin, r.fault, r.details, "
-      "r.channels, s.parameters, s.criteria FROM hil_runs r JOIN stages s ON s.id = r.stage_id "
+      "r.channels, s.parameters, s.criteria, r.station FROM hil_runs r JOIN stages s ON s.id = r.stage_id "
       "WHERE r.id = ?1");
   s.Bind(1, run_id);
   if (!s.Step()) {
@@ -283,6 +283,7 @@ std::optional<HilRunDetail> ReadHilRunDetail(Connection& c, std::int64_t run_id)
   d.channels = StoredNames(s.Text(13));
   d.parameters = StoredNames(s.Text(14));
   d.criteria = StoredNames(s.Text(15));
+  d.run.station = s.Text(16);
   s.Reset();
   return d;
 }
@@ -313,7 +314,7 @@ std::vector<HilRunRow> ReadHilRuns(Connection& c, std::int64_t stage_id, std::in
                                    std::int64_t offset) {
   Statement& s = c.Use(
       "SELECT id, point_index, point_label, params, verdict, margin, model_pass, model_margin, "
-      "fault FROM hil_runs WHERE stage_id = ?1 ORDER BY point_index LIMIT ?2 OFFSET ?3");
+      "fault, station FROM hil_runs WHERE stage_id = ?1 ORDER BY point_index LIMIT ?2 OFFSET ?3");
   s.Bind(1, stage_id).Bind(2, limit).Bind(3, offset);
   std::vector<HilRunRow> out;
   while (s.Step()) {
@@ -327,6 +328,7 @@ std::vector<HilRunRow> ReadHilRuns(Connection& c, std::int64_t stage_id, std::in
     r.model_pass = s.Int(6) != 0;
     r.model_margin = s.Real(7);
     r.fault = s.Text(8);
+    r.station = s.Text(9);
     out.push_back(std::move(r));
   }
   return out;

@@ -91,6 +91,7 @@ struct HilRunRow {
   bool model_pass = false;       ///< linear-model verdict at the same point
   double model_margin = 0.0;     ///< linear-model margin
   std::string fault;             ///< rig fault text ("" when none)
+  std::string station;           ///< rig station that flew it ("" for runs stored before stations)
 };
 
 /// A stored JSON array of names (stage parameters, criteria, trace channels) as strings; a

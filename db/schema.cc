@@ -190,12 +190,17 @@ ALTER TABLE stages ADD COLUMN criteria_pass TEXT NOT NULL DEFAULT '[]';
 ALTER TABLE stages ADD COLUMN shard_part TEXT NOT NULL DEFAULT '';
 )SQL";
 
+// Version 4: several rig stations (docs/hil.md): the station that flew each stored HIL point.
+const char* const kV4 = R"SQL(
+ALTER TABLE hil_runs ADD COLUMN station TEXT NOT NULL DEFAULT '';
+)SQL";
+
 struct Migration {
   const char* sql;             // schema change
   void (*data)(Connection&);   // data step after it, or nullptr
 };
 // kMigrations[v] takes version v to v + 1.
-const Migration kMigrations[] = {{kV1, nullptr}, {kV2, PackVersion1Samples}, {kV3, nullptr}};
+const Migration kMigrations[] = {{kV1, nullptr}, {kV2, PackVersion1Samples}, {kV3, nullptr}, {kV4, nullptr}};
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion,
               "one migration per schema version");
 

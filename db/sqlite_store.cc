@@ -522,8 +522,8 @@ std::int64_t SqliteStore::WriteHilRun(std::int64_t stage_id, const HilRunRecord&
   AppendVerdicts(run.verdicts, verdicts);
   Statement& s = conn_.Use(
       "INSERT INTO hil_runs (stage_id, point_index, point_label, params, verdict, margin, "
-      "verdicts, model_pass, model_margin, fault, details, channels) VALUES (?1, ?2, ?3, ?4, ?5, "
-      "?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+      "verdicts, model_pass, model_margin, fault, details, channels, station) VALUES (?1, ?2, ?3, ?4, ?5, "
+      "?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
   s.Bind(1, stage_id).Bind(2, run.point_index).Bind(3, run.point_label);
   s.BindBlobStatic(4, params.data(), params.size());
   s.Bind(5, std::string(clearance::ToString(run.verdict))).Bind(6, run.margin);
@@ -532,7 +532,8 @@ std::int64_t SqliteStore::WriteHilRun(std::int64_t stage_id, const HilRunRecord&
       .Bind(9, run.model_margin)
       .Bind(10, run.fault)
       .Bind(11, run.details_json)
-      .Bind(12, JsonArray(run.channel_names));
+      .Bind(12, JsonArray(run.channel_names))
+      .Bind(13, run.station);
   s.Run();
   s.Reset();
   const std::int64_t id = conn_.LastInsertId();

@@ -31,6 +31,7 @@ class InProcessRunPort final : public RunPort {
   Recording Fly(RunConfig config) override;
   /// Nothing to heal: the nodes' next configuration resets them.
   void Heal() override {}
+  bool WaitUp(std::chrono::milliseconds) override { return !stop_->load(); }
   /// True once the stop flag is set.
   bool stopped() const override { return stop_->load(); }
   /// Each node's last status of run `run_id` (plant, SCAS), as a DDS rig reports them.

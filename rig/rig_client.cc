@@ -281,6 +281,10 @@ ChildProcess LocalRig::Start(const std::string& exe, const std::string& name) {
     argv.push_back("--dds-profile");
     argv.push_back(opt_.dds.profile_path);
   }
+  if (opt_.dds.security_dir && !opt_.dds.security_dir->empty()) {  // else the environment's, if any
+    argv.push_back("--security");
+    argv.push_back(*opt_.dds.security_dir);
+  }
   if (opt_.realtime_priority) argv.push_back("--rt");
   return ChildProcess::Spawn(argv, {}, /*stdout_to_stderr=*/true);
 }

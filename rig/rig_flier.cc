@@ -164,6 +164,27 @@ void DdsRunPort::Heal() {
   local_->Restart();
   client_.Reconnect();
   client_.WaitForNodes(timeout, static_cast<uint32_t>(local_->plant().pid()), static_cast<uint32_t>(local_->scas().pid()));
+  last_heal_ = std::chrono::steady_clock::now();
+}
+
+bool DdsRunPort::WaitUp(std::chrono::milliseconds wait) {
+  if (client_.stopped()) return false;
+  const bool up = local_ == nullptr ? client_.WaitForNodes(wait)
+                                    : local_->plant().running() && local_->scas().running() &&
+                                          client_.WaitForNodes(wait, static_cast<uint32_t>(local_->plant().pid()),
+                                                               static_cast<uint32_t>(local_->scas().pid()));
+  if (up) return true;
+  // Down for a whole node timeout since the last heal: heal again (a local node that died
+  // between points, a lab rig restarted behind a participant that stays deaf to it).
+  if (std::chrono::steady_clock::now() - last_heal_ > node_timeout_) {
+    if (local_ == nullptr) {
+      client_.Reconnect();
+      last_heal_ = std::chrono::steady_clock::now();
+    } else {
+      Heal();
+    }
+  }
+  return false;
 }
 
 std::vector<StatusSample> DdsRunPort::NodeStatuses(uint64_t run_id) const {
@@ -312,6 +333,7 @@ CampaignRig::CampaignRig(const clearance::CampaignSpec& spec, RigSettings settin
   DdsNodeOptions dds;
   dds.domain = domain_;
   dds.profile_path = options.profile_path;
+  if (!options.security_dir.empty()) dds.security_dir = options.security_dir;
   RigClientOptions co;
   co.dds = dds;
   co.node_timeout = std::chrono::milliseconds(static_cast<long long>(settings.node_timeout_s * 1000));
@@ -333,6 +355,12 @@ CampaignRig::CampaignRig(const clearance::CampaignSpec& spec, RigSettings settin
   }
   const bool up = client_->WaitForNodes(co.node_timeout);
   if (!up && client_->stopped()) throw std::runtime_error("rig: interrupted while waiting for rig-plant and rig-scas");
+  if (!up && options.may_start_down) {
+    clearance::log::Warn("rig: rig-plant and rig-scas not up on DDS domain " + std::to_string(domain_) + " within " +
+                         std::to_string(settings.node_timeout_s) + " s" + (settings.attach() ? " (mode: attach)" : "") +
+                         "; the station joins when they are");
+    return;
+  }
   if (!up)
     throw std::runtime_error("rig: rig-plant and rig-scas did not appear on DDS domain " + std::to_string(domain_) + " within " +
                              std::to_string(settings.node_timeout_s) + " s" + (settings.attach() ? " (mode: attach)" : ""));

@@ -42,6 +42,8 @@ class RigFlier final : public clearance::PointFlier {
   RigFlier(const clearance::CampaignSpec& spec, RigSettings settings, RunPort& port);
 
   clearance::HilRunRecord Fly(const Eigen::VectorXd& u, const clearance::HilPlan& plan) override;
+  /// RunPort::WaitUp: the rig's nodes are up.
+  bool WaitUp(std::chrono::milliseconds wait) override { return port_.WaitUp(wait); }
   /// Fly(u, plan) with the plan of a stage without `manoeuvres` (pitch steps, DefaultHilPlan).
   clearance::HilRunRecord Fly(const Eigen::VectorXd& u) { return Fly(u, default_plan_); }
 
@@ -77,6 +79,9 @@ class DdsRunPort final : public RunPort {
   Recording Fly(RunConfig config) override { return client_.Fly(std::move(config)); }
   /// Restarts the local nodes (if any), renews the driver's participant, waits for the nodes.
   void Heal() override;
+  /// The nodes are up (fresh READY status of both; a local rig's own processes). A rig that is
+  /// not is healed again once per node timeout (local: restarted; attached: participant renewed).
+  bool WaitUp(std::chrono::milliseconds wait) override;
   /// RigClient::stopped.
   bool stopped() const override { return client_.stopped(); }
   /// The last status of every node that reported run `run_id`.
@@ -86,6 +91,7 @@ class DdsRunPort final : public RunPort {
   RigClient& client_;
   std::chrono::milliseconds node_timeout_;
   LocalRig* local_ = nullptr;
+  std::chrono::steady_clock::time_point last_heal_ = std::chrono::steady_clock::now();
 };
 
 /// Where the rig nodes and the profile come from.
@@ -95,6 +101,10 @@ struct RigStartOptions {
   std::string plant_exe;     ///< "" = DefaultNodeExe("rig-plant")
   std::string scas_exe;      ///< "" = DefaultNodeExe("rig-scas")
   const std::atomic<bool>* stop = nullptr;  ///< SIGTERM: rig waits and runs return at once
+  std::string security_dir;  ///< DDS-Security directory of this rig ("" = $CLEARRIG_SECURITY_DIR, if set)
+  /// One of several stations: nodes that do not come up are no error (the station is down and
+  /// the stage waits for it, PointFlier::WaitUp); otherwise the constructor throws.
+  bool may_start_down = false;
 };
 
 /// The rig of one campaign: local nodes (stopped on destruction), an attached rig (both with the

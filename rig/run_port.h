@@ -4,6 +4,7 @@
 // rig/rig_flier.h) and InProcessRunPort (the same PlantEmulator and ScasStepper stepped in
 // lockstep inside this process, no DDS: rig/inprocess_rig.h, campaign `rig: {mode: inprocess}`).
 
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -27,6 +28,9 @@ class RunPort {
   /// After a rig fault: makes the rig fit to fly the retry (restarts nodes, renews links).
   /// Never throws.
   virtual void Heal() = 0;
+  /// True when the rig's nodes are up (waits at most `wait`); after a failed heal it may try
+  /// again (a local rig restarts its nodes, at most once per node timeout). Never throws.
+  virtual bool WaitUp(std::chrono::milliseconds wait) = 0;
   /// True once a stop was requested (SIGTERM): runs end at once as rig faults.
   virtual bool stopped() const = 0;
   /// The status and loop statistics the rig's nodes reported for run `run_id` (empty for a rig

@@ -477,7 +477,8 @@ std::optional<json> JsonReader::HilRuns(std::int64_t campaign_id, std::int64_t s
                        {"agreement", r.verdict == "rig_fault"
                                          ? json(nullptr)
                                          : json((r.verdict == "pass") == r.model_pass)},
-                       {"fault", r.fault}});
+                       {"fault", r.fault},
+                       {"station", r.station}});
     json out = Page(std::move(items), total, limit, offset);
     out["campaign_id"] = campaign_id;
     out["stage_id"] = stage_id;
@@ -503,6 +504,7 @@ std::optional<json> JsonReader::HilRun(std::int64_t run_id) {
                 {"agreement", r.verdict == "rig_fault" ? json(nullptr)
                                                        : json((r.verdict == "pass") == r.model_pass)},
                 {"fault", r.fault},
+                {"station", r.station},
                 {"details", db::StoredJson(d->details)}};
     json steps = json::array(), times = json::array();
     std::vector<json> cols(d->channels.size(), json::array());

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <set>
 
 namespace clearance {
 
@@ -14,7 +16,74 @@ const std::vector<std::string>& FaultNames() {
   return kNames;
 }
 
+RigMode ParseMode(const YamlView& v) {
+  const std::string mode = v.AsEnum({"local", "attach", "inprocess"});
+  return mode == "attach" ? RigMode::kAttach : mode == "inprocess" ? RigMode::kInProcess : RigMode::kLocal;
+}
+
+// A path of the campaign file: relative ones are taken from the campaign file's directory.
+std::string CampaignPath(const YamlView& v) {
+  const std::string p = v.AsString();
+  if (p.empty()) throw v.Error("expected a path");
+  const std::filesystem::path path(p);
+  if (path.is_absolute()) return p;
+  return (std::filesystem::path(v.file()).parent_path() / path).lexically_normal().string();
+}
+
+bool ValidStationName(const std::string& n) {
+  if (n.empty() || n.size() > 40) return false;
+  return std::all_of(n.begin(), n.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
+  });
+}
+
+// `rig.stations`: a non-empty list of maps {name, mode, domain, profile, security}.
+std::vector<RigStationSetting> ParseStations(const YamlView& list, const RigSection& s) {
+  if (!list.IsSequence() || list.Size() == 0)
+    throw list.Error("expected a non-empty list of stations: {name, mode, domain, profile, security}");
+  std::vector<RigStationSetting> out;
+  std::set<std::string> names;
+  std::set<int> domains;
+  for (std::size_t i = 0; i < list.Size(); ++i) {
+    const YamlView e = list.At(i);
+    if (!e.IsMap()) throw e.Error("expected a station: {name: bench-a, domain: 41}");
+    RigStationSetting st;
+    st.node = e;
+    st.name = e.String("name");
+    if (!ValidStationName(st.name))
+      throw e.Get("name").Error("a station name is 1 to 40 letters, digits, '.', '_' or '-'");
+    if (!names.insert(st.name).second) throw e.Get("name").Error("station '" + st.name + "' is named twice");
+    if (e.Has("mode")) st.mode = ParseMode(e.Get("mode"));
+    const RigMode mode = st.mode.value_or(s.mode);
+    if (mode == RigMode::kInProcess && s.step == RigStepMode::kRealtime)
+      throw e.Get("mode").Error("mode inprocess flies lockstep only (real time needs the rig's nodes: mode local or attach)");
+    if (mode == RigMode::kInProcess && s.security_required)
+      throw e.Get("mode").Error("mode inprocess has no DDS to secure, and the rig says security: required");
+    st.domain = static_cast<int>(e.Int("domain", -1, 0, 232));
+    if (mode == RigMode::kAttach && st.domain < 0) st.domain = 0;
+    if (st.domain >= 0 && mode != RigMode::kInProcess && !domains.insert(st.domain).second)
+      throw (e.Has("domain") ? e.Get("domain") : e).Error("DDS domain " + std::to_string(st.domain) +
+                                                          " is another station's: every station needs a domain of its own");
+    if (e.Has("profile")) st.profile = CampaignPath(e.Get("profile"));
+    if (e.Has("security")) st.security = CampaignPath(e.Get("security"));
+    if (mode == RigMode::kInProcess && (!st.profile.empty() || !st.security.empty()))
+      throw e.Get(st.profile.empty() ? "security" : "profile").Error("mode inprocess has no DDS (profile and security need mode local or attach)");
+    e.Finish();
+    out.push_back(std::move(st));
+  }
+  return out;
+}
+
 }  // namespace
+
+RigSection RigSection::ForStation(std::size_t i) const {
+  RigSection r = *this;
+  const RigStationSetting& st = stations.at(i);
+  if (st.mode) r.mode = *st.mode;
+  r.domain = st.domain;
+  r.stations.clear();
+  return r;
+}
 
 const char* RigFaultKindName(RigFaultKind k) {
   const auto i = static_cast<std::size_t>(k);
@@ -32,10 +101,7 @@ RigSection ParseRigSection(const YamlView& rig) {
   if (!rig.node().IsDefined() || rig.node().IsNull()) return s;
   if (!rig.IsMap()) throw rig.Error("expected a map of rig settings (see docs/campaign.md)");
   s.node = rig;
-  if (rig.Has("mode")) {
-    const std::string mode = rig.Get("mode").AsEnum({"local", "attach", "inprocess"});
-    s.mode = mode == "attach" ? RigMode::kAttach : mode == "inprocess" ? RigMode::kInProcess : RigMode::kLocal;
-  }
+  if (rig.Has("mode")) s.mode = ParseMode(rig.Get("mode"));
   s.domain = static_cast<int>(rig.Int("domain", -1, 0, 232));
   s.step = rig.Has("step") && rig.Get("step").AsEnum({"lockstep", "realtime"}) == "realtime" ? RigStepMode::kRealtime
                                                                                              : RigStepMode::kLockstep;
@@ -117,6 +183,14 @@ RigSection ParseRigSection(const YamlView& rig) {
       s.faults.push_back(fs);
     }
   }
+  if (auto list = rig.Find("stations")) {
+    if (rig.Has("domain"))
+      throw rig.Get("domain").Error("with 'stations' every station names its own domain (stations[i].domain)");
+    s.stations = ParseStations(*list, s);
+  }
+  s.stations_down_timeout_s = rig.Double("stations_down_timeout_s", 60.0);
+  if (!(s.stations_down_timeout_s > 0.0 && s.stations_down_timeout_s <= 3600.0))
+    throw rig.Get("stations_down_timeout_s").Error("expected 0 < stations_down_timeout_s <= 3600");
   rig.Finish();
   return s;
 }

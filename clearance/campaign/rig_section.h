@@ -67,6 +67,18 @@ struct RigFaultSetting {
   std::optional<YamlView> channel_node;  ///< the channel entry, for located errors
 };
 
+/// One rig station of `rig.stations` (docs/hil.md, "Several rig stations"): a rig of its own
+/// (plant and SCAS on a DDS domain of their own) that flies a stage's points beside the others.
+/// Unset fields take the section's value. Plain struct.
+struct RigStationSetting {
+  std::string name;                   ///< unique in the campaign: [A-Za-z0-9._-], 1..40 characters
+  std::optional<RigMode> mode;        ///< local | attach | inprocess; empty: the section's mode
+  int domain = -1;                    ///< DDS domain (unique among the stations); -1: local a leased id, attach 0
+  std::string profile;                ///< Fast DDS profile file ("" = --dds-profile or the loopback profile)
+  std::string security;               ///< DDS-Security directory ("" = --security / $CLEARRIG_SECURITY_DIR)
+  std::optional<YamlView> node;       ///< the entry, for located errors
+};
+
 /// The campaign's `rig:` section; the defaults are those of an absent section. Plain struct.
 struct RigSection {
   RigMode mode = RigMode::kLocal;     ///< local nodes or an attached rig
@@ -87,11 +99,23 @@ struct RigSection {
   /// `security: required`: the run refuses to fly without DDS-Security (--security DIR or
   /// CLEARRIG_SECURITY_DIR); `optional` (default): secure when a directory is given.
   bool security_required = false;
+  /// `stations`: the rigs a hil stage flies on at once, one point per station at a time; empty
+  /// = one station, the section itself (named "rig").
+  std::vector<RigStationSetting> stations;
+  /// How long a stage waits with every station down before it stores its remaining points as
+  /// rig faults and the run ends with exit 1 (s).
+  double stations_down_timeout_s = 60.0;
   std::optional<YamlView> node;       ///< the section (for located errors); empty when absent
 
   /// True for mode attach.
   bool attach() const { return mode == RigMode::kAttach; }
+  /// The settings station `i` of `stations` flies with: this section with the station's mode
+  /// and domain (its profile and security are the rig's start options, not run settings).
+  RigSection ForStation(std::size_t i) const;
 };
+
+/// The station name of a rig section without `stations`.
+inline constexpr const char* kSingleStationName = "rig";
 
 /// Parses the `rig:` section; an absent or null node gives the defaults. Throws InputError
 /// naming file:line:column and the field for every key, value or range problem.

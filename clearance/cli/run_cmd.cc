@@ -79,7 +79,7 @@ int RunCampaignCommand(const RunArgs& a) {
     server->Start();
     log::Info("serving " + server->url() + " while the campaign runs");
   }
-  opt.flier = rig.flier.get();
+  opt.stations = rig.stations;
   const RunResult r = RunCampaign(spec, methods, store, opt);
   printer.Finish();
   if (!a.junit.empty()) {

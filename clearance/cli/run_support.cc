@@ -1,5 +1,8 @@
 #include "clearance/cli/run_support.h"
 
+#include <exception>
+#include <future>
+
 #include "rig/dds_security.h"
 #include "rig/rig_flier.h"
 
@@ -26,18 +29,51 @@ RigSession StartRigIfNeeded(const CampaignSpec& spec, const std::vector<MethodPt
   for (const auto& m : methods) needed = needed || m->needs_rig();
   if (!needed) return {};
   clearrig::rig::ExportSecurityDir(a.security);  // the driver and the nodes it starts inherit it
-  if (spec.rig.security_required && clearrig::rig::SecurityDirFromEnvironment().empty() && spec.rig.node)
-    throw spec.rig.node->Get("security").Error(
-        "security: required, but no DDS-Security directory was given (--security DIR or CLEARRIG_SECURITY_DIR; "
-        "deploy/security/make-pki.sh makes one)");
-  clearrig::rig::RigStartOptions o;
-  o.profile_path = a.dds_profile;
-  o.domain = a.domain;
-  o.stop = stop;
-  auto rig = std::make_shared<clearrig::rig::CampaignRig>(spec, spec.rig, o);
+  const RigSection& rig = spec.rig;
+  const bool several = !rig.stations.empty();
+  if (several && a.domain >= 0)
+    throw InputError("--domain: the campaign's rig has stations, each with its own domain (" + rig.node->file() +
+                     ", rig.stations); drop --domain");
+  const std::size_t n = several ? rig.stations.size() : 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool secured = (several && !rig.stations[i].security.empty()) || !clearrig::rig::SecurityDirFromEnvironment().empty();
+    const RigMode mode = several ? rig.ForStation(i).mode : rig.mode;
+    if (rig.security_required && !secured && mode != RigMode::kInProcess && rig.node)
+      throw rig.node->Get("security").Error(
+          std::string("security: required, but no DDS-Security directory was given") +
+          (several ? " for station '" + rig.stations[i].name + "'" : "") +
+          " (--security DIR, CLEARRIG_SECURITY_DIR" + (several ? " or the station's security:" : "") +
+          "; deploy/security/make-pki.sh makes one)");
+  }
+  // Every station starts at once (each waits for its own nodes); one that does not come up is
+  // down, not an error, when there are several (the stage waits for it).
+  std::vector<std::future<std::shared_ptr<clearrig::rig::CampaignRig>>> starting;
+  for (std::size_t i = 0; i < n; ++i) {
+    clearrig::rig::RigStartOptions o;
+    o.profile_path = several && !rig.stations[i].profile.empty() ? rig.stations[i].profile : a.dds_profile;
+    o.domain = several ? -1 : a.domain;
+    o.stop = stop;
+    if (several) o.security_dir = rig.stations[i].security;
+    o.may_start_down = several;
+    RigSection settings = several ? rig.ForStation(i) : rig;
+    starting.push_back(std::async(std::launch::async, [&spec, settings, o] {
+      return std::make_shared<clearrig::rig::CampaignRig>(spec, settings, o);
+    }));
+  }
+  auto rigs = std::make_shared<std::vector<std::shared_ptr<clearrig::rig::CampaignRig>>>();
+  std::exception_ptr error;
+  for (auto& f : starting) {  // every start is awaited, also after one failed
+    try {
+      rigs->push_back(f.get());
+    } catch (...) {
+      if (!error) error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
   RigSession s;
-  s.flier = std::shared_ptr<PointFlier>(rig, &rig->flier());
-  s.handle = rig;
+  for (std::size_t i = 0; i < n; ++i)
+    s.stations.push_back(RigStation{several ? rig.stations[i].name : kSingleStationName, &(*rigs)[i]->flier()});
+  s.handle = rigs;
   return s;
 }
 

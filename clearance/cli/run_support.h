@@ -43,8 +43,8 @@ void AddCommonRunOptions(CLI::App* cmd, RunArgs* a);
 
 /// A rig started (or attached) for the campaign's hil stages; stops it when destroyed.
 struct RigSession {
-  std::shared_ptr<PointFlier> flier;  ///< null when no stage needs the rig
-  std::shared_ptr<void> handle;                ///< owns the rig processes / participants
+  std::vector<RigStation> stations;  ///< the rig stations (rig.stations, or the one rig); empty when no stage flies
+  std::shared_ptr<void> handle;      ///< owns the rig processes / participants
 };
 
 /// Starts the local rig (or attaches to one) when a method needs_rig(); empty otherwise.

@@ -4,6 +4,7 @@
 // the merge (hil). Slurm is the scheduler; ClearRig only writes and submits the two scripts.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -33,6 +34,7 @@ struct SubmitArgs {
   bool dry_run = false;
   std::string sbatch = "sbatch";
   std::string clearance;  // "" = this executable
+  std::string rig_licence;  // Slurm licence of the rig stations ("" = none asked)
 };
 
 // Single-quoted for sh: safe for any path.
@@ -84,14 +86,18 @@ std::string ArrayScript(const SubmitArgs& a, const CampaignSpec& spec, const std
 }
 
 // The merge: every shard database into OUT, then the stages that run after the merge.
+// `stations`: the rig stations the stages after the merge fly on (0: none fly).
 std::string MergeScript(const SubmitArgs& a, const std::string& exe, const fs::path& file, const fs::path& dir,
-                        const fs::path& out, bool after_merge) {
+                        const fs::path& out, bool after_merge, std::size_t stations) {
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "#SBATCH --job-name=clearrig-merge\n"
     << "#SBATCH --cpus-per-task=" << a.jobs << "\n"
     << "#SBATCH --output=" << (dir / "merge.log").string() << "\n";
   if (!a.partition.empty()) s << "#SBATCH --partition=" << a.partition << "\n";
+  // The rig stations are a cluster licence (slurm.conf Licenses=rig:N): a job flying on k
+  // stations holds k of them, so jobs never fly more at once than the lab has stations.
+  if (!a.rig_licence.empty() && stations > 0) s << "#SBATCH --licenses=" << a.rig_licence << ":" << stations << "\n";
   s << "# ClearRig: merges the " << a.shards << " shard databases (runs after the array, afterok).\n"
     << "set -eu\n"
     << Quote(exe) << " merge " << Quote(out.string());
@@ -131,7 +137,11 @@ int SubmitCommand(const SubmitArgs& a) {
   const fs::path dir = fs::absolute(a.work_dir.empty() ? out.string() + ".shards" : a.work_dir);
   if (fs::exists(out)) throw InputError(out.string(), 0, 0, "--db", "exists; the merge writes a new database (remove it or choose another --db)");
   const std::string exe = a.clearance.empty() ? SelfPath() : a.clearance;
-  const std::string array = ArrayScript(a, spec, exe, file, dir), merge = MergeScript(a, exe, file, dir, out, after_merge);
+  bool flies = false;
+  for (const auto& m : methods) flies = flies || m->needs_rig();
+  const std::size_t stations = flies ? std::max<std::size_t>(1, spec.rig.stations.size()) : 0;
+  const std::string array = ArrayScript(a, spec, exe, file, dir),
+                    merge = MergeScript(a, exe, file, dir, out, after_merge, stations);
   const fs::path array_path = dir / "shards.sbatch", merge_path = dir / "merge.sbatch";
   const std::string submit_array = a.sbatch + " --parsable " + Quote(array_path.string());
   const std::string submit_merge = a.sbatch + " --parsable --dependency=afterok:ARRAY_JOB_ID --kill-on-invalid-dep=yes " + Quote(merge_path.string());
@@ -172,6 +182,9 @@ void RegisterSubmitCommand(CLI::App& app) {
     cmd->add_flag("--dry-run", a->dry_run, "Print the scripts and the sbatch commands; submit nothing");
     cmd->add_option("--sbatch", a->sbatch, "sbatch command")->capture_default_str();
     cmd->add_option("--clearance", a->clearance, "clearance executable the jobs run (default: this one)");
+    cmd->add_option("--rig-licence", a->rig_licence,
+                    "Slurm licence of the rig stations (slurm.conf Licenses=NAME:N): the job that flies hil stages "
+                    "asks for one per station the campaign flies on (sbatch --licenses=NAME:k)");
     return [a] { return SubmitCommand(*a); };
   });
 }

@@ -68,6 +68,22 @@ std::string Compact(const YAML::Node& n) {
   return s;
 }
 
+// Keys of the rig section that say where the points fly, not what is flown (docs/hil.md,
+// "Several rig stations"): a difference in them is provenance.
+const char* const kRigProvenanceKeys[] = {"stations", "stations_down_timeout_s", "domain"};
+
+// The rig section without its provenance keys (a copy; an absent or non-map section as it is).
+YAML::Node RigWhat(const YAML::Node& rig) {
+  if (!rig.IsDefined() || !rig.IsMap()) return rig;
+  YAML::Node out(YAML::NodeType::Map);
+  for (const auto& kv : rig) {
+    const std::string k = kv.first.as<std::string>();
+    if (std::find(std::begin(kRigProvenanceKeys), std::end(kRigProvenanceKeys), k) == std::end(kRigProvenanceKeys))
+      out[k] = kv.second;
+  }
+  return out;
+}
+
 }  // namespace
 
 CampaignRelation RelateCampaigns(const StoredRun& baseline, const StoredRun& candidate) {
@@ -102,6 +118,16 @@ CampaignRelation RelateCampaigns(const StoredRun& baseline, const StoredRun& can
     const YAML::Node x = ca[k], y = cb[k];
     if (x.IsDefined() && y.IsDefined() && SameYaml(x, y)) continue;
     if (!x.IsDefined() && !y.IsDefined()) continue;
+    if (k == "rig" && x.IsDefined() && y.IsDefined() && SameYaml(RigWhat(x), RigWhat(y))) {
+      // The same rig settings on other stations or domains: provenance, still the same campaign.
+      for (const char* p : kRigProvenanceKeys) {
+        const YAML::Node px = x.IsMap() ? x[p] : YAML::Node(), py = y.IsMap() ? y[p] : YAML::Node();
+        if ((px.IsDefined() || py.IsDefined()) && !(px.IsDefined() && py.IsDefined() && SameYaml(px, py)))
+          rel.differences.push_back({{"key", std::string("rig.") + p}, {"baseline", Compact(px)}, {"candidate", Compact(py)},
+                                     {"provenance", true}});
+      }
+      continue;
+    }
     rel.differences.push_back({{"key", k}, {"baseline", Compact(x)}, {"candidate", Compact(y)}});
     if (k != "scas" && k != "description") only_law = false;
   }

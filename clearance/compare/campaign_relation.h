@@ -17,7 +17,9 @@ struct CampaignRelation {
 
 /// Top-level keys whose values differ between two campaign texts (YAML compared by value,
 /// numbers numerically). Only `scas` and `description` may differ for the runs to count as
-/// the same campaign with a different control law; any other key makes them not comparable.
+/// the same campaign with a different control law; any other key makes them not comparable,
+/// except the rig's stations and domain (`rig.stations`, `rig.stations_down_timeout_s`,
+/// `rig.domain`): where the points flew is provenance, listed with `provenance: true`.
 CampaignRelation RelateCampaigns(const StoredRun& baseline, const StoredRun& candidate);
 
 }  // namespace clearance::compare

@@ -56,15 +56,19 @@ json CompareRuns(const StoredRun& baseline, const StoredRun& candidate_as_stored
   json report = {{"baseline", RunInfo(baseline)},
                  {"candidate", RunInfo(candidate)},
                  {"tolerances", {{"area", o.tolerance_area}, {"probability", o.tolerance_probability}}}};
-  std::string law;
-  for (const auto& d : rel.differences)
+  std::string law, where;
+  for (const auto& d : rel.differences) {
     if (d["key"] == "scas") law = d["baseline"].get<std::string>() + " -> " + d["candidate"].get<std::string>();
+    if (d.value("provenance", false)) where += (where.empty() ? "" : ", ") + d["key"].get<std::string>();
+  }
   std::string message;
   if (rel.same_text) {
     message = "same campaign text (hash " + baseline.text_hash + ")";
   } else if (rel.comparable) {
-    message = "same campaign, " + (law.empty() ? std::string("texts differ only in description or formatting")
-                                              : "control law differs (scas " + law + ")") +
+    message = "same campaign, " +
+              (!law.empty()     ? "control law differs (scas " + law + ")"
+               : where.empty() ? std::string("texts differ only in description or formatting")
+                               : "flown on other rig stations (" + where + ": provenance)") +
               "; hashes " + baseline.text_hash + " vs " + candidate.text_hash;
   } else {
     std::string keys;

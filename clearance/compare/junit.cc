@@ -79,6 +79,7 @@ struct Case {
   std::string type;     // failure/error type
   std::string message;  // one line
   std::string body;     // details
+  std::string station;  // the rig station that flew a hil point ("" otherwise): its system-out
 };
 
 /// Failure of a sample-based criterion: which points fail it, worst margin first.
@@ -190,20 +191,27 @@ void HilCriterionFailure(const JUnitRun& run, const StoredStage& st, Case* c) {
 void WriteCase(std::ostringstream& x, const std::string& classname, const Case& c) {
   x << "    <testcase classname=\"" << XmlEscape(classname) << "\" name=\"" << XmlEscape(c.name)
     << "\" time=\"" << Seconds(c.seconds) << "\"";
+  // Provenance of a flown point, not part of its name: the same point keeps its test case
+  // whichever station flies it (the schema's testcase has no properties; system-out it has).
+  if (c.kind == Case::Kind::kPass && c.station.empty()) {
+    x << "/>\n";
+    return;
+  }
+  x << ">\n";
   switch (c.kind) {
     case Case::Kind::kPass:
-      x << "/>\n";
-      return;
+      break;
     case Case::Kind::kSkipped:
-      x << ">\n      <skipped message=\"" << XmlEscape(c.message) << "\"/>\n";
+      x << "      <skipped message=\"" << XmlEscape(c.message) << "\"/>\n";
       break;
     case Case::Kind::kFailure:
     case Case::Kind::kError:
-      x << ">\n      <" << (c.kind == Case::Kind::kFailure ? "failure" : "error") << " type=\""
+      x << "      <" << (c.kind == Case::Kind::kFailure ? "failure" : "error") << " type=\""
         << XmlEscape(c.type) << "\" message=\"" << XmlEscape(c.message) << "\">" << XmlEscape(c.body)
         << "</" << (c.kind == Case::Kind::kFailure ? "failure" : "error") << ">\n";
       break;
   }
+  if (!c.station.empty()) x << "      <system-out>station: " << XmlEscape(c.station) << "</system-out>\n";
   x << "    </testcase>\n";
 }
 
@@ -290,7 +298,8 @@ std::string JUnitXml(const JUnitRun& run, const JUnitTimings& timings,
       Case c;
       c.name = "point " + std::to_string(r.point_index) + (r.label.empty() ? "" : " " + r.label);
       c.seconds = s.seconds / static_cast<double>(n_cases);
-      const std::string at = Where(run, st, r.params);
+      c.station = r.station;
+      const std::string at = Where(run, st, r.params) + (r.station.empty() ? "" : " (station " + r.station + ")");
       const std::string model = std::string("linear model: ") + (r.model_pass ? "pass" : "fail") +
                                 ", margin " + G(r.model_margin);
       if (r.verdict == "fail") {

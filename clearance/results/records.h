@@ -223,6 +223,7 @@ struct HilRunRecord {
   bool model_pass = false;       ///< verdict of the linear model at the same point
   double model_margin = 0.0;     ///< smallest model margin
   std::string fault;             ///< rig fault text ("" when none)
+  std::string station;           ///< the rig station that flew the stored attempt (provenance)
   std::string details_json = "{}";  ///< manoeuvre, faults injected, loop statistics (JSON object)
   std::vector<std::string> channel_names;  ///< trace channel names with units, e.g. "theta_rad"
   std::vector<HilTraceSample> trace;       ///< downsampled trace

@@ -7,6 +7,7 @@
 // a point's runs is WorstOverRuns, for the rig and the model alike. The core never sees DDS.
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -96,6 +97,20 @@ class PointFlier {
   /// by the method, not here. Never throws for a rig fault (returns kRigFault); throws
   /// std::invalid_argument for a point the rig cannot fly.
   virtual HilRunRecord Fly(const Eigen::VectorXd& u, const HilPlan& plan) = 0;
+  /// True when the rig can fly now: its nodes are up (waits at most `wait` for them). A rig
+  /// whose last run ended as a rig fault, or whose nodes never came up, is down until this is
+  /// true. The default: always up (a rig without nodes).
+  virtual bool WaitUp(std::chrono::milliseconds wait) {
+    (void)wait;
+    return true;
+  }
+};
+
+/// One rig station of a campaign (`rig.stations`, docs/hil.md): its name and the flier of its
+/// rig. A hil stage flies one point per station at a time, from one queue. Plain struct.
+struct RigStation {
+  std::string name;             ///< stored with every point it flies (HilRunRecord::station)
+  PointFlier* flier = nullptr;  ///< the station's rig
 };
 
 }  // namespace clearance

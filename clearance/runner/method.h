@@ -42,7 +42,7 @@ struct StageContext {
   std::int64_t campaign_id = 0;           ///< stored campaign id
   std::int64_t stage_id = 0;              ///< stored stage id
   const Evaluator& evaluator;             ///< the model evaluator
-  PointFlier* flier = nullptr;            ///< flies points on the rig (hil stages), may be null
+  std::vector<RigStation> stations;       ///< the rig stations (hil stages); empty: no rig
   int jobs = 1;                           ///< worker threads
   const std::atomic<bool>& stop;          ///< set on Ctrl-C: finish the batch in flight and return
   ProgressFn progress;                    ///< may be empty

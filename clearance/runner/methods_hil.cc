@@ -1,12 +1,16 @@
 // The `hil` method stage: fly named points, the worst cases of an earlier stage, or N random
 // samples on the rig; at each point fly the stage's manoeuvres (pitch steps, doublets, sweeps),
 // judge their criteria on each trace; fly the same plan on the linear model and report
-// model-rig agreement. A rig fault is retried once, then stored.
+// model-rig agreement. The points fly on the campaign's rig stations, one per station at a
+// time (hil_stations.h); a rig fault is retried once, on another station when one is up.
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <stdexcept>
 
 #include "clearance/prob/sample_size.h"
 #include "clearance/runner/hil.h"
+#include "clearance/runner/hil_stations.h"
 #include "clearance/runner/method.h"
 #include "clearance/runner/methods.h"
 #include "clearance/runner/model_evaluator.h"
@@ -89,7 +93,7 @@ class HilStage final : public Method {
 
   StageOutcome Run(StageContext& ctx) override {
     StageOutcome out = NewOutcome(ctx, MethodKind::kHil);
-    if (ctx.flier == nullptr) throw std::runtime_error("stage '" + ctx.stage.name + "' needs a rig, and none is attached");
+    if (ctx.stations.empty()) throw std::runtime_error("stage '" + ctx.stage.name + "' needs a rig, and none is attached");
     std::vector<std::pair<std::string, Eigen::VectorXd>> points;
     if (source_ == "named") {
       for (std::size_t i = 0; i < named_.size(); ++i) points.emplace_back(named_labels_[i], named_[i]);
@@ -110,20 +114,15 @@ class HilStage final : public Method {
       }
     }
     const auto stored = ctx.sink.StoredHilPointIndices(ctx.stage_id);
+    std::vector<std::pair<std::size_t, Eigen::VectorXd>> todo;
+    for (std::size_t i = 0; i < points.size(); ++i)
+      if (std::find(stored.begin(), stored.end(), static_cast<std::int64_t>(i)) == stored.end()) todo.emplace_back(i, points[i].second);
     std::int64_t pass = 0, fail = 0, faults = 0, agree = 0, judged = 0;
-    JsonWriter runs;
-    runs.BeginArray();
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      if (ctx.stop.load()) break;
-      if (std::find(stored.begin(), stored.end(), static_cast<std::int64_t>(i)) != stored.end()) continue;
+    std::int64_t done = static_cast<std::int64_t>(points.size() - todo.size());
+    std::map<std::size_t, std::string> run_rows;  // the summary's runs, in point order
+    // One record per point, stored as its station hands it over (under the queue's lock).
+    auto store = [&](std::size_t i, HilRunRecord& run) {
       const Eigen::VectorXd& u = points[i].second;
-      HilRunRecord run = ctx.flier->Fly(u, plan_);
-      if (ctx.stop.load()) break;  // a run cut short by a stop is no rig fault: --resume flies the point
-      if (run.verdict == HilVerdict::kRigFault) {
-        log::Warn("hil: rig fault at " + points[i].first + " (" + run.fault + "), retrying once");
-        run = ctx.flier->Fly(u, plan_);
-        if (ctx.stop.load()) break;
-      }
       run.point_index = static_cast<std::int64_t>(i);
       run.point_label = points[i].first;
       run.params.assign(u.data(), u.data() + u.size());
@@ -143,10 +142,19 @@ class HilStage final : public Method {
         (run.verdict == HilVerdict::kPass ? pass : fail) += 1;
         agree += (run.verdict == HilVerdict::kPass) == m.pass ? 1 : 0;
       }
-      runs.BeginObject().Key("point").String(run.point_label).Key("verdict").String(ToString(run.verdict));
-      runs.Key("margin").Number(run.margin).Key("model_pass").Bool(m.pass).Key("model_margin").Number(m.min_margin).EndObject();
-      if (ctx.progress) ctx.progress(ctx.stage.name, static_cast<std::int64_t>(i + 1), static_cast<std::int64_t>(points.size()));
-    }
+      JsonWriter row;
+      row.BeginObject().Key("point").String(run.point_label).Key("verdict").String(ToString(run.verdict));
+      row.Key("margin").Number(run.margin).Key("model_pass").Bool(m.pass).Key("model_margin").Number(m.min_margin);
+      row.Key("station").String(run.station).EndObject();
+      run_rows[i] = row.str();
+      ++done;
+      if (ctx.progress) ctx.progress(ctx.stage.name, done, static_cast<std::int64_t>(points.size()));
+    };
+    const auto timeout = std::chrono::milliseconds(static_cast<long long>(ctx.campaign.rig.stations_down_timeout_s * 1000.0));
+    const StationsOutcome flown = FlyOnStations(ctx.stations, todo, plan_, timeout, ctx.stop, store);
+    JsonWriter runs;
+    runs.BeginArray();
+    for (const auto& [i, row] : run_rows) runs.Raw(row);
     runs.EndArray();
     JsonWriter w;
     w.BeginObject().Key("flown").Int(pass + fail + faults).Key("passed").Int(pass).Key("failed").Int(fail);
@@ -158,11 +166,22 @@ class HilStage final : public Method {
       w.Key("chernoff_accuracy").Number(prob::ChernoffAccuracy(judged, 1.0 - ctx.campaign.confidence));
     }
     w.Key("runs").Raw(runs.str());
+    w.Key("stations").BeginArray();
+    for (const StationTally& t : flown.stations) {
+      // No wall times here: a stage's summary is the same for the same results (the runs'
+      // wall_s are in their details).
+      w.BeginObject().Key("name").String(t.name).Key("points").Int(t.points).Key("rig_faults").Int(t.rig_faults).EndObject();
+    }
+    w.EndArray();
     w.EndObject();
     out.summary_json = w.str();
     out.evaluations = pass + fail + faults;
     for (const auto& c : criteria_) out.criteria_pass.emplace_back(c->name(), fail == 0 && faults == 0);
     out.status = ctx.stop.load() ? StageStatus::kInterrupted : StageStatus::kCompleted;
+    // Every station down for the timeout: the points left are stored as rig faults, and the run
+    // ends as a failure naming the stations (the stage is stored failed, its points kept).
+    if (!flown.all_down.empty() && !ctx.stop.load())
+      throw std::runtime_error("hil stage '" + ctx.stage.name + "': " + flown.all_down + "; the points not flown are stored as rig faults");
     return out;
   }
 

@@ -100,7 +100,7 @@ RunResult RunCampaign(const CampaignSpec& campaign, const std::vector<MethodPtr>
     const std::int64_t stage_id = sink.BeginStage(st);
     const auto stored = sink.StoredSampleIndices(stage_id);
     StageContext ctx{campaign, spec, static_cast<int>(i), sink, result.campaign_id, stage_id, model,
-                     options.flier, options.jobs, stop, nullptr,
+                     options.stations, options.jobs, stop, nullptr,
                      std::set<std::int64_t>(stored.begin(), stored.end()), result.stages,
                      role == ShardRole::kSplit ? options.shard : ShardSpec{}};
     const std::int64_t planned = method.PlannedEvaluations();

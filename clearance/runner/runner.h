@@ -19,7 +19,7 @@ struct RunOptions {
   bool resume = false;            ///< continue the newest stored run of the same campaign text
   const std::atomic<bool>* stop = nullptr;  ///< set asynchronously (Ctrl-C) to stop cleanly
   ProgressFn progress;            ///< progress callback (may be empty)
-  PointFlier* flier = nullptr;    ///< flies hil points on the rig (may be null)
+  std::vector<RigStation> stations;  ///< the rig stations that fly hil points (empty: no rig)
   ShardSpec shard;                ///< run only this shard's share (docs/cluster.md); inactive = all
   /// `clearance merge`: instead of running a kSplit or kWhole stage, import(stage index, stored
   /// stage id) copies the shards' results into the sink (a whole stage's final status, summary

@@ -457,6 +457,40 @@ TEST(CompareHil, VerdictChangesAtTheSamePointAreRegressions) {
   EXPECT_NE(r["regressions"][1].get<std::string>().find("deadline miss"), std::string::npos);
 }
 
+TEST(CompareHil, StationsAreProvenanceNotADifference) {
+  // GIVEN the same hil points, flown on one rig and on two stations (other rig.stations and
+  // domain in the text, other station names in the records)
+  TempDir t;
+  const std::string one = std::string(kText) + "rig:\n  mode: local\n  domain: 30\n  plant_rate_hz: 200\n";
+  const std::string two = std::string(kText) +
+                          "rig:\n  mode: local\n  plant_rate_hz: 200\n  stations:\n    - {name: a}\n    - {name: b}\n";
+  const std::string faster = std::string(kText) + "rig:\n  mode: local\n  plant_rate_hz: 400\n  stations: [{name: a}]\n";
+  auto points = [](const std::string& sa, const std::string& sb) {
+    std::vector<HilRunRecord> v = {Hil(0, 0.1, HilVerdict::kPass, 0.3), Hil(1, 0.2, HilVerdict::kFail, -0.1)};
+    v[0].station = sa;
+    v[1].station = sb;
+    return v;
+  };
+  Store(t.File("one.db"), one, {HilStage(points("rig", "rig"))});
+  Store(t.File("two.db"), two, {HilStage(points("b", "a"))});
+  Store(t.File("faster.db"), faster, {HilStage(points("a", "a"))});
+  // WHEN they are compared
+  json r = Compare(t.File("one.db"), t.File("two.db"));
+  // THEN they are the same campaign, the stations listed as provenance, no regression
+  EXPECT_TRUE(r["comparable"].get<bool>()) << r["campaign"].dump(2);
+  ASSERT_EQ(r["campaign"]["differences"].size(), 2u) << r["campaign"].dump(2);
+  for (const auto& d : r["campaign"]["differences"]) EXPECT_TRUE(d.value("provenance", false)) << d.dump();
+  EXPECT_EQ(r["campaign"]["differences"][0]["key"], "rig.stations");
+  EXPECT_EQ(r["campaign"]["differences"][1]["key"], "rig.domain");
+  EXPECT_NE(r["campaign"]["message"].get<std::string>().find("flown on other rig stations"), std::string::npos);
+  EXPECT_TRUE(r["regressions"].empty()) << r["regressions"].dump(2);
+  EXPECT_EQ(CompareExitCode(r, true), 0);
+  // and a rig that flies differently (another plant rate) is still another campaign
+  r = Compare(t.File("two.db"), t.File("faster.db"));
+  EXPECT_FALSE(r["comparable"].get<bool>());
+  EXPECT_EQ(r["campaign"]["differences"][0]["key"], "rig");
+}
+
 TEST(CompareCampaigns, OnlyTheControlLawMayDiffer) {
   TempDir t;
   std::string law = kText;

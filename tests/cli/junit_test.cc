@@ -228,6 +228,7 @@ TEST(JUnit, HilStageHasACasePerFlownPoint) {
       r.model_pass = false;
       r.model_margin = -0.125;
       r.fault = fault;
+      r.station = i == 2 ? "bench-b" : "bench-a";
       store.WriteHilRun(h.stage_id, r);
     };
     run(0, 30, HilVerdict::kPass, 0.25, "");
@@ -243,13 +244,17 @@ TEST(JUnit, HilStageHasACasePerFlownPoint) {
   WriteJUnit(file, h.spec, h.result, tm, db);
   EXPECT_EQ(Validate(file, t.File("log")), 0) << Slurp(t.File("log"));
   const std::string xml = Slurp(file);
+  // The station is provenance (system-out), not part of the case name.
   EXPECT_EQ(CaseXml(xml, "junit-grid.hil", "point 0 worst:grid#10"),
-            "<testcase classname=\"junit-grid.hil\" name=\"point 0 worst:grid#10\" time=\"1.000\"/>");
+            "<testcase classname=\"junit-grid.hil\" name=\"point 0 worst:grid#10\" time=\"1.000\">\n"
+            "      <system-out>station: bench-a</system-out>\n    </testcase>");
   const std::string fail = CaseXml(xml, "junit-grid.hil", "point 1 worst:grid#11");
   EXPECT_NE(fail.find("message=\"fails on the rig with margin -0.5 (linear model: fail, margin -0.125) at "
-                      "tilt_deg=45 deg, M_w_scale=2.5\""), std::string::npos) << fail;
+                      "tilt_deg=45 deg, M_w_scale=2.5 (station bench-a)\""), std::string::npos) << fail;
   const std::string fault = CaseXml(xml, "junit-grid.hil", "point 2 worst:grid#12");
   EXPECT_NE(fault.find("<error type=\"RigFault\" message=\"rig fault: plant deadline missed 3 times"), std::string::npos) << fault;
+  EXPECT_NE(fault.find("(station bench-b)"), std::string::npos) << fault;
+  EXPECT_NE(fault.find("<system-out>station: bench-b</system-out>"), std::string::npos) << fault;
   const std::string crit = CaseXml(xml, "junit-grid.hil", "stable");
   EXPECT_NE(crit.find("1 of 3 points fail on the rig: point 1"), std::string::npos) << crit;
 }

@@ -9,7 +9,9 @@
 #      single-process run of the same campaign row by row (db_digest) and for `clearance compare`;
 #   2. the same with shard 1 killed mid-run (`scancel --signal=KILL JOB_1.0`, the shard's srun
 #      step): the task requeues itself, resumes, and the merged database is still identical;
-#   3. bad shard arguments (0/0, 5/4, -1/3) exit 2.
+#   3. bad shard arguments (0/0, 5/4, -1/3) exit 2;
+#   4. the rig stations as a licence (Licenses=rig:1, `submit --rig-licence rig`): the merge job,
+#      which flies the hil stage, waits (Reason=Licenses) while another job holds the licence.
 # Exit 0 pass, 1 fail, 77 skipped (not root, no namespaces, slurm-wlm/munge not installed).
 # Every wait is bounded; the trap always tears the cluster down.
 set -uo pipefail
@@ -135,6 +137,28 @@ fi
 restarts="$(sl scontrol show job "${J}_1" 2>/dev/null | sed -n 's/.*Restarts=\([0-9]*\).*/\1/p' | head -1)"
 if [ "$restarts" = 1 ]; then pass "scontrol: shard 1 Restarts=1"; else fail "shard 1 Restarts='$restarts'"; fi
 check_merged "$work/m2.db" "case 2"
+
+# --- 4. the rig stations as a licence ----------------------------------------------------------------
+# The test cluster has Licenses=rig:1. A job holding the licence (as a campaign flying the lab's
+# one station would) keeps the merge job, which flies the hil stage, pending with Reason=Licenses
+# until the licence is free; then it flies and the result is the single run's.
+say "case 4: the rig licence"
+B="$(sl sbatch --parsable -L rig:1 -o /dev/null --wrap 'sleep 240')"
+out="$(sl "$exe" submit "$work/campaign.yaml" --slurm --shards 1 --partition rig -j 1 --db "$work/m4.db" --rig-licence rig 2>"$work/submit.err")" ||
+  { fail "submit with --rig-licence"; cat "$work/submit.err"; }
+if grep -qx "#SBATCH --licenses=rig:1" "$work/m4.db.shards/merge.sbatch"; then pass "merge.sbatch asks for rig:1"
+else fail "merge.sbatch asks for no licence"; cat "$work/m4.db.shards/merge.sbatch"; fi
+M="$(sed -n 's/^merge job \([0-9]*\) .*/\1/p' <<<"$out")"
+held=0
+for _ in $(seq 1 240); do  # until the array is done and the merge job waits for the licence (bounded, 120 s)
+  if [ "$(sl squeue -h -j "$M" -o '%T %r' 2>/dev/null)" = "PENDING Licenses" ]; then held=1; break; fi
+  sleep 0.5
+done
+[ "$held" = 1 ] && pass "merge job $M pending with Reason=Licenses while the licence is held" ||
+  { fail "merge job $M never waited for the licence"; sl squeue; }
+sl scancel "$B"
+if wait_idle 300; then pass "the merge job ran once the licence was free"; else fail "jobs not finished after 300 s"; fi
+check_merged "$work/m4.db" "case 4"
 
 # --- 3. bad shard arguments ------------------------------------------------------------------------
 for bad in 0/0 5/4 -1/3; do

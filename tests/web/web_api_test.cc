@@ -231,8 +231,11 @@ TEST_F(WebApiTest, HilRunListAndOneRunWithItsTrace) {
   ASSERT_EQ(list["items"].size(), 2u);
   EXPECT_EQ(list["items"][0]["id"], ids_.hil_run);
   EXPECT_EQ(list["items"][0]["verdict"], "fail");
+  EXPECT_EQ(list["items"][0]["station"], "bench-a");  // the rig station that flew it
+  EXPECT_EQ(list["items"][1]["station"], "bench-b");
   const json run = GetJson("/api/v1/hil-runs/" + std::to_string(ids_.hil_run));
   EXPECT_EQ(run["point_label"], "worst:grid#19");
+  EXPECT_EQ(run["station"], "bench-a");
   EXPECT_EQ(run["trace"]["channels"], json::array({"theta_rad", "q_rad_s"}));
   ASSERT_EQ(run["trace"]["time_s"].size(), 50u);
   EXPECT_NEAR(run["trace"]["values"]["theta_rad"][49].get<double>(), 0.49, 1e-12);

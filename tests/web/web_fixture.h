@@ -172,6 +172,7 @@ inline DemoIds FillDemo(clearance::ResultSink& store) {
     r.verdicts = {{k != 0, r.margin}};
     r.model_pass = k != 0;
     r.model_margin = k == 0 ? -2.4 : 0.6;
+    r.station = k == 0 ? "bench-a" : "bench-b";
     r.channel_names = {"theta_rad", "q_rad_s"};
     for (int step = 0; step < 50; ++step)
       r.trace.push_back({step, 0.01 * step, {0.01 * step, 0.5}});

@@ -111,6 +111,9 @@ TEST(WebPageTest, DashboardDrawsTheBoxesTheApiReturned) {
                      "\" data-channel-count=\"2\""),
             std::string::npos);
   EXPECT_NE(dom.find("demo"), std::string::npos);
+  // The HIL table names the station of each point.
+  EXPECT_NE(dom.find("<td class=\"station\">bench-a</td>"), std::string::npos);
+  EXPECT_NE(dom.find("<td class=\"station\">bench-b</td>"), std::string::npos);
 
   // Screenshot for a person to look at.
   const char* bin = std::getenv("CLEARRIG_BINARY_DIR");

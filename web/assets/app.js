@@ -367,9 +367,11 @@ function samplesPanel(s) {
 // ---------- HIL runs ----------
 function hilPanel(list) {
   const trace = el('div');
+  // The station column only when a station is named (runs stored before stations have none).
+  const stations = list.items.some(r => r.station);
   const table = el('table', {},
       el('tr', {}, el('th', {}, 'point'), el('th', {}, 'rig'), el('th', {}, 'margin'), el('th', {}, 'model'),
-         el('th', {}, 'agree')));
+         el('th', {}, 'agree'), ...(stations ? [el('th', {}, 'station')] : [])));
   const open = (run, tr) => {
     for (const r of table.querySelectorAll('tr')) r.classList.remove('selected');
     tr.classList.add('selected');
@@ -381,7 +383,8 @@ function hilPanel(list) {
     const tr = el('tr', { class: 'clickable', 'data-run': run.id },
         el('td', {}, run.point_label || '#' + run.point_index), el('td', {}, run.verdict),
         el('td', {}, fmt(run.margin)), el('td', {}, run.model.pass ? 'pass' : 'fail'),
-        el('td', {}, run.agreement === null ? '–' : run.agreement ? 'yes' : 'NO'));
+        el('td', {}, run.agreement === null ? '–' : run.agreement ? 'yes' : 'NO'),
+        ...(stations ? [el('td', { class: 'station' }, run.station || '–')] : []));
     tr.addEventListener('click', () => open(run, tr));
     table.append(tr);
     if (!first) first = () => open(run, tr);
@@ -415,7 +418,8 @@ function tracePlot(run) {
   });
   for (const sw of legend.querySelectorAll('.swatch')) sw.style.background = sw.dataset.color;
   return el('div', {}, el('div', { class: 'muted' },
-      `run ${run.id}: ${run.point_label} · rig ${run.verdict}` + (run.fault ? ` (${run.fault})` : '')), ...plots, legend);
+      `run ${run.id}: ${run.point_label} · rig ${run.verdict}` + (run.station ? ` on station ${run.station}` : '') +
+      (run.fault ? ` (${run.fault})` : '')), ...plots, legend);
 }
 
 // ---------- start ----------

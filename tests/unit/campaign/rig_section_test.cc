@@ -139,5 +139,60 @@ TEST(RigSection, mode_inprocess_is_a_lockstep_rig_and_refuses_real_time_at_the_s
   }
 }
 
+TEST(RigSection, stations_are_parsed_with_the_section_defaults_and_paths_from_the_campaign_file) {
+  // GIVEN three stations: two local (one with a fixed domain), one attached with a profile and
+  // a security directory relative to the campaign file
+  const CampaignSpec spec = ParseCampaign(WithRig("  mode: local\n  stations_down_timeout_s: 20\n  stations:\n"
+                                                  "    - {name: bench-a}\n"
+                                                  "    - {name: bench-b, domain: 42}\n"
+                                                  "    - {name: fc.1, mode: attach, profile: lab/p.xml, security: /pki}\n"),
+                                          "/lab/campaigns/c.yaml");
+  const RigSection& r = spec.rig;
+  ASSERT_EQ(r.stations.size(), 3u);
+  EXPECT_EQ(r.stations_down_timeout_s, 20.0);
+  EXPECT_EQ(r.stations[0].name, "bench-a");
+  EXPECT_EQ(r.stations[0].domain, -1);  // leased when the rig starts
+  EXPECT_EQ(r.stations[1].domain, 42);
+  EXPECT_EQ(r.stations[2].domain, 0);   // attach: DDS's default domain
+  EXPECT_EQ(r.stations[2].profile, "/lab/campaigns/lab/p.xml");
+  EXPECT_EQ(r.stations[2].security, "/pki");
+  // THEN each station flies with the section's settings, its own mode and domain
+  const RigSection a = r.ForStation(0), c = r.ForStation(2);
+  EXPECT_EQ(a.mode, RigMode::kLocal);
+  EXPECT_EQ(c.mode, RigMode::kAttach);
+  EXPECT_EQ(c.domain, 0);
+  EXPECT_TRUE(c.stations.empty());
+  EXPECT_EQ(c.plant_rate_hz, r.plant_rate_hz);
+  // and without stations there are none (one rig, the section)
+  EXPECT_TRUE(ParseCampaign(WithRig("  mode: local\n"), "c.yaml").rig.stations.empty());
+}
+
+TEST(RigSection, bad_stations_name_the_entry_and_line) {
+  struct Case { std::string rig, field, expect; };
+  const std::vector<Case> cases = {
+      {"  stations:\n    - {name: a, domain: 41}\n    - {name: b, domain: 41}\n", "rig.stations[1].domain", "another station's"},
+      {"  stations:\n    - {name: a, mode: attach}\n    - {name: b, mode: attach}\n", "rig.stations[1]", "DDS domain 0 is another station's"},
+      {"  stations:\n    - {name: a}\n    - {name: a}\n", "rig.stations[1].name", "named twice"},
+      {"  stations:\n    - {name: a, domian: 4}\n", "rig.stations[0]", "unknown key 'domian'"},
+      {"  stations:\n    - {name: 'a b'}\n", "rig.stations[0].name", "letters, digits"},
+      {"  stations:\n    - {domain: 4}\n", "rig.stations[0]", "name"},
+      {"  stations: []\n", "rig.stations", "non-empty list"},
+      {"  domain: 40\n  stations:\n    - {name: a}\n", "rig.domain", "its own domain"},
+      {"  stations:\n    - {name: a, mode: inprocess, profile: p.xml}\n", "rig.stations[0].profile", "no DDS"},
+      {"  stations_down_timeout_s: 0\n", "rig.stations_down_timeout_s", "0 < stations_down_timeout_s"},
+  };
+  for (const auto& c : cases) {
+    try {
+      (void)ParseCampaign(WithRig(c.rig), "bad.yaml");
+      ADD_FAILURE() << "accepted: " << c.rig;
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.rfind("bad.yaml:", 0), 0u) << msg;
+      EXPECT_EQ(e.field().rfind(c.field, 0), 0u) << msg;
+      EXPECT_NE(msg.find(c.expect), std::string::npos) << msg;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace clearance

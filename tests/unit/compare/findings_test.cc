@@ -110,10 +110,10 @@ TEST(Findings, MuPeaksAreTheLargestFiniteUpperPerCurve) {
 
 TEST(Findings, FailedHilRunsLowestMarginFirst) {
   StoredStage st;
-  st.hil_runs = {{1, 0, "a", {}, "fail", -0.1, false, 0, ""},
-                 {2, 1, "b", {}, "rig_fault", kNaN, true, 0, "silent"},
-                 {3, 2, "c", {}, "fail", -0.7, false, 0, ""},
-                 {4, 3, "d", {}, "pass", 0.2, true, 0, ""}};
+  st.hil_runs = {{1, 0, "a", {}, "fail", -0.1, false, 0, "", "rig"},
+                 {2, 1, "b", {}, "rig_fault", kNaN, true, 0, "silent", "rig"},
+                 {3, 2, "c", {}, "fail", -0.7, false, 0, "", "rig"},
+                 {4, 3, "d", {}, "pass", 0.2, true, 0, "", "rig"}};
   const auto bad = FailedHilRuns(st);
   ASSERT_EQ(bad.size(), 2u);
   EXPECT_EQ(bad[0]->id, 3);
