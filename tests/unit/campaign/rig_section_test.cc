@@ -95,7 +95,7 @@ TEST(RigSection, every_key_is_parsed_into_the_typed_section) {
 }
 
 TEST(RigSection, bad_rig_sections_name_the_field_and_line) {
-  struct Case { std::string rig, expect; };
+  struct Case { std::string rig, expect, field = "rig"; };  // field: the error's field starts with it
   const std::vector<Case> cases = {
       {"  plant_rate: 100\n", "unknown key 'plant_rate'"},
       {"  mode: remote\n", "mode"},
@@ -109,6 +109,17 @@ TEST(RigSection, bad_rig_sections_name_the_field_and_line) {
       {"  sensors: {theta: {delay_steps: 65}}\n", "delay_steps"},
       {"  faults: [{kind: frame_drop}, {kind: frame_drop}, {kind: frame_drop}, {kind: frame_drop}, {kind: frame_drop},"
        " {kind: frame_drop}, {kind: frame_drop}, {kind: frame_drop}, {kind: frame_drop}]\n", "at most 8 faults"},
+      // rig stations (docs/hil.md "Several rig stations")
+      {"  stations:\n    - {name: a, domain: 41}\n    - {name: b, domain: 41}\n", "another station's", "rig.stations[1].domain"},
+      {"  stations:\n    - {name: a, mode: attach}\n    - {name: b, mode: attach}\n", "DDS domain 0 is another station's", "rig.stations[1]"},
+      {"  stations:\n    - {name: a}\n    - {name: a}\n", "named twice", "rig.stations[1].name"},
+      {"  stations:\n    - {name: a, domian: 4}\n", "unknown key 'domian'", "rig.stations[0]"},
+      {"  stations:\n    - {name: 'a b'}\n", "letters, digits", "rig.stations[0].name"},
+      {"  stations:\n    - {domain: 4}\n", "name", "rig.stations[0]"},
+      {"  stations: []\n", "non-empty list", "rig.stations"},
+      {"  domain: 40\n  stations:\n    - {name: a}\n", "its own domain", "rig.domain"},
+      {"  stations:\n    - {name: a, mode: inprocess, profile: p.xml}\n", "no DDS", "rig.stations[0].profile"},
+      {"  stations_down_timeout_s: 0\n", "0 < stations_down_timeout_s", "rig.stations_down_timeout_s"},
   };
   const int rig_line = static_cast<int>(std::count(kCampaign, kCampaign + std::strlen(kCampaign), '\n')) + 1;
   for (const auto& c : cases) {
@@ -120,7 +131,7 @@ TEST(RigSection, bad_rig_sections_name_the_field_and_line) {
       EXPECT_EQ(msg.rfind("bad.yaml:", 0), 0u) << msg;
       EXPECT_NE(msg.find(c.expect), std::string::npos) << msg;
       EXPECT_GT(e.line(), rig_line) << msg;  // inside the rig section
-      EXPECT_NE(e.field().find("rig"), std::string::npos) << msg;
+      EXPECT_EQ(e.field().rfind(c.field, 0), 0u) << msg;
     }
   }
 }
@@ -165,33 +176,6 @@ TEST(RigSection, stations_are_parsed_with_the_section_defaults_and_paths_from_th
   EXPECT_EQ(c.plant_rate_hz, r.plant_rate_hz);
   // and without stations there are none (one rig, the section)
   EXPECT_TRUE(ParseCampaign(WithRig("  mode: local\n"), "c.yaml").rig.stations.empty());
-}
-
-TEST(RigSection, bad_stations_name_the_entry_and_line) {
-  struct Case { std::string rig, field, expect; };
-  const std::vector<Case> cases = {
-      {"  stations:\n    - {name: a, domain: 41}\n    - {name: b, domain: 41}\n", "rig.stations[1].domain", "another station's"},
-      {"  stations:\n    - {name: a, mode: attach}\n    - {name: b, mode: attach}\n", "rig.stations[1]", "DDS domain 0 is another station's"},
-      {"  stations:\n    - {name: a}\n    - {name: a}\n", "rig.stations[1].name", "named twice"},
-      {"  stations:\n    - {name: a, domian: 4}\n", "rig.stations[0]", "unknown key 'domian'"},
-      {"  stations:\n    - {name: 'a b'}\n", "rig.stations[0].name", "letters, digits"},
-      {"  stations:\n    - {domain: 4}\n", "rig.stations[0]", "name"},
-      {"  stations: []\n", "rig.stations", "non-empty list"},
-      {"  domain: 40\n  stations:\n    - {name: a}\n", "rig.domain", "its own domain"},
-      {"  stations:\n    - {name: a, mode: inprocess, profile: p.xml}\n", "rig.stations[0].profile", "no DDS"},
-      {"  stations_down_timeout_s: 0\n", "rig.stations_down_timeout_s", "0 < stations_down_timeout_s"},
-  };
-  for (const auto& c : cases) {
-    try {
-      (void)ParseCampaign(WithRig(c.rig), "bad.yaml");
-      ADD_FAILURE() << "accepted: " << c.rig;
-    } catch (const InputError& e) {
-      const std::string msg = e.what();
-      EXPECT_EQ(msg.rfind("bad.yaml:", 0), 0u) << msg;
-      EXPECT_EQ(e.field().rfind(c.field, 0), 0u) << msg;
-      EXPECT_NE(msg.find(c.expect), std::string::npos) << msg;
-    }
-  }
 }
 
 }  // namespace
