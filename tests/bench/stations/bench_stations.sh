@@ -47,13 +47,15 @@ campaign() {
 }
 
 # CPU ticks of every rig node by its --domain, sampled until $1 exits; prints "domain ticks".
+# The nodes are children of clearance, itself the child of timeout ($1).
 sample_nodes() {
-  local run=$1
+  local run=$1 cl
   declare -A last
   while kill -0 "$run" 2>/dev/null; do
-    for p in $(pgrep -P "$run" -x rig-plant; pgrep -P "$run" -x rig-scas); do
+    cl="$(pgrep -P "$run" -x clearance | head -1 || true)"
+    for p in $( [ -n "$cl" ] && { pgrep -P "$cl" -x rig-plant; pgrep -P "$cl" -x rig-scas; } ); do
       local dom st
-      dom="$(tr '\0' ' ' < "/proc/$p/cmdline" 2>/dev/null | sed -n 's/.*--domain \([0-9]*\).*/\1/p')" || continue
+      dom="$( { tr '\0' ' ' < "/proc/$p/cmdline"; } 2>/dev/null | sed -n 's/.*--domain \([0-9]*\).*/\1/p')" || continue
       st="$(cut -d' ' -f14,15 "/proc/$p/stat" 2>/dev/null)" || continue
       [ -n "$dom" ] && [ -n "$st" ] && last["$p"]="$dom $(( ${st% *} + ${st#* } ))"
     done
@@ -71,12 +73,14 @@ for set in $(seq 1 "$SETS"); do
     campaign "$c" "$n"
     rm -f "$db"
     t0=$(date +%s.%N)
-    read -r cu0 cs0 < <(times | tail -1 | awk '{gsub(/[ms]/, " "); print $1 * 60 + $2, $3 * 60 + $4}')
+    times > "$WORK/times"  # in this shell (a pipe or $(...) would report a subshell's children)
+    read -r cu0 cs0 < <(tail -1 "$WORK/times" | awk '{gsub(/[ms]/, " "); print $1 * 60 + $2, $3 * 60 + $4}')
     timeout 600 "$CL" run "$c" --db "$db" --quiet > "$WORK/s$set-n$n.log" 2>&1 & run=$!
     sample_nodes "$run" > "$WORK/s$set-n$n.cpu"
     wait "$run" || { tail "$WORK/s$set-n$n.log"; echo "bench_stations: run failed" >&2; exit 1; }
     t1=$(date +%s.%N)
-    read -r cu1 cs1 < <(times | tail -1 | awk '{gsub(/[ms]/, " "); print $1 * 60 + $2, $3 * 60 + $4}')
+    times > "$WORK/times"
+    read -r cu1 cs1 < <(tail -1 "$WORK/times" | awk '{gsub(/[ms]/, " "); print $1 * 60 + $2, $3 * 60 + $4}')
     stored="$(sqlite3 "$db" "SELECT count(*) FROM hil_runs WHERE verdict != 'rig_fault'")"
     [ "$stored" = "$POINTS" ] || { echo "bench_stations: $stored of $POINTS points flown" >&2; exit 1; }
     wall="$(echo "$t1 - $t0" | bc -l)"
