@@ -339,6 +339,7 @@ CampaignRig::CampaignRig(const clearance::CampaignSpec& spec, RigSettings settin
   co.node_timeout = std::chrono::milliseconds(static_cast<long long>(settings.node_timeout_s * 1000));
   co.progress_timeout = std::chrono::milliseconds(static_cast<long long>(settings.progress_timeout_s * 1000));
   co.stop = options.stop;
+  const auto t_start = std::chrono::steady_clock::now();  // the rig's start-up time, logged below
   client_ = std::make_unique<RigClient>(co);
   auto port = std::make_unique<DdsRunPort>(*client_, co.node_timeout);
   DdsRunPort* dds_port = port.get();
@@ -364,8 +365,12 @@ CampaignRig::CampaignRig(const clearance::CampaignSpec& spec, RigSettings settin
   if (!up)
     throw std::runtime_error("rig: rig-plant and rig-scas did not appear on DDS domain " + std::to_string(domain_) + " within " +
                              std::to_string(settings.node_timeout_s) + " s" + (settings.attach() ? " (mode: attach)" : ""));
+  // Driver participant, node processes (local), discovery, DDS-Security handshakes and both
+  // nodes READY: the rig's start-up time (docs/benchmarks.md, secure vs plain).
+  char took[32];
+  std::snprintf(took, sizeof(took), "%.2f", std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
   clearance::log::Info(std::string("rig: ") + (settings.attach() ? "attached to the rig" : "local rig-plant and rig-scas up") +
-                       " on DDS domain " + std::to_string(domain_));
+                       " on DDS domain " + std::to_string(domain_) + " after " + took + " s");
 }
 
 CampaignRig::~CampaignRig() {

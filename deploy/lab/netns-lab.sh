@@ -3,8 +3,9 @@
 #   plant  (real-time PC: rig-plant)        SUBNET.1
 #   fc     (flight computer: rig-scas)      SUBNET.2
 #   ws     (workstation: clearance run, the discovery server, clearance serve)  SUBNET.3
-# joined by a bridge that lives in a fourth namespace, so nothing is added to this machine's own
-# network. The subnet exists only inside these namespaces; links have MTU 1500 and multicast off.
+#   rogue  (only with CLEARRIG_LAB_ROGUE=1: a stranger's laptop on the lab network) SUBNET.4
+# joined by a bridge that lives in a namespace of its own, so nothing is added to this machine's
+# own network. The subnet exists only inside these namespaces; links have MTU 1500 and multicast off.
 #
 #   deploy/lab/netns-lab.sh up | down | status
 #   deploy/lab/netns-lab.sh exec HOST CMD...   run CMD on HOST with its lab environment
@@ -12,7 +13,8 @@
 #   deploy/lab/netns-lab.sh addr HOST          print HOST's address
 #
 # Environment: CLEARRIG_LAB_NAME (namespace prefix, default "crlab"), CLEARRIG_LAB_SUBNET (first
-# three octets, default 10.77.77), CLEARRIG_LAB_DISCOVERY (server (default) | peers). `exec`
+# three octets, default 10.77.77), CLEARRIG_LAB_DISCOVERY (server (default) | peers),
+# CLEARRIG_LAB_ROGUE (1: a fourth host, rogue, that is no peer of the rig's hosts). `exec`
 # sets CLEARRIG_LAB_INTERFACE to HOST's address and, for the discovery mode, either
 # CLEARRIG_DISCOVERY_SERVER=<ws>:11811 or CLEARRIG_LAB_PEERS=<the other hosts>. Needs root
 # (CAP_NET_ADMIN); exit 77 when it cannot create namespaces.
@@ -23,12 +25,14 @@ SUBNET="${CLEARRIG_LAB_SUBNET:-10.77.77}"
 DISCOVERY="${CLEARRIG_LAB_DISCOVERY:-server}"
 DS_PORT="${CLEARRIG_LAB_DS_PORT:-11811}"
 HOSTS=(plant fc ws)
+RIG_HOSTS=(plant fc ws)  # each other's static peers; rogue is not one of them
+[ "${CLEARRIG_LAB_ROGUE:-0}" = 1 ] && HOSTS+=(rogue)
 BR="${NAME}-br"
 
 die() { echo "netns-lab: $*" >&2; exit 2; }
 ns() { echo "${NAME}-$1"; }
 index() {
-  case "$1" in plant) echo 1 ;; fc) echo 2 ;; ws) echo 3 ;; *) die "unknown host '$1' (plant, fc, ws)" ;; esac
+  case "$1" in plant) echo 1 ;; fc) echo 2 ;; ws) echo 3 ;; rogue) echo 4 ;; *) die "unknown host '$1' (plant, fc, ws, rogue)" ;; esac
 }
 addr() { echo "${SUBNET}.$(index "$1")"; }
 exists() { ip netns list 2>/dev/null | awk '{print $1}' | grep -qx "$1"; }
@@ -52,12 +56,12 @@ up() {
     ip -n "$n" link set lab0 mtu 1500 multicast off up
     ip -n "$n" addr add "$(addr "$h")/24" dev lab0
   done
-  echo "netns-lab: '$NAME' up: plant $(addr plant), fc $(addr fc), ws $(addr ws) (discovery $DISCOVERY)"
+  echo "netns-lab: '$NAME' up: plant $(addr plant), fc $(addr fc), ws $(addr ws)$( [ "${#HOSTS[@]}" -gt 3 ] && echo ", rogue $(addr rogue)") (discovery $DISCOVERY)"
 }
 
 down() {
   local any=0
-  for n in "$BR" "$(ns plant)" "$(ns fc)" "$(ns ws)"; do
+  for n in "$BR" "$(ns plant)" "$(ns fc)" "$(ns ws)" "$(ns rogue)"; do
     if exists "$n"; then
       # Processes left in a namespace keep it alive: end them first.
       for pid in $(ip netns pids "$n" 2>/dev/null); do kill -KILL "$pid" 2>/dev/null || true; done
@@ -82,7 +86,8 @@ status() {
 
 lab_env() {
   local h="$1" others=()
-  for o in "${HOSTS[@]}"; do [ "$o" = "$h" ] || others+=("$(addr "$o")"); done
+  # The rig's hosts are each other's peers; the rogue knows them (it has read the lab's wiki).
+  for o in "${RIG_HOSTS[@]}"; do [ "$o" = "$h" ] || others+=("$(addr "$o")"); done
   echo "CLEARRIG_LAB_INTERFACE=$(addr "$h")"
   if [ "$DISCOVERY" = peers ]; then
     (IFS=,; echo "CLEARRIG_LAB_PEERS=${others[*]}")

@@ -26,8 +26,8 @@
 #      offset interval (docs/icd.md) holds +5000 s across the lab and 0 on the loopback rig;
 #   8. secure: DDS-Security (deploy/security/make-pki.sh, static peers discovery): the nodes and
 #      the workstation with their identities give the loopback verdicts; a participant without
-#      a certificate on the workstation discovers the rig's participants but none of their
-#      endpoints.
+#      a certificate, on a fourth host of its own (rogue, CLEARRIG_LAB_ROGUE=1) and on the
+#      workstation, discovers the rig's participants but none of their endpoints.
 # Needs root (CAP_NET_ADMIN) and strace: without them it prints SKIPPED and exits 77. Always
 # tears its namespaces down (trap), also on failure.
 #   tests/lab/lab_rig_test.sh CLEARANCE RIG_PLANT RIG_SCAS SOURCE_DIR WORK_DIR [case...]
@@ -35,6 +35,7 @@ set -euo pipefail
 CLEARANCE="$1"; PLANT="$2"; SCAS="$3"; SRC="$4"; WORK="$5"; shift 5
 CASES=("$@"); [ ${#CASES[@]} -gt 0 ] || CASES=(verdicts strace linkdown dsrestart scasrestart tracedrop clockskew secure)
 export CLEARRIG_LAB_NAME="crl$$"
+export CLEARRIG_LAB_ROGUE=1  # a fourth host on the lab network, no peer of the rig's (case secure)
 export CLEARRIG_LAB_SUBNET="10.77.$(( $$ % 200 + 20 ))"
 LAB="$SRC/deploy/lab/netns-lab.sh"
 PROFILE="$SRC/deploy/dds/profiles.xml"
@@ -320,16 +321,22 @@ for c in "${CASES[@]}"; do
       "$LAB" exec plant "$PLANT" --domain "$DOMAIN" "${PLANT_ARGS[@]}" > "$WORK/sec-plant.log" 2>&1 & PIDS+=($!)
       "$LAB" exec fc "$SCAS" --domain "$DOMAIN" --security "$WORK/pki" > "$WORK/sec-scas.log" 2>&1 & PIDS+=($!)
       PLANT_ARGS=()
-      "$LAB" exec ws "$CLEARANCE" self-check --peers --domain "$DOMAIN" --wait 5 --json > "$WORK/sec-rogue.json" 2> "$WORK/sec-rogue.err" ||
-        { cat "$WORK/sec-rogue.err"; fail "secure: self-check --peers without an identity"; }
-      n_ep="$({ grep -o '"topic"' "$WORK/sec-rogue.json" || true; } | wc -l)"
-      [ "$n_ep" = 0 ] || { cat "$WORK/sec-rogue.json"; fail "secure: a participant without a certificate discovered $n_ep rig endpoints across the lab"; }
+      # A stranger on the lab network (host rogue, its own namespace, the rig's addresses as its
+      # peers) and one on the workstation: neither has a certificate, neither sees an endpoint.
+      for h in rogue ws; do
+        "$LAB" exec "$h" "$CLEARANCE" self-check --peers --domain "$DOMAIN" --wait 5 --json > "$WORK/sec-rogue-$h.json" 2> "$WORK/sec-rogue-$h.err" ||
+          { cat "$WORK/sec-rogue-$h.err"; fail "secure: self-check --peers without an identity on $h"; }
+        n_part="$({ grep -o '"guid_prefix"' "$WORK/sec-rogue-$h.json" || true; } | wc -l)"
+        n_ep="$({ grep -o '"topic"' "$WORK/sec-rogue-$h.json" || true; } | wc -l)"
+        [ "$n_ep" = 0 ] || { cat "$WORK/sec-rogue-$h.json"; fail "secure: a participant without a certificate on $h discovered $n_ep rig endpoints across the lab"; }
+        [ "$n_part" -ge 2 ] || { cat "$WORK/sec-rogue-$h.json"; fail "secure: the participant on $h did not even see the rig's participants ($n_part): the check proves nothing"; }
+      done
       "$LAB" exec ws "$CLEARANCE" run "$WORK/sec.yaml" --db "$WORK/sec.db" --security "$WORK/pki" > "$WORK/sec-run.log" 2>&1 &
       finish_run $! sec
       unset CLEARRIG_LAB_DISCOVERY
       diff "$WORK/loopback.txt" "$WORK/sec.txt" || fail "secure: verdicts across the secure lab differ from the loopback rig"
       grep -q "DDS-Security on" "$WORK/sec-plant.log" || fail "secure: rig-plant does not say it runs secure"
-      echo "secure: the 3 points across the secure lab are bit-identical to the loopback rig; without a certificate: 0 rig endpoints"
+      echo "secure: the 3 points across the secure lab are bit-identical to the loopback rig; without a certificate (on host rogue and on ws): the rig's participants, 0 of their endpoints"
       ;;
     *) fail "unknown case '$c'" ;;
   esac

@@ -10,4 +10,4 @@ target_include_directories(test_rig_security PRIVATE ${PROJECT_SOURCE_DIR})
 add_test(NAME security_campaign
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_campaign_test.sh $<TARGET_FILE:clearance>
           $<TARGET_FILE:rig-plant> $<TARGET_FILE:rig-scas> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/security_campaign_work)
-set_tests_properties(security_campaign PROPERTIES LABELS security TIMEOUT 240 SKIP_RETURN_CODE 77)
+set_tests_properties(security_campaign PROPERTIES LABELS security TIMEOUT 480 SKIP_RETURN_CODE 77)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # DDS-Security on whole rigs (issue 17, docs/lab.md "Secure lab"), loopback:
-#   1. the hil points of tests/lab/lab_transition.yaml.in flown on a secure local rig
+#   1. the demo's hil stages (deploy/campaigns/qtw-demo.yaml) flown on a secure local rig
 #      (`clearance run --security DIR`) store verdicts and margins bit-identical to the plain rig,
 #      and every node logs that it runs secure;
 #   2. a participant without a certificate (`clearance self-check --peers` without --security)
@@ -26,23 +26,27 @@ PIDS=()
 cleanup() { for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null || true; done; }
 trap cleanup EXIT
 bash "$SRC/deploy/security/make-pki.sh" "$WORK/pki" > /dev/null
-verdicts() { sqlite3 "$1" "SELECT point_index, verdict, printf('%.17g', margin), printf('%.17g', model_margin) FROM hil_runs ORDER BY point_index"; }
+verdicts() { sqlite3 "$1" "SELECT s.name, r.point_index, r.verdict, printf('%.17g', r.margin), printf('%.17g', r.model_margin), hex(r.verdicts) FROM hil_runs r JOIN stages s ON s.id = r.stage_id ORDER BY s.name, r.point_index"; }
 
-# 1. plain and secure local rigs, same campaign
-sed -e "s/RIG_MODE/local/" -e '/RIG_DOMAIN/d' "$SRC/tests/lab/lab_transition.yaml.in" > "$WORK/c.yaml"
-"$CLEARANCE" run "$WORK/c.yaml" --db "$WORK/plain.db" --quiet > "$WORK/plain.log" 2>&1 || { tail "$WORK/plain.log"; fail "plain run"; }
-"$CLEARANCE" run "$WORK/c.yaml" --db "$WORK/secure.db" --quiet --security "$WORK/pki" > "$WORK/secure.log" 2>&1 ||
+# 1. the demo campaign (deploy/campaigns/qtw-demo.yaml: its hil stages hil_worst and
+#    hil_transition, 6 points, pitch steps, doublets, sweeps) on a plain and on a secure local rig
+cp "$SRC/deploy/campaigns/qtw-demo.yaml" "$WORK/demo.yaml"
+"$CLEARANCE" run "$WORK/demo.yaml" --db "$WORK/plain.db" --quiet -j 2 > "$WORK/plain.log" 2>&1 || { tail "$WORK/plain.log"; fail "plain run"; }
+"$CLEARANCE" run "$WORK/demo.yaml" --db "$WORK/secure.db" --quiet -j 2 --security "$WORK/pki" > "$WORK/secure.log" 2>&1 ||
   { tail -20 "$WORK/secure.log"; fail "secure run"; }
 verdicts "$WORK/plain.db" > "$WORK/plain.txt"
 verdicts "$WORK/secure.db" > "$WORK/secure.txt"
-[ "$(wc -l < "$WORK/plain.txt")" = 3 ] || fail "the plain run stored $(wc -l < "$WORK/plain.txt") points"
+n="$(wc -l < "$WORK/plain.txt")"
+[ "$n" -ge 6 ] || fail "the plain run stored $n hil points, expected the demo's 6"
 grep -q rig_fault "$WORK/plain.txt" && fail "the plain run has a rig fault"
 diff "$WORK/plain.txt" "$WORK/secure.txt" || fail "the secure rig's verdicts differ from the plain rig's"
 for who in "rig-plant: DDS-Security on" "rig-scas: DDS-Security on" "DDS-Security role driver"; do
   grep -q "$who" "$WORK/secure.log" || fail "no '$who' in the secure run's log"
 done
-echo "verdicts: the 3 points on the secure rig are bit-identical to the plain rig"
-cat "$WORK/secure.txt"
+echo "verdicts: the demo's $n hil points on the secure rig are bit-identical to the plain rig"
+cut -d'|' -f1-5 "$WORK/secure.txt"
+# The campaign of the cases below: the demo's transition points alone.
+sed -e "s/RIG_MODE/local/" -e '/RIG_DOMAIN/d' "$SRC/tests/lab/lab_transition.yaml.in" > "$WORK/c.yaml"
 # A campaign that requires security refuses a plain rig (exit 2, the line of the setting),
 # before its database is opened, and flies with --security.
 sed -e 's/^rig:$/rig:\n  security: required/' "$WORK/c.yaml" > "$WORK/req.yaml"
@@ -84,7 +88,7 @@ command -v curl >/dev/null || { echo "SKIPPED (part 4): curl is not installed"; 
 openssl req -x509 -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -keyout "$WORK/tls.key" -out "$WORK/tls.pem" \
   -days 2 -subj "/CN=127.0.0.1" -addext "subjectAltName=IP:127.0.0.1" 2>/dev/null
 before="$({ ls /tmp/clearrig-tls-* 2>/dev/null || true; } | wc -l)"
-"$CLEARANCE" serve --db "$WORK/secure.db" --listen 127.0.0.1:0 --token "tok-$$-secret" --tls-cert "$WORK/tls.pem" \
+"$CLEARANCE" serve --db "$WORK/req.db" --listen 127.0.0.1:0 --token "tok-$$-secret" --tls-cert "$WORK/tls.pem" \
   --tls-key "$WORK/tls.key" > "$WORK/serve.log" 2>&1 & PIDS+=($!)
 for i in $(seq 50); do grep -q "serving https://" "$WORK/serve.log" && break; sleep 0.1; done
 url="$(grep -o 'https://127.0.0.1:[0-9]*/' "$WORK/serve.log")" || { cat "$WORK/serve.log"; fail "serve did not say it serves https"; }

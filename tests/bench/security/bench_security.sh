@@ -2,8 +2,10 @@
 # DDS-Security cost (issue 17): the same hil campaign (tests/lab/lab_transition.yaml.in, 3 points
 # x 3 runs, lockstep 200 Hz) on the plain and on the secure local rig, alternating, SETS times.
 # Per run: lockstep steps/s of every rig run (the flier's steps_per_s: plant -> SCAS -> plant
-# round trips with the trace recorded) and the campaign's wall time (node start, discovery and,
-# secure, authentication included). Prints the medians and the secure/plain ratios of each set.
+# round trips with the trace recorded), the campaign's wall time (node start, discovery and,
+# secure, authentication included) and the rig's start-up time alone (driver participant, node
+# processes, discovery and handshakes until both nodes are READY: the runner's log line). Prints
+# the medians and the secure/plain ratios of each set.
 #   tests/bench/security/bench_security.sh CLEARANCE SOURCE_DIR [SETS]
 set -euo pipefail
 CLEARANCE="$1"; SRC="$2"; SETS="${3:-2}"
@@ -14,25 +16,30 @@ WORK="$(mktemp -d)"; trap 'rm -rf "$WORK"' EXIT
 bash "$SRC/deploy/security/make-pki.sh" "$WORK/pki" > /dev/null
 sed -e "s/RIG_MODE/local/" -e '/RIG_DOMAIN/d' "$SRC/tests/lab/lab_transition.yaml.in" > "$WORK/c.yaml"
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
-run() {  # MODE DB -> "steps_per_s_median wall_s"
+run() {  # MODE DB -> "steps_per_s_median wall_s up_s"
   local extra=() t0 t1
   [ "$1" = secure ] && extra=(--security "$WORK/pki")
   t0=$(date +%s.%N)
   "$CLEARANCE" run "$WORK/c.yaml" --db "$2" --quiet "${extra[@]}" > "$2.log" 2>&1 || { tail "$2.log"; exit 1; }
   t1=$(date +%s.%N)
-  local sps
+  local sps up
   sps="$(sqlite3 "$2" "SELECT json_extract(r.value, '\$.steps_per_s') FROM hil_runs, json_each(hil_runs.details, '\$.runs') AS r" | median)"
-  echo "$sps $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }')"
+  # The rig's start-up: driver participant, node processes, discovery (and the DDS-Security
+  # handshakes) until both nodes are READY, as the runner logs it.
+  up="$(sed -n 's/.*rig-plant and rig-scas up on DDS domain [0-9]* after \([0-9.]*\) s.*/\1/p' "$2.log" | head -1)"
+  [ -n "$up" ] || { echo "bench_security: no start-up time in $2.log" >&2; exit 1; }
+  echo "$sps $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }') $up"
 }
 echo "bench_security: $(date -u +%Y-%m-%dT%H:%M:%SZ), load $(cut -d' ' -f1-3 /proc/loadavg), $SETS sets"
-printf '%-4s %-14s %-14s %-8s %-10s %-10s %-8s\n' set plain_steps/s secure_steps/s ratio plain_wall secure_wall ratio
+printf '%-4s %-14s %-14s %-8s %-10s %-10s %-8s %-9s %-9s %-8s\n' set plain_steps/s secure_steps/s ratio plain_wall secure_wall ratio \
+  plain_up secure_up ratio
 for s in $(seq "$SETS"); do
-  if [ $((s % 2)) = 1 ]; then read -r ps pw < <(run plain "$WORK/p$s.db"); read -r ss sw < <(run secure "$WORK/s$s.db")
-  else read -r ss sw < <(run secure "$WORK/s$s.db"); read -r ps pw < <(run plain "$WORK/p$s.db"); fi
+  if [ $((s % 2)) = 1 ]; then read -r ps pw pu < <(run plain "$WORK/p$s.db"); read -r ss sw su < <(run secure "$WORK/s$s.db")
+  else read -r ss sw su < <(run secure "$WORK/s$s.db"); read -r ps pw pu < <(run plain "$WORK/p$s.db"); fi
   q="SELECT point_index, verdict, printf('%.17g', margin), fault FROM hil_runs ORDER BY point_index"
   diff <(sqlite3 "$WORK/p$s.db" "$q") <(sqlite3 "$WORK/s$s.db" "$q") >&2 ||
     { echo "bench_security: set $s: secure verdicts differ from plain (above: < plain, > secure)" >&2; exit 1; }
-  awk -v s="$s" -v ps="$ps" -v ss="$ss" -v pw="$pw" -v sw="$sw" \
-    'BEGIN { printf "%-4s %-14.0f %-14.0f %-8.3f %-10.2f %-10.2f %-8.2f\n", s, ps, ss, ss / ps, pw, sw, sw / pw }'
+  awk -v s="$s" -v ps="$ps" -v ss="$ss" -v pw="$pw" -v sw="$sw" -v pu="$pu" -v su="$su" \
+    'BEGIN { printf "%-4s %-14.0f %-14.0f %-8.3f %-10.2f %-10.2f %-8.2f %-9.2f %-9.2f %-8.2f\n", s, ps, ss, ss / ps, pw, sw, sw / pw, pu, su, su / pu }'
 done
 echo "load at end $(cut -d' ' -f1-3 /proc/loadavg)"
