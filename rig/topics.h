@@ -1,6 +1,10 @@
 #pragma once
 // DDS topic names and the type each one carries. All topics live under "clearrig/".
 
+#include <exception>
+
+#include <fastcdr/exceptions/Exception.h>
+
 #include "idl_gen/clearrigPubSubTypes.h"
 
 namespace clearrig::rig {
@@ -16,17 +20,36 @@ inline constexpr const char* kTopicProgress = "clearrig/progress";    ///< Campa
 /// Loopback self-check topic (carries PilotCommand); used only by DdsSelfCheck.
 inline constexpr const char* kTopicSelfCheck = "clearrig/selfcheck";
 
-/// Maps an IDL type to its generated TopicDataType and its default topic (the QoS profile of
+/// The generated type support with every deserialisation error a refused sample. fastddsgen's
+/// deserialize catches only NotEnoughMemoryException: a sample whose bytes are not CDR (a
+/// hostile or broken writer on a rig topic; encapsulation kind neither CDR_BE nor CDR_LE) throws
+/// BadParamException out of DataReader::take into the node. Refused (false), Fast DDS drops the
+/// sample and the reader goes on (tests/dds/dds_hostile_test.cc).
+template <class Generated>
+class GuardedPubSubType final : public Generated {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return Generated::deserialize(payload, data);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+};
+
+/// Maps an IDL type to its (guarded) TopicDataType and its default topic (the QoS profile of
 /// the topic is the data_writer/data_reader profile of the same name in profiles.xml).
 template <class T>
 struct TopicTraits;
 
-#define CLEARRIG_TOPIC_TRAITS(Type, Topic)           \
-  template <>                                        \
-  struct TopicTraits<idl::Type> {                    \
-    using PubSubType = idl::Type##PubSubType;        \
-    static constexpr const char* kTopic = Topic;     \
-    static constexpr const char* kTypeName = #Type;  \
+#define CLEARRIG_TOPIC_TRAITS(Type, Topic)                        \
+  template <>                                                     \
+  struct TopicTraits<idl::Type> {                                 \
+    using PubSubType = GuardedPubSubType<idl::Type##PubSubType>;  \
+    static constexpr const char* kTopic = Topic;                  \
+    static constexpr const char* kTypeName = #Type;               \
   };
 CLEARRIG_TOPIC_TRAITS(PlantConfig, kTopicConfig)
 CLEARRIG_TOPIC_TRAITS(RunControl, kTopicControl)

@@ -1,5 +1,5 @@
 // libFuzzer harness: every DDS message the rig nodes accept, from raw bytes through CDR
-// decoding (the generated PubSubTypes, no participant) to the conversion and validation of
+// decoding (the nodes' type supports, rig/topics.h, no participant) to the conversion and validation of
 // rig/convert.h, and for a PlantConfig on to the plant's set-up (PlantEmulator::Configure and a
 // few steps). docs/ci.md, "Fuzzing".
 //
@@ -33,6 +33,7 @@
 #include "idl_gen/clearrigPubSubTypes.h"
 #include "rig/convert.h"
 #include "rig/plant_emulator.h"
+#include "rig/topics.h"
 #include "tests/dds/small_config.h"
 
 namespace {
@@ -52,13 +53,10 @@ bool Decode(eprosima::fastdds::dds::TopicDataType& type, const std::uint8_t* byt
   if (size > 0) std::memcpy(payload.data, bytes, size);
   payload.length = static_cast<std::uint32_t>(size);
   try {
+    // The nodes' type support (rig/topics.h, GuardedPubSubType): the generated deserialize
+    // throws BadParamException for a payload that is not CDR; the guard refuses it, so any
+    // exception here is a finding.
     return type.deserialize(&payload, &msg);
-  } catch (const eprosima::fastcdr::exception::Exception&) {
-    // Third-party finding (docs/ci.md, "Fuzzing"): the generated deserialize catches only
-    // NotEnoughMemoryException, so a payload with an unknown encapsulation kind makes
-    // Cdr::read_encapsulation throw BadParamException out of it. Counted as refused here so
-    // that fuzzing reaches the project's conversion code.
-    return false;
   } catch (const std::exception& e) {
     Finding(std::string("deserialize threw: ") + e.what());
   } catch (...) {
@@ -114,7 +112,7 @@ void CheckAcceptedConfig(const rig::RunConfig& c) {
 }
 
 void PlantConfigCase(const std::uint8_t* d, std::size_t n) {
-  static idl::PlantConfigPubSubType type;
+  static rig::TopicTraits<idl::PlantConfig>::PubSubType type;
   idl::PlantConfig msg;
   if (!Decode(type, d, n, msg)) return;
   rig::RunConfig c;
@@ -195,18 +193,18 @@ void WriteSeed(const std::string& dir, const std::string& name, std::uint8_t sel
 
 void WriteSeeds(const std::string& dir) {
   {
-    idl::PlantConfigPubSubType t;
+    rig::TopicTraits<idl::PlantConfig>::PubSubType t;
     idl::PlantConfig m = rig::ToIdl(SeedConfig());
     WriteSeed(dir, "plant_config", 0, Encode(t, m));
   }
   {
-    idl::RunControlPubSubType t;
+    rig::TopicTraits<idl::RunControl>::PubSubType t;
     idl::RunControl m;
     rig::ToIdl(rig::ControlMsg{77, 123456789, 3, rig::RunCommand::kStart}, m);
     WriteSeed(dir, "run_control", 1, Encode(t, m));
   }
   {
-    idl::SensorFramePubSubType t;
+    rig::TopicTraits<idl::SensorFrame>::PubSubType t;
     idl::SensorFrame m;
     rig::SensorSample s;
     s.run_id = 77;
@@ -220,7 +218,7 @@ void WriteSeeds(const std::string& dir) {
     WriteSeed(dir, "sensor_frame", 2, Encode(t, m));
   }
   {
-    idl::ActuatorFramePubSubType t;
+    rig::TopicTraits<idl::ActuatorFrame>::PubSubType t;
     idl::ActuatorFrame m;
     rig::ActuatorSample a;
     a.run_id = 77;
@@ -233,7 +231,7 @@ void WriteSeeds(const std::string& dir) {
     WriteSeed(dir, "actuator_frame", 3, Encode(t, m));
   }
   {
-    idl::PilotCommandPubSubType t;
+    rig::TopicTraits<idl::PilotCommand>::PubSubType t;
     idl::PilotCommand m;
     rig::PilotSample p;
     p.run_id = 77;
@@ -264,16 +262,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       PlantConfigCase(d, n);
       break;
     case 1:
-      FrameCase<idl::RunControlPubSubType, idl::RunControl, rig::ControlMsg>(d, n, ControlOk);
+      FrameCase<rig::TopicTraits<idl::RunControl>::PubSubType, idl::RunControl, rig::ControlMsg>(d, n, ControlOk);
       break;
     case 2:
-      FrameCase<idl::SensorFramePubSubType, idl::SensorFrame, rig::SensorSample>(d, n, SensorOk);
+      FrameCase<rig::TopicTraits<idl::SensorFrame>::PubSubType, idl::SensorFrame, rig::SensorSample>(d, n, SensorOk);
       break;
     case 3:
-      FrameCase<idl::ActuatorFramePubSubType, idl::ActuatorFrame, rig::ActuatorSample>(d, n, ActuatorOk);
+      FrameCase<rig::TopicTraits<idl::ActuatorFrame>::PubSubType, idl::ActuatorFrame, rig::ActuatorSample>(d, n, ActuatorOk);
       break;
     case 4:
-      FrameCase<idl::PilotCommandPubSubType, idl::PilotCommand, rig::PilotSample>(d, n, PilotOk);
+      FrameCase<rig::TopicTraits<idl::PilotCommand>::PubSubType, idl::PilotCommand, rig::PilotSample>(d, n, PilotOk);
       break;
   }
   return 0;
