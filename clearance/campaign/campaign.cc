@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -312,6 +313,13 @@ CampaignSpec ParseCampaign(const std::string& text, const std::string& file) {
 CampaignSpec LoadCampaign(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, 0, "", "cannot read the campaign file");
+  // A campaign is a page of text (the largest example, tabulated models included, is 3 kB); a
+  // bigger file is refused before it is read, in bounded time and memory.
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxCampaignBytes)
+    throw InputError(path, 0, 0, "", "the campaign file is " + std::to_string(size / (1024 * 1024)) + " MiB; the limit is " +
+                                         std::to_string(kMaxCampaignBytes / (1024 * 1024)) + " MiB");
   std::stringstream ss;
   ss << in.rdbuf();
   return ParseCampaign(ss.str(), path);

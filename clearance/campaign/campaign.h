@@ -70,5 +70,7 @@ struct CampaignSpec {
 CampaignSpec ParseCampaign(const std::string& text, const std::string& file);
 /// Reads and parses a campaign file. Throws InputError (also when the file cannot be read).
 CampaignSpec LoadCampaign(const std::string& path);
+/// The largest campaign file LoadCampaign reads (bytes); a larger one is an InputError.
+inline constexpr std::uintmax_t kMaxCampaignBytes = 16u * 1024u * 1024u;
 
 }  // namespace clearance

@@ -30,5 +30,6 @@ void RegisterDemoCommand(CLI::App& app);
 void RegisterCompareCommand(CLI::App& app);
 void RegisterMergeCommand(CLI::App& app);
 void RegisterSubmitCommand(CLI::App& app);
+void RegisterCheckCommand(CLI::App& app);
 
 }  // namespace clearance::cli

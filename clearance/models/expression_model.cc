@@ -27,8 +27,10 @@ bool IsIdentifier(const std::string& s) {
 }
 
 std::string Where(const std::string& model, char matrix, int i, int j, const std::string& expr) {
+  // A hostile expression (20 000 parentheses) is named, not echoed whole.
+  const std::string shown = expr.size() <= 120 ? expr : expr.substr(0, 100) + "... (" + std::to_string(expr.size()) + " characters)";
   return "model '" + model + "': " + std::string(1, matrix) + "[" + std::to_string(i) + "][" + std::to_string(j) +
-         "] = '" + expr + "'";
+         "] = '" + shown + "'";
 }
 
 }  // namespace

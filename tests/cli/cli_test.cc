@@ -4,6 +4,8 @@
 #include <sqlite3.h>
 
 #include <chrono>
+#include <fstream>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -109,6 +111,79 @@ TEST(Cli, BadCampaignExit2WithLocationAndStoreUntouched) {
   const auto missing = RunClearance("run -q --db " + db + " " + t.path() + "/nope.yaml", t.path());
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("nope.yaml"), std::string::npos);
+}
+
+TEST(Cli, CheckValidatesCampaignsWithoutRunningThemAndSaysWhatTheyCost) {
+  // GIVEN a good campaign (nominal + a 5 x 5 grid) and one with a misspelt key
+  TempDir t;
+  const std::string good = t.Write("good.yaml", Campaign(5));
+  std::string bad = Campaign(5);
+  bad.replace(bad.find("points: 5"), 9, "pionts: 5");
+  const std::string badf = t.Write("bad.yaml", bad);
+  // WHEN both are checked
+  const auto r = RunClearance("check " + good + " " + badf, t.path());
+  // THEN the run exits 2, the good one is reported with its cost (1 + 25), the bad one located
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.out.find(good + ": ok: campaign 'cli-grid', 2 stages, 26 planned evaluations (nominal 1, grid 25)"),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.err.find(badf + ":11:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown key 'pionts'"), std::string::npos) << r.err;
+  // and nothing was created next to them (no database, no rig)
+  EXPECT_FALSE(std::filesystem::exists(t.path() + "/clearance.db"));
+  // AND --json gives one report per file
+  const auto j = RunClearance("check --json " + good + " " + badf, t.path());
+  EXPECT_EQ(j.exit_code, 2);
+  const nlohmann::json v = nlohmann::json::parse(j.out);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_TRUE(v[0]["ok"].get<bool>());
+  EXPECT_EQ(v[0]["evaluations"], 26);
+  EXPECT_EQ(v[0]["stages"][1]["evaluations"], 25);
+  EXPECT_FALSE(v[1]["ok"].get<bool>());
+  EXPECT_EQ(v[1]["error"]["line"], 11);
+  EXPECT_EQ(v[1]["error"]["field"], "stages[1].pionts");
+  // AND a good file alone exits 0
+  EXPECT_EQ(RunClearance("check " + good, t.path()).exit_code, 0);
+}
+
+TEST(Cli, HostileCampaignFilesGetAClearErrorInBoundedTimeAndMemory) {
+  TempDir t;
+  struct Case { std::string name, text, expect; };
+  std::string deep = Campaign(3);  // a 10^10-node grid
+  deep.replace(deep.find("points: 3"), 9, "points: 100000");
+  // An alias bomb: the parameter list is 10^11 strings if expanded.
+  std::string bomb = "campaign: bomb\nmodel: {builtin: qtw}\nscas: baseline\nx-anchors:\n  a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 11; ++i) {
+    bomb += "  a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) bomb += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    bomb += "]\n";
+  }
+  bomb += "parameters: *a11\ncriteria:\n  - {name: stable, type: d_region, region: [{half_plane: {sigma: 0.0}}]}\n"
+          "stages:\n  - {name: nominal, method: nominal}\n";
+  const std::vector<Case> cases = {
+      {"grid.yaml", deep, "the grid has more than 1e8 nodes"},
+      {"bomb.yaml", bomb, "parameters[0]: expected a map with key 'name'"},
+  };
+  for (const auto& c : cases) {
+    const std::string f = t.Write(c.name, c.text);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = RunClearance("check " + f, t.path());
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(f), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_LT(s, 5.0) << c.name;  // a bound, not a benchmark: well under a second here
+  }
+  // A 17 MiB file is refused before it is read.
+  const std::string big = t.path() + "/big.yaml";
+  {
+    std::ofstream o(big);
+    o << Campaign(3) << "# ";
+    const std::string line(1024, 'x');
+    for (int i = 0; i < 17 * 1024; ++i) o << line;
+  }
+  const auto r = RunClearance("check " + big, t.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(big + ": the campaign file is 17 MiB; the limit is 16 MiB"), std::string::npos) << r.err;
 }
 
 TEST(Cli, RunJsonSummary) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include "clearance/models/expression_model.h"
 #include "clearance/models/modal_summary.h"
 #include "clearance/models/pi_rate_scas.h"
@@ -70,6 +72,22 @@ TEST(ExpressionModel, ParseErrorNamesTheEntry) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("B[1][0]"), std::string::npos) << e.what();
   }
+}
+
+TEST(ExpressionModel, AnExpressionNested10000DeepIsRefusedAndNamedNotEchoed) {
+  ExpressionModelConfig c = ShortPeriodConfig();
+  c.a[0][1] = std::string(10000, '(') + "qbar" + std::string(10000, ')');
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    ExpressionModel model(c);
+    FAIL() << "a 10 000-deep expression accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("A[0][1]"), std::string::npos) << msg.substr(0, 300);
+    EXPECT_NE(msg.find("(20004 characters)"), std::string::npos) << msg.substr(0, 300);
+    EXPECT_LT(msg.size(), 400u);  // the entry is named, the 20 kB are not repeated
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(1));
 }
 
 TEST(ExpressionModel, RejectsBadShapesAndNonFiniteValues) {
