@@ -46,3 +46,9 @@ foreach(part IN ITEMS "SlowDriver.*" "SlowNode.*" "Sigterm.*" "CpuLoad.*")
 endforeach()
 # The CPU-load scenario brings its own load (three busy loops): nothing else beside it.
 set_tests_properties(test_rig_slow_CpuLoad PROPERTIES RUN_SERIAL TRUE)
+# The timing scenarios do not share the machine with the three-station campaign (nine busy
+# processes): one lock each, all three held by stations_campaign (tests/stations/), so the
+# slow-party scenarios may still run beside each other.
+set_tests_properties(test_rig_slow_SlowDriver PROPERTIES RESOURCE_LOCK rig_timing_driver)
+set_tests_properties(test_rig_slow_SlowNode PROPERTIES RESOURCE_LOCK rig_timing_node)
+set_tests_properties(test_rig_slow_Sigterm PROPERTIES RESOURCE_LOCK rig_timing_sigterm)

@@ -30,6 +30,9 @@ double SecondsToExit(rig::ChildProcess& p) {
 }
 
 constexpr double kBoundS = 1.0;
+// "The run is on": more SCAS wake-ups per 100 ms than an idle SCAS has (a few); 30 holds on a
+// loaded host, where lockstep's ~1000 did not always reach 100 beside a three-station campaign.
+constexpr long kBusy = 30;
 
 TEST(Sigterm, idle_and_configured_nodes_stop_within_a_second) {
   test::SlowRig rig;  // both nodes up, unconfigured
@@ -47,7 +50,9 @@ void TermMidRun(bool plant, rig::RunConfig c, const char* what) {
   test::SlowRig rig;
   rig::Recording rec;
   std::thread fly([&] { rec = rig.client().Fly(c); });
-  ASSERT_TRUE(test::WaitUntilBusy(rig.local().scas().pid(), c.mode == rig::StepMode::kLockstep ? 100 : 5, 10s));
+  // Not busy: the failure is reported and the node still stopped, so that the flying thread
+  // ends (an ASSERT here would leave it joinable: std::terminate).
+  EXPECT_TRUE(test::WaitUntilBusy(rig.local().scas().pid(), c.mode == rig::StepMode::kLockstep ? kBusy : 5, 10s)) << what;
   std::this_thread::sleep_for(200ms);
   const double s = SecondsToExit(plant ? rig.local().plant() : rig.local().scas());
   fly.join();
@@ -73,7 +78,7 @@ TEST(Sigterm, a_plant_waiting_for_a_stopped_scas_and_after_the_rig_fault_stops_w
   // GIVEN a lockstep run whose SCAS is stopped mid-run: the plant waits for its answer
   rig::Recording rec;
   std::thread fly([&] { rec = rig.client().Fly(test::QtwPoint("15", 2000000)); });
-  ASSERT_TRUE(test::WaitUntilBusy(rig.local().scas().pid(), 100, 10s));
+  EXPECT_TRUE(test::WaitUntilBusy(rig.local().scas().pid(), kBusy, 10s));  // a thread flies: no ASSERT
   rig.local().scas().Signal(SIGSTOP);
   std::this_thread::sleep_for(300ms);
   // WHEN the plant gets SIGTERM while waiting THEN it is gone within 1 s
@@ -87,7 +92,7 @@ TEST(Sigterm, a_plant_waiting_for_a_stopped_scas_and_after_the_rig_fault_stops_w
   // GIVEN a rig fault (the SCAS killed mid-run, the plant in FAULT)
   rig.Restart();
   std::thread fly2([&] { rec = rig.client().Fly(test::QtwPoint("15", 2000000)); });
-  ASSERT_TRUE(test::WaitUntilBusy(rig.local().scas().pid(), 100, 10s));
+  EXPECT_TRUE(test::WaitUntilBusy(rig.local().scas().pid(), kBusy, 10s));  // a thread flies: no ASSERT
   rig.local().scas().Signal(SIGKILL);
   fly2.join();
   ASSERT_EQ(rec.outcome, rig::RunOutcome::kRigFault);
@@ -100,7 +105,7 @@ TEST(Sigterm, a_plant_waiting_for_room_in_the_trace_history_stops_within_a_secon
   test::SlowRig rig(1000000us);
   rig::Recording rec;
   std::thread fly([&] { rec = rig.client().Fly(test::QtwPoint("15", 20000)); });
-  ASSERT_TRUE(test::WaitUntilBusy(rig.local().scas().pid(), 100, 10s));
+  EXPECT_TRUE(test::WaitUntilBusy(rig.local().scas().pid(), kBusy, 10s));  // a thread flies: no ASSERT
   std::this_thread::sleep_for(500ms);  // 16 blocks in 50 ms of lockstep: now it waits
   EXPECT_LT(SecondsToExit(rig.local().plant()), kBoundS);
   fly.join();
@@ -156,7 +161,7 @@ TEST(Sigterm, the_driver_stops_within_a_second_waiting_for_the_rig_mid_run_and_a
     // GIVEN a driver mid-run (600 s of lockstep flight per point), the only one on the domain
     rig.DropDriver();
     rig::ChildProcess d = StartDriver(AttachCampaign(rig.domain(), "midrun"), db);
-    ASSERT_TRUE(test::WaitUntilBusy(rig.local().scas().pid(), 100, 20s));
+    ASSERT_TRUE(test::WaitUntilBusy(rig.local().scas().pid(), kBusy, 20s));
     std::this_thread::sleep_for(300ms);
     const double s = SecondsToExit(d);
     EXPECT_LT(s, kBoundS) << "mid-run";
@@ -168,7 +173,7 @@ TEST(Sigterm, the_driver_stops_within_a_second_waiting_for_the_rig_mid_run_and_a
     rig.Restart();
     rig.DropDriver();
     rig::ChildProcess d = StartDriver(AttachCampaign(rig.domain(), "fault"), db);
-    ASSERT_TRUE(test::WaitUntilBusy(rig.local().scas().pid(), 100, 20s));
+    ASSERT_TRUE(test::WaitUntilBusy(rig.local().scas().pid(), kBusy, 20s));
     rig.local().scas().Signal(SIGSTOP);
     std::this_thread::sleep_for(2500ms);  // lease 0.5 s + 0.6 s: the rig fault is in
     const double s = SecondsToExit(d);

@@ -5,5 +5,8 @@ if(TARGET clearance)
   add_test(NAME stations_campaign
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stations_campaign_test.sh $<TARGET_FILE:clearance>
             $<TARGET_FILE:rig-plant> $<TARGET_FILE:rig-scas> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/stations_work)
-  set_tests_properties(stations_campaign PROPERTIES LABELS rig TIMEOUT 600 SKIP_RETURN_CODE 77)
+  # Not beside the rig's timing scenarios (tests/rig/CMakeLists.txt): three stations keep both
+  # cores busy.
+  set_tests_properties(stations_campaign PROPERTIES LABELS rig TIMEOUT 600 SKIP_RETURN_CODE 77
+    RESOURCE_LOCK "rig_timing_driver;rig_timing_node;rig_timing_sigterm")
 endif()

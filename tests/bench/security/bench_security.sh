@@ -15,7 +15,9 @@ unset CLEARRIG_SECURITY_DIR
 WORK="$(mktemp -d)"; trap 'rm -rf "$WORK"' EXIT
 bash "$SRC/deploy/security/make-pki.sh" "$WORK/pki" > /dev/null
 sed -e "s/RIG_MODE/local/" -e '/RIG_DOMAIN/d' "$SRC/tests/lab/lab_transition.yaml.in" > "$WORK/c.yaml"
-median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+NAME=bench_security
+# shellcheck source=tests/bench/security/pairs.sh
+source "$SRC/tests/bench/security/pairs.sh"
 run() {  # MODE DB -> "steps_per_s_median wall_s up_s"
   local extra=() t0 t1
   [ "$1" = secure ] && extra=(--security "$WORK/pki")
@@ -31,15 +33,4 @@ run() {  # MODE DB -> "steps_per_s_median wall_s up_s"
   echo "$sps $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }') $up"
 }
 echo "bench_security: $(date -u +%Y-%m-%dT%H:%M:%SZ), load $(cut -d' ' -f1-3 /proc/loadavg), $SETS sets"
-printf '%-4s %-14s %-14s %-8s %-10s %-10s %-8s %-9s %-9s %-8s\n' set plain_steps/s secure_steps/s ratio plain_wall secure_wall ratio \
-  plain_up secure_up ratio
-for s in $(seq "$SETS"); do
-  if [ $((s % 2)) = 1 ]; then read -r ps pw pu < <(run plain "$WORK/p$s.db"); read -r ss sw su < <(run secure "$WORK/s$s.db")
-  else read -r ss sw su < <(run secure "$WORK/s$s.db"); read -r ps pw pu < <(run plain "$WORK/p$s.db"); fi
-  q="SELECT point_index, verdict, printf('%.17g', margin), fault FROM hil_runs ORDER BY point_index"
-  diff <(sqlite3 "$WORK/p$s.db" "$q") <(sqlite3 "$WORK/s$s.db" "$q") >&2 ||
-    { echo "bench_security: set $s: secure verdicts differ from plain (above: < plain, > secure)" >&2; exit 1; }
-  awk -v s="$s" -v ps="$ps" -v ss="$ss" -v pw="$pw" -v sw="$sw" -v pu="$pu" -v su="$su" \
-    'BEGIN { printf "%-4s %-14.0f %-14.0f %-8.3f %-10.2f %-10.2f %-8.2f %-9.2f %-9.2f %-8.2f\n", s, ps, ss, ss / ps, pw, sw, sw / pw, pu, su, su / pu }'
-done
-echo "load at end $(cut -d' ' -f1-3 /proc/loadavg)"
+run_pairs

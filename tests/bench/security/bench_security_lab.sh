@@ -37,7 +37,9 @@ stop_nodes() {  # SIGTERM to every process of the plant and fc hosts, then reap 
   for p in "${PIDS[@]}"; do wait "$p" 2>/dev/null || true; done
   PIDS=()
 }
-median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+NAME=bench_security_lab
+# shellcheck source=tests/bench/security/pairs.sh
+source "$SRC/tests/bench/security/pairs.sh"
 run() {  # MODE DB -> "steps_per_s_median wall_s up_s"
   local sec=() t0 t1 sps up
   [ "$1" = secure ] && sec=(--security "$WORK/pki")
@@ -53,15 +55,4 @@ run() {  # MODE DB -> "steps_per_s_median wall_s up_s"
   echo "$sps $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }') $up"
 }
 echo "bench_security_lab: $(date -u +%Y-%m-%dT%H:%M:%SZ), load $(cut -d' ' -f1-3 /proc/loadavg), $SETS sets, across the lab bridge"
-printf '%-4s %-14s %-14s %-8s %-10s %-10s %-8s %-9s %-9s %-8s\n' set plain_steps/s secure_steps/s ratio plain_wall secure_wall ratio \
-  plain_up secure_up ratio
-for s in $(seq "$SETS"); do
-  if [ $((s % 2)) = 1 ]; then read -r ps pw pu < <(run plain "$WORK/p$s.db"); read -r ss sw su < <(run secure "$WORK/s$s.db")
-  else read -r ss sw su < <(run secure "$WORK/s$s.db"); read -r ps pw pu < <(run plain "$WORK/p$s.db"); fi
-  q="SELECT point_index, verdict, printf('%.17g', margin), fault FROM hil_runs ORDER BY point_index"
-  diff <(sqlite3 "$WORK/p$s.db" "$q") <(sqlite3 "$WORK/s$s.db" "$q") >&2 ||
-    { echo "bench_security_lab: set $s: secure verdicts differ from plain (above: < plain, > secure)" >&2; exit 1; }
-  awk -v s="$s" -v ps="$ps" -v ss="$ss" -v pw="$pw" -v sw="$sw" -v pu="$pu" -v su="$su" \
-    'BEGIN { printf "%-4s %-14.0f %-14.0f %-8.3f %-10.2f %-10.2f %-8.2f %-9.2f %-9.2f %-8.2f\n", s, ps, ss, ss / ps, pw, sw, sw / pw, pu, su, su / pu }'
-done
-echo "load at end $(cut -d' ' -f1-3 /proc/loadavg)"
+run_pairs
