@@ -57,11 +57,7 @@ json CheckOne(const std::string& path, bool* ok) {
     *ok = false;
     r["ok"] = false;
     r["error"] = {{"message", e.what()}, {"line", e.line()}, {"column", e.column()}, {"field", e.field()}};
-  } catch (const std::invalid_argument& e) {  // core validation without a location
-    *ok = false;
-    r["ok"] = false;
-    r["error"] = {{"message", e.what()}, {"line", 0}, {"column", 0}, {"field", ""}};
-  } catch (const std::out_of_range& e) {
+  } catch (const std::logic_error& e) {  // core validation without a location (invalid_argument, out_of_range)
     *ok = false;
     r["ok"] = false;
     r["error"] = {{"message", e.what()}, {"line", 0}, {"column", 0}, {"field", ""}};
