@@ -50,7 +50,7 @@ find_package(OpenSSL REQUIRED)  # DDS-Security: the identity certificate's valid
 target_link_libraries(clearrig_rig PUBLIC clearrig_rig_sim clearrig_idl PRIVATE OpenSSL::Crypto)
 
 # The rig behind the runner's hil stages: the campaign's rig section, RigFlier, CampaignRig.
-add_library(clearrig_rig_campaign rig_flier.cc)
+add_library(clearrig_rig_campaign rig_flier.cc conformance.cc)
 clearrig_set_warnings(clearrig_rig_campaign)
 target_link_libraries(clearrig_rig_campaign PUBLIC clearrig_rig clearance_campaign clearance_runner clearance_util)
 

@@ -13,6 +13,7 @@ static_assert(idl::kMaxStates == kMaxStates && idl::kMaxInputs == kMaxInputs &&
                   idl::kHistBins == kHistBins && idl::kMaxGains == kMaxGains,
               "rig_types.h bounds must equal idl/clearrig.idl bounds");
 static_assert(idl::FAULT_FRAME_DELAY == static_cast<uint32_t>(FaultKind::kFrameDelay) &&
+                  idl::FAULT_SENSOR_NONFINITE == static_cast<uint32_t>(FaultKind::kSensorNonfinite) &&
                   idl::CMD_SHUTDOWN == static_cast<uint32_t>(RunCommand::kShutdown) &&
                   idl::NODE_FAULT == static_cast<uint32_t>(NodeState::kFault) &&
                   idl::NODE_KIND_DRIVER == static_cast<uint32_t>(NodeKind::kDriver) &&
@@ -171,7 +172,7 @@ RunConfig FromIdl(const idl::PlantConfig& m) {
   }
   for (uint32_t i = 0; i < m.num_faults(); ++i) {
     const auto& f = m.faults()[i];
-    Need(f.kind() <= idl::FAULT_FRAME_DELAY, "faults.kind", "unknown fault kind");
+    Need(f.kind() <= idl::FAULT_SENSOR_NONFINITE, "faults.kind", "unknown fault kind");
     Need(f.channel() < 64, "faults.channel", "out of bounds");
     c.faults.push_back(FaultSpec{static_cast<FaultKind>(f.kind()), static_cast<int>(f.channel()),
                                  f.start_step(), f.end_step(), f.value()});
@@ -221,8 +222,8 @@ RunConfig FromIdl(const idl::PlantConfig& m) {
 
 bool FromIdl(const idl::SensorFrame& m, SensorSample& o) noexcept {
   if (m.num_outputs() > kMaxOutputs) return false;
-  if (!AllFinite(m.y(), kMaxOutputs) || !AllFinite(m.x(), kMaxStates) ||
-      !AllFinite(m.u_applied(), kMaxInputs)) {
+  // y is a measurement and may be non-finite (a failed sensor: ICD rule L8); the plant's truth may not.
+  if (!AllFinite(m.x(), kMaxStates) || !AllFinite(m.u_applied(), kMaxInputs)) {
     return false;
   }
   o.run_id = m.run_id();

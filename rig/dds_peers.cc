@@ -146,7 +146,8 @@ class Listener : public dds::DomainParticipantListener {
     std::vector<PeerParticipant> out = participants_;
     for (std::size_t i = 0; i < out.size(); ++i) {
       for (const Raw& e : raw_[i]) {
-        PeerEndpoint pe{e.topic, e.type, e.writer, {}};
+        PeerEndpoint pe{e.topic, e.type, e.writer, {}, Seconds(e.deadline.period), Liveliness(e.liveliness.kind),
+                        Seconds(e.liveliness.lease_duration)};
         if (e.writer) {
           dds::DataReaderQos ours;  // the profile's reader on that topic, which this writer must match
           if (sub->get_datareader_qos_from_profile(e.topic, ours) != ReturnCode_t::RETCODE_OK) {

@@ -18,6 +18,9 @@ struct PeerEndpoint {
   std::string type;                   ///< registered type name as announced
   bool writer = false;                ///< true: a DataWriter, false: a DataReader
   std::vector<std::string> problems;  ///< why it cannot match this profile's opposite side; empty: it can
+  double deadline_s = -1.0;           ///< offered (writer) / requested (reader) deadline, s; < 0: infinite
+  std::string liveliness;             ///< "automatic", "manual by participant", "manual by topic"
+  double lease_s = -1.0;              ///< liveliness lease, s; < 0: infinite
 };
 
 /// One discovered participant.

@@ -90,9 +90,11 @@ class NodeLifecycle {
     }
     return Action::kNone;
   }
-  /// True when a sensor frame of run `run_id` starts the run (configured, ready, same run).
-  bool FrameStarts(uint64_t run_id) const {
-    return configured_ && state_ == NodeState::kReady && run_id == run_id_;
+  /// True when a sensor frame of run `run_id` at plant step `step` starts the run: the run's
+  /// first frame (step 0) while configured and ready for that run. A later frame of a stopped
+  /// run (in flight when CMD_STOP came) does not start it again (ICD rule M6).
+  bool FrameStarts(uint64_t run_id, uint64_t step) const {
+    return configured_ && state_ == NodeState::kReady && run_id == run_id_ && step == 0;
   }
   /// The configured run starts: running.
   void Start() { Set(NodeState::kRunning, 0); }

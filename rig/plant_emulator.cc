@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace clearrig::rig {
 
@@ -121,6 +122,7 @@ void PlantEmulator::Measure(SensorSample& out) noexcept {
       switch (f.kind) {
         case FaultKind::kSensorBiasStep: y += f.value; break;
         case FaultKind::kSensorDropout: y = 0.0; valid = false; break;
+        case FaultKind::kSensorNonfinite: y = std::numeric_limits<double>::quiet_NaN(); break;
         case FaultKind::kSensorFreeze:
           if (!frozen_set_[ui]) {
             frozen_[ui] = last_y_[ui];

@@ -15,6 +15,23 @@ namespace clearrig::rig {
 
 using Clock = std::chrono::steady_clock;
 
+namespace {
+// Time this process itself did not run (SIGSTOP, a loaded host) is nobody's silence: after
+// such a gap between two turns of a loop (a call), its silence and progress clocks start again.
+class SelfStall {
+ public:
+  Clock::duration operator()() {
+    const auto now = Clock::now();
+    const auto gap = now - last_turn_;
+    last_turn_ = now;
+    return gap > std::chrono::milliseconds(500) ? gap : Clock::duration::zero();
+  }
+
+ private:
+  Clock::time_point last_turn_ = Clock::now();
+};
+}  // namespace
+
 RigClient::RigClient(const RigClientOptions& options) : opt_(options) {
   Reconnect();
   // Run ids unique per driver session: pid in the high bits, a counter below.
@@ -85,37 +102,19 @@ bool RigClient::WaitForNodes(std::chrono::milliseconds timeout, uint32_t plant_i
 
 void RigClient::ShutdownNodes() { SendControl(RunCommand::kShutdown, 0); }
 
-Recording RigClient::Fly(RunConfig config) {
-  config.run_id = ++next_run_;
-  ValidateRunConfig(config);
-  Recording rec;
-  rec.config = config;
-  const uint64_t run = config.run_id;
-  auto fault = [&](const std::string& why) {
-    rec.outcome = RunOutcome::kRigFault;
-    rec.message = why.rfind("rig fault", 0) == 0 ? why : "rig fault: " + why;
-    SendControl(RunCommand::kAbort, run);
-    return rec;
-  };
+std::string RigClient::AwaitReady(const RunConfig& config) {
   // Drain blocks of earlier runs.
   { TraceChunk t; while (bus_->Take(t)) {} }
   bus_->Publish(config);
   // Wait for both nodes READY with this run. The configuration is re-sent every second: a node
   // that (re)joined while discovery was incomplete may have missed it.
+  const uint64_t run = config.run_id;
   auto ready_start = Clock::now();
   auto ready_end = ready_start + opt_.node_timeout;
   auto last_sent = Clock::now();
-  // Time this process itself did not run (SIGSTOP, a loaded host) is nobody's silence: after
-  // such a gap between two turns of a loop its silence and progress clocks start again.
-  auto last_turn = Clock::now();
-  auto self_stall = [&last_turn] {
-    const auto now = Clock::now();
-    const auto gap = now - last_turn;
-    last_turn = now;
-    return gap > std::chrono::milliseconds(500) ? gap : Clock::duration::zero();
-  };
+  SelfStall self_stall;
   for (;;) {
-    if (stopped()) return fault("interrupted (stop requested)");
+    if (stopped()) return ("interrupted (stop requested)");
     if (const auto gap = self_stall(); gap > Clock::duration::zero()) {
       ready_start = Clock::now();
       ready_end += gap;
@@ -155,15 +154,53 @@ Recording RigClient::Fly(RunConfig config) {
                       NameOf(v.status.message).c_str(), std::chrono::duration<double>(now - v.seen).count());
         last += line;
       }
-      return fault(std::string(plant_alive ? "" : "plant ") + (scas_alive ? "" : "scas ") + "silent (no status for 2 s; " +
+      return (std::string(plant_alive ? "" : "plant ") + (scas_alive ? "" : "scas ") + "silent (no status for 2 s; " +
                    (last.empty() ? "none seen" : last) + ")");
     }
     if (Clock::now() > ready_end) {
-      return fault(std::string(plant ? "" : "plant ") + (scas ? "" : "scas ") + "not ready" +
+      return (std::string(plant ? "" : "plant ") + (scas ? "" : "scas ") + "not ready" +
                    (refused.empty() ? "" : " (" + refused + ")"));
     }
     bus_->WaitStatus(std::chrono::milliseconds(20));
   }
+  return "";
+}
+
+std::string RigClient::Configure(RunConfig& config) {
+  config.run_id = ++next_run_;
+  ValidateRunConfig(config);
+  return AwaitReady(config);
+}
+
+void RigClient::Command(RunCommand cmd, uint64_t run_id) { SendControl(cmd, run_id); }
+
+std::optional<NodeView> RigClient::WaitStatus(NodeKind kind, const std::function<bool(const StatusSample&)>& accept,
+                                             std::chrono::milliseconds timeout) {
+  const auto end = Clock::now() + timeout;
+  for (;;) {
+    StatusSample s;
+    while (bus_->Take(s)) {
+      nodes_[s.node_id] = NodeView{s, Clock::now()};
+      if (s.kind == kind && accept(s)) return nodes_[s.node_id];
+    }
+    if (Clock::now() > end || stopped()) return std::nullopt;
+    bus_->WaitStatus(std::chrono::milliseconds(10));
+  }
+}
+
+Recording RigClient::Fly(RunConfig config) {
+  config.run_id = ++next_run_;
+  ValidateRunConfig(config);
+  Recording rec;
+  rec.config = config;
+  const uint64_t run = config.run_id;
+  auto fault = [&](const std::string& why) {
+    rec.outcome = RunOutcome::kRigFault;
+    rec.message = why.rfind("rig fault", 0) == 0 ? why : "rig fault: " + why;
+    SendControl(RunCommand::kAbort, run);
+    return rec;
+  };
+  if (const std::string why = AwaitReady(config); !why.empty()) return fault(why);
   SendControl(RunCommand::kStart, run);
   const size_t frames = static_cast<size_t>((config.num_steps + static_cast<uint64_t>(config.frame_divider) - 1) /
                                             static_cast<uint64_t>(config.frame_divider));
@@ -178,7 +215,7 @@ Recording RigClient::Fly(RunConfig config) {
   bool plant_done = false;
   uint32_t plant_code = 0;
   std::string plant_msg;
-  self_stall();
+  SelfStall self_stall;
   for (;;) {
     if (stopped()) return fault("interrupted (stop requested)");
     bool progressed = self_stall() > Clock::duration::zero();
@@ -261,7 +298,7 @@ Recording RigClient::Fly(RunConfig config) {
 
 LocalRig::LocalRig(const LocalRigOptions& options) : opt_(options) {
   plant_ = Start(opt_.plant_exe, "rig-plant");
-  scas_ = Start(opt_.scas_exe, "rig-scas");
+  if (opt_.start_scas) scas_ = Start(opt_.scas_exe, "rig-scas");
 }
 
 LocalRig::~LocalRig() { StopNodes(); }
@@ -306,7 +343,7 @@ void LocalRig::Restart() {
   StopNodes();
   CleanStaleShm();
   plant_ = Start(opt_.plant_exe, "rig-plant");
-  scas_ = Start(opt_.scas_exe, "rig-scas");
+  if (opt_.start_scas) scas_ = Start(opt_.scas_exe, "rig-scas");
 }
 
 std::string DefaultNodeExe(const std::string& name) {

@@ -4,8 +4,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "rig/child_process.h"
@@ -56,6 +58,16 @@ class RigClient {
   /// refused configuration, a stalled run, an incomplete trace or a stop gives kRigFault (never
   /// throws for those); throws std::invalid_argument for an invalid configuration.
   Recording Fly(RunConfig config);
+  /// The first part of Fly: publishes `config` with a fresh run id (written into `config`) and
+  /// waits until plant and SCAS are READY for it. Returns "" or why not (a rig fault's text).
+  /// Throws std::invalid_argument for an invalid configuration. For the conformance kit, which
+  /// drives the nodes step by step (rig/conformance.h).
+  std::string Configure(RunConfig& config);
+  /// Publishes control command `cmd` for `run_id` (0: any run).
+  void Command(RunCommand cmd, uint64_t run_id);
+  /// Takes statuses until one of node kind `kind` satisfies `accept` (returned) or `timeout`.
+  std::optional<NodeView> WaitStatus(NodeKind kind, const std::function<bool(const StatusSample&)>& accept,
+                                     std::chrono::milliseconds timeout);
   /// Asks every node to exit (CMD_SHUTDOWN).
   void ShutdownNodes();
   /// Replaces the driver's DDS participant with a new one (new GUID, ports, matches) and
@@ -69,6 +81,7 @@ class RigClient {
 
  private:
   void PollStatus();
+  std::string AwaitReady(const RunConfig& config);  // publish config, wait both READY; "" or why not
   void SendControl(RunCommand cmd, uint64_t run_id);
 
   RigClientOptions opt_;
@@ -84,6 +97,7 @@ struct LocalRigOptions {
   std::string scas_exe;    ///< path of rig-scas
   DdsNodeOptions dds;      ///< domain and profile passed to both
   bool realtime_priority = false;  ///< pass --rt
+  bool start_scas = true;          ///< false: the plant only (a SCAS of someone else's attaches)
 };
 
 /// rig-plant and rig-scas as child processes; stopped (SHUTDOWN, then SIGTERM/SIGKILL) on
@@ -100,7 +114,7 @@ class LocalRig {
   /// no survivor keeps matches or state from a dead or wedged peer.
   void Restart();
   ChildProcess& plant() { return plant_; }  ///< the plant process
-  ChildProcess& scas() { return scas_; }    ///< the SCAS process
+  ChildProcess& scas() { return scas_; }    ///< the SCAS process (not running without start_scas)
 
  private:
   ChildProcess Start(const std::string& exe, const std::string& name);

@@ -36,7 +36,8 @@ static_assert(static_cast<uint32_t>(clearance::RigFaultKind::kSensorFreeze) == s
               static_cast<uint32_t>(clearance::RigFaultKind::kActuatorStuck) == static_cast<uint32_t>(FaultKind::kActuatorStuck) &&
               static_cast<uint32_t>(clearance::RigFaultKind::kActuatorLoss) == static_cast<uint32_t>(FaultKind::kActuatorLoss) &&
               static_cast<uint32_t>(clearance::RigFaultKind::kFrameDrop) == static_cast<uint32_t>(FaultKind::kFrameDrop) &&
-              static_cast<uint32_t>(clearance::RigFaultKind::kFrameDelay) == static_cast<uint32_t>(FaultKind::kFrameDelay));
+              static_cast<uint32_t>(clearance::RigFaultKind::kFrameDelay) == static_cast<uint32_t>(FaultKind::kFrameDelay) &&
+              static_cast<uint32_t>(clearance::RigFaultKind::kSensorNonfinite) == static_cast<uint32_t>(FaultKind::kSensorNonfinite));
 
 FaultKind ToFaultKind(clearance::RigFaultKind k) { return static_cast<FaultKind>(static_cast<uint32_t>(k)); }
 

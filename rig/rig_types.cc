@@ -22,7 +22,7 @@ uint64_t MonotonicNs() {
 }
 
 bool WellFormed(const SensorSample& s) noexcept {
-  return s.num_outputs >= 0 && s.num_outputs <= kMaxOutputs && AllFinite(s.y, kMaxOutputs) &&
+  return s.num_outputs >= 0 && s.num_outputs <= kMaxOutputs &&  // y may be non-finite (a failed sensor)
          AllFinite(s.x, kMaxStates) && AllFinite(s.u_applied, kMaxInputs);
 }
 bool WellFormed(const ActuatorSample& a) noexcept {
@@ -120,9 +120,9 @@ void ValidateRunConfig(RunConfig& c) {
     const auto& fs = c.faults[i];
     const std::string f = "faults[" + std::to_string(i) + "]";
     Finite(fs.value, f + ".value");
-    Require(static_cast<uint32_t>(fs.kind) <= 7, f + ".kind", "unknown");
+    Require(static_cast<uint32_t>(fs.kind) <= static_cast<uint32_t>(FaultKind::kSensorNonfinite), f + ".kind", "unknown");
     const bool sensor = fs.kind == FaultKind::kSensorFreeze || fs.kind == FaultKind::kSensorDropout ||
-                        fs.kind == FaultKind::kSensorBiasStep;
+                        fs.kind == FaultKind::kSensorBiasStep || fs.kind == FaultKind::kSensorNonfinite;
     const bool actuator = fs.kind == FaultKind::kActuatorStuck || fs.kind == FaultKind::kActuatorLoss;
     if (sensor) Require(fs.channel >= 0 && fs.channel < p, f + ".channel", "no such sensor");
     if (actuator) Require(fs.channel >= 0 && fs.channel < m, f + ".channel", "no such actuator");

@@ -42,6 +42,7 @@ enum class FaultKind : uint32_t {
   kActuatorLoss = 5,   ///< actuator effectiveness times value (0..1)
   kFrameDrop = 6,      ///< sensor frames not published in the window
   kFrameDelay = 7,     ///< actuator commands applied value plant steps late
+  kSensorNonfinite = 8,  ///< sensor channel reads NaN, valid bit still set
 };
 
 /// One injected fault. Plain struct.

@@ -83,11 +83,12 @@ void ScasNode::Pump() {
   SensorSample s;
   while (life_.configured() && bus_.Take(s)) {
     if (s.run_id != config_.run_id) continue;
-    if (life_.FrameStarts(s.run_id)) {
+    if (life_.FrameStarts(s.run_id, s.step)) {
       status_.run_id = config_.run_id;
       life_.Start();
       Announce("running");
     }
+    if (life_.state() != NodeState::kRunning) continue;  // stopped, done or faulted: no answer (ICD A1, M6)
     const PilotSample* pilot = FindPilot(s.pilot_step);
     const auto deadline = Clock::now() + opt_.step_timeout;
     while (pilot == nullptr && Clock::now() < deadline && !stop_) {

@@ -97,9 +97,13 @@ void ScasStepper::Configure(const RunConfig& in) {
 }
 
 ActuatorSample ScasStepper::Step(const SensorSample& s, const PilotSample& pilot) noexcept {
+  // ICD rule L8: a cleared valid bit of a channel the law reads makes the frame's inputs
+  // invalid, as a non-finite value does: the law holds its commands and its integrator.
+  const auto valid = [&s](int ch) { return (s.valid_mask >> ch) & 1u; };
   cm::SensorInputs in;
-  in.value[0] = s.y[static_cast<size_t>(theta_)];
-  in.value[1] = s.y[static_cast<size_t>(q_)];
+  constexpr double kInvalid = std::numeric_limits<double>::quiet_NaN();
+  in.value[0] = valid(theta_) ? s.y[static_cast<size_t>(theta_)] : kInvalid;
+  in.value[1] = valid(q_) ? s.y[static_cast<size_t>(q_)] : kInvalid;
   cm::PilotInputs pi;
   pi.value[0] = pilot.theta_cmd_rad;
   if (throttle_pilot_ > 0) pi.value[static_cast<size_t>(throttle_pilot_)] = pilot.throttle_pct;
@@ -111,7 +115,7 @@ ActuatorSample ScasStepper::Step(const SensorSample& s, const PilotSample& pilot
   a.timestamp_sample_ns = s.timestamp_sample_ns;
   a.num_inputs = m_;
   for (int i = 0; i < m_ && i < u.count; ++i) a.u_cmd[static_cast<size_t>(i)] = u.command[static_cast<size_t>(i)];
-  a.e_theta = pilot.theta_cmd_rad - in.value[0];
+  a.e_theta = u.status == cm::ScasStatus::kInvalidInput ? 0.0 : pilot.theta_cmd_rad - in.value[0];  // L9
   a.integrator = xi_before;
   return a;
 }

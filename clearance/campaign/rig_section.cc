@@ -12,7 +12,8 @@ namespace {
 
 const std::vector<std::string>& FaultNames() {
   static const std::vector<std::string> kNames = {"sensor_freeze", "sensor_dropout", "sensor_bias_step",
-                                                  "actuator_stuck", "actuator_loss", "frame_drop", "frame_delay"};
+                                                  "actuator_stuck", "actuator_loss", "frame_drop", "frame_delay",
+                                                  "sensor_nonfinite"};
   return kNames;
 }
 
@@ -91,7 +92,8 @@ const char* RigFaultKindName(RigFaultKind k) {
 }
 
 bool IsSensorFault(RigFaultKind k) {
-  return k == RigFaultKind::kSensorFreeze || k == RigFaultKind::kSensorDropout || k == RigFaultKind::kSensorBiasStep;
+  return k == RigFaultKind::kSensorFreeze || k == RigFaultKind::kSensorDropout || k == RigFaultKind::kSensorBiasStep ||
+         k == RigFaultKind::kSensorNonfinite;
 }
 
 bool IsActuatorFault(RigFaultKind k) { return k == RigFaultKind::kActuatorStuck || k == RigFaultKind::kActuatorLoss; }

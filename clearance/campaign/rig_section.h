@@ -37,6 +37,7 @@ enum class RigFaultKind : std::uint32_t {
   kActuatorLoss = 5,    ///< actuator effectiveness times value (0..1)
   kFrameDrop = 6,       ///< sensor frames not published in the window
   kFrameDelay = 7,      ///< actuator commands applied value plant steps late
+  kSensorNonfinite = 8, ///< sensor channel reads NaN, valid bit still set
 };
 
 inline constexpr int kRigMaxFaults = 8;        ///< faults per run (the rig's IDL bound)

@@ -1,6 +1,6 @@
 # The `clearance` executable: core + adapters (db, web, rig).
 set(cli_sources main.cc models_cmd.cc model_report.cc run_cmd.cc run_support.cc selfcheck_cmd.cc
-  serve_cmd.cc demo_cmd.cc compare_cmd.cc merge_cmd.cc submit_cmd.cc check_cmd.cc junit.cc)
+  serve_cmd.cc demo_cmd.cc compare_cmd.cc merge_cmd.cc submit_cmd.cc check_cmd.cc conformance_cmd.cc junit.cc)
 add_executable(clearance ${cli_sources})
 clearrig_set_warnings(clearance)
 target_compile_definitions(clearance PRIVATE CLEARRIG_VERSION="${CLEARRIG_VERSION}" CLEARRIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -31,5 +31,6 @@ void RegisterCompareCommand(CLI::App& app);
 void RegisterMergeCommand(CLI::App& app);
 void RegisterSubmitCommand(CLI::App& app);
 void RegisterCheckCommand(CLI::App& app);
+void RegisterConformanceCommand(CLI::App& app);
 
 }  // namespace clearance::cli

@@ -44,6 +44,14 @@ HilPlan MakeHilPlan(const CampaignSpec& campaign, const std::vector<ManoeuvreSpe
 /// (empty runs when the campaign has none).
 HilPlan DefaultHilPlan(const CampaignSpec& campaign);
 
+/// The plan of hil stage `stage` (its map): its `manoeuvres` (MakeHilPlan), else DefaultHilPlan.
+/// Throws InputError located at the stage's entries (no criterion judges a manoeuvre, ...).
+HilPlan HilStagePlan(const CampaignSpec& campaign, const YamlView& stage);
+/// The points of a hil stage's `named:` list: each the nominal point with the parameters it
+/// names, labelled "named#i (k=v, ...)". Throws InputError naming an unknown parameter.
+void HilNamedPoints(const CampaignSpec& campaign, const YamlView& list, std::vector<Eigen::VectorXd>* points,
+                    std::vector<std::string>* labels);
+
 /// The linear model's command -> response channel at uncertain point u (campaign parameter
 /// order), signed for a positive steady-state gain (CommandResponse).
 StateSpace ModelCommandResponse(const CampaignSpec& campaign, const Eigen::VectorXd& u);

@@ -18,27 +18,54 @@
 #include "clearance/util/log.h"
 
 namespace clearance {
+// The plan of a hil stage, shared with the SCAS conformance kit (rig/conformance.h).
+HilPlan HilStagePlan(const CampaignSpec& c, const YamlView& n) {
+  if (auto list = n.Find("manoeuvres")) {
+    if (!list->IsSequence() || list->Size() == 0)
+      throw list->Error("expected a non-empty list of manoeuvres: pitch_step, {doublet: {...}}, {sweep: {...}}");
+    std::vector<ManoeuvreSpec> ms;
+    std::vector<YamlView> nodes;
+    for (std::size_t i = 0; i < list->Size(); ++i) {
+      ms.push_back(ParseManoeuvre(list->At(i)));
+      nodes.push_back(list->At(i));
+    }
+    return MakeHilPlan(c, ms, nodes);
+  }
+  HilPlan plan = DefaultHilPlan(c);
+  if (plan.runs.empty())
+    throw n.Error("a hil stage needs a time-domain criterion (type step_response), or 'manoeuvres' with criteria judging them");
+  return plan;
+}
+
+// The named points of a hil stage, shared with the SCAS conformance kit.
+void HilNamedPoints(const CampaignSpec& c, const YamlView& list, std::vector<Eigen::VectorXd>* points,
+                    std::vector<std::string>* labels) {
+  for (std::size_t i = 0; i < list.Size(); ++i) {
+    Eigen::VectorXd u = c.space.Nominal();
+    const YamlView p = list.At(i);
+    std::string label;
+    for (const std::string& key : p.Keys()) {
+      int idx = -1;
+      try {
+        idx = c.space.Index(key);
+      } catch (const std::out_of_range&) {
+        throw p.Get(key).Error("unknown parameter '" + key + "'");
+      }
+      u(idx) = p.Get(key).AsDouble();
+      label += (label.empty() ? "" : ", ") + key + "=" + p.Get(key).AsString();
+    }
+    points->push_back(u);
+    labels->push_back("named#" + std::to_string(i) + (label.empty() ? "" : " (" + label + ")"));
+  }
+}
+
 namespace {
 
 class HilStage final : public Method {
  public:
   HilStage(const StageSpec& s, const CampaignSpec& c) {
     const YamlView& n = s.node;
-    if (auto list = n.Find("manoeuvres")) {
-      if (!list->IsSequence() || list->Size() == 0)
-        throw list->Error("expected a non-empty list of manoeuvres: pitch_step, {doublet: {...}}, {sweep: {...}}");
-      std::vector<ManoeuvreSpec> ms;
-      std::vector<YamlView> nodes;
-      for (std::size_t i = 0; i < list->Size(); ++i) {
-        ms.push_back(ParseManoeuvre(list->At(i)));
-        nodes.push_back(list->At(i));
-      }
-      plan_ = MakeHilPlan(c, ms, nodes);
-    } else {
-      plan_ = DefaultHilPlan(c);
-      if (plan_.runs.empty())
-        throw n.Error("a hil stage needs a time-domain criterion (type step_response), or 'manoeuvres' with criteria judging them");
-    }
+    plan_ = HilStagePlan(c, n);
     criteria_ = plan_.criteria;
     source_ = n.Get("points").AsEnum({"worst", "random", "named"});
     count_ = n.Int("count", 3, 1, 100000);
@@ -52,23 +79,7 @@ class HilStage final : public Method {
       if (!found) throw n.Get("from").Error("'" + from_ + "' is not an earlier stage");
     } else if (source_ == "named") {
       const YamlView list = n.Get("named");
-      for (std::size_t i = 0; i < list.Size(); ++i) {
-        Eigen::VectorXd u = c.space.Nominal();
-        const YamlView p = list.At(i);
-        std::string label;
-        for (const std::string& key : p.Keys()) {
-          int idx = -1;
-          try {
-            idx = c.space.Index(key);
-          } catch (const std::out_of_range&) {
-            throw p.Get(key).Error("unknown parameter '" + key + "'");
-          }
-          u(idx) = p.Get(key).AsDouble();
-          label += (label.empty() ? "" : ", ") + key + "=" + p.Get(key).AsString();
-        }
-        named_.push_back(u);
-        named_labels_.push_back("named#" + std::to_string(i) + (label.empty() ? "" : " (" + label + ")"));
-      }
+      HilNamedPoints(c, list, &named_, &named_labels_);
       if (named_.empty()) throw list.Error("expected at least one point");
     }
     n.Finish();

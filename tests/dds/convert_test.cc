@@ -112,7 +112,7 @@ TEST(Convert, out_of_bounds_counts_are_rejected) {
   EXPECT_THROW(rig::ToIdl(big), std::invalid_argument);
 }
 
-TEST(Convert, nan_in_a_sensor_frame_is_rejected_without_throwing) {
+TEST(Convert, nan_in_a_sensor_frames_truth_is_rejected_without_throwing_and_a_nan_measurement_passes) {
   rig::SensorSample s;
   s.num_outputs = 2;
   s.y[0] = 1.5;
@@ -121,7 +121,10 @@ TEST(Convert, nan_in_a_sensor_frame_is_rejected_without_throwing) {
   rig::SensorSample back;
   ASSERT_TRUE(rig::FromIdl(m, back));
   EXPECT_EQ(back.y[0], 1.5);
-  m.y()[3] = std::nan("");
+  m.y()[3] = std::nan("");  // a failed sensor (ICD rule L8): carried, the SCAS holds
+  ASSERT_TRUE(rig::FromIdl(m, back));
+  EXPECT_TRUE(std::isnan(back.y[3]));
+  m.x()[1] = std::nan("");  // the plant's state must be finite
   EXPECT_FALSE(rig::FromIdl(m, back));
   s.x[2] = -std::numeric_limits<double>::infinity();
   EXPECT_FALSE(rig::ToIdl(s, m));
@@ -138,7 +141,7 @@ TEST(Convert, a_trace_block_drops_invalid_frames_and_refuses_counts_beyond_its_b
     b->sensors()[i].step(10 + i);
     b->sensors()[i].num_outputs(1);
   }
-  b->sensors()[1].y()[0] = std::nan("");  // dropped and counted
+  b->sensors()[1].x()[0] = std::nan("");  // dropped and counted
   b->actuators()[0].step(10);
   b->actuators()[1].step(11);
   b->actuators()[1].u_cmd()[2] = 4.5;

@@ -21,7 +21,7 @@ TEST(NodeLifecycle, starts_unconfigured_and_ignores_start_until_configured) {
   EXPECT_FALSE(l.configured());
   EXPECT_EQ(l.OnControl(Cmd(RunCommand::kStart, 0)), Action::kNone);
   EXPECT_EQ(l.OnControl(Cmd(RunCommand::kStop, 0)), Action::kNone);
-  EXPECT_FALSE(l.FrameStarts(0));
+  EXPECT_FALSE(l.FrameStarts(0, 0));
 }
 
 TEST(NodeLifecycle, start_flies_only_the_configured_run_while_ready) {
@@ -93,14 +93,26 @@ TEST(NodeLifecycle, reset_unconfigures_from_any_state_and_shutdown_changes_nothi
 TEST(NodeLifecycle, the_scas_first_frame_starts_the_configured_run_only_while_ready) {
   NodeLifecycle l;
   l.Configure(5);
-  EXPECT_FALSE(l.FrameStarts(4));
-  EXPECT_TRUE(l.FrameStarts(5));
+  EXPECT_FALSE(l.FrameStarts(4, 0));
+  EXPECT_TRUE(l.FrameStarts(5, 0));
   l.Start();
-  EXPECT_FALSE(l.FrameStarts(5));
+  EXPECT_FALSE(l.FrameStarts(5, 0));
   l.Fault(5);  // pilot command missing
   EXPECT_EQ(l.state(), NodeState::kFault);
-  EXPECT_FALSE(l.FrameStarts(5));
+  EXPECT_FALSE(l.FrameStarts(5, 0));
   EXPECT_TRUE(l.configured());
+}
+
+TEST(NodeLifecycle, a_late_frame_of_a_stopped_run_does_not_start_it_again) {
+  NodeLifecycle l;
+  l.Configure(5);
+  l.Start();
+  ControlMsg stop;
+  stop.command = RunCommand::kStop;
+  stop.run_id = 5;
+  EXPECT_EQ(l.OnControl(stop), NodeLifecycle::Action::kStopRun);
+  EXPECT_FALSE(l.FrameStarts(5, 1234));  // in flight when the stop came
+  EXPECT_TRUE(l.FrameStarts(5, 0));      // a restart of the run begins at step 0
 }
 
 }  // namespace
