@@ -99,7 +99,6 @@ typedef struct {
   int matching;           /* M3/T4: configured, waiting for the matches before READY */
   int64_t matching_since;
   PlantConfig cfg;
-  uint64_t first_step;    /* the step of the run's first frame (M4) */
   int answered;           /* a frame of the current flight was answered */
   uint64_t last_step;
   uint64_t loops;
@@ -240,7 +239,10 @@ static void create_entities(Node *n) {
     free(uri);
     if (dom < 0) die_dds("create domain (config file)", dom);
   }
-  n->pp = dds_create_participant((dds_domainid_t)n->domain, NULL, NULL);
+  dds_qos_t *pq = dds_create_qos();
+  dds_qset_entity_name(pq, n->name);  /* the participant name peers show (self-check --peers) */
+  n->pp = dds_create_participant((dds_domainid_t)n->domain, pq, NULL);
+  dds_delete_qos(pq);
   if (n->pp < 0) die_dds("create participant", n->pp);
   n->ws = dds_create_waitset(n->pp);
   g_wake = dds_create_guardcondition(n->pp);
@@ -272,16 +274,6 @@ static void create_entities(Node *n) {
 
 /* ---- configuration (M3, T2, T4) ----------------------------------------------------------- */
 
-static int frame_dropped(const PlantConfig *c, uint64_t k) {
-  for (uint32_t i = 0; i < c->num_faults && i < clearrig_idl_kMaxFaults; ++i) {
-    const clearrig_idl_FaultSpec *f = &c->faults[i];
-    if (f->kind == clearrig_idl_FAULT_FRAME_DROP && k >= f->start_step &&
-        (f->end_step == 0 || k < f->end_step))
-      return 1;
-  }
-  return 0;
-}
-
 static void drop_frames(Node *n) { n->n_frames = n->frame_head = 0; }
 
 static void on_config(Node *n, const PlantConfig *c) {
@@ -300,9 +292,6 @@ static void on_config(Node *n, const PlantConfig *c) {
   }
   n->cfg = *c;
   n->has_cfg = 1;
-  n->first_step = 0;
-  while (frame_dropped(c, n->first_step) && n->first_step < c->num_steps)
-    n->first_step += c->frame_divider;
   /* T2 */
   dds_duration_t deadline = DDS_INFINITY;
   if (c->mode == clearrig_idl_STEP_REALTIME)
@@ -400,7 +389,7 @@ static void add_pilot(Node *n, const PilotCommand *p) {
 static int handle_frame(Node *n, const SensorFrame *f) {
   if (!n->has_cfg || n->matching || f->run_id != n->run_id) return 1;   /* A1 */
   if (n->state == clearrig_idl_NODE_READY) {
-    if (f->step != n->first_step) return 1;
+    if (f->step != 0) return 1;  /* M4, M6: only the step-0 frame (re)starts a run */
     reset_flight(n);
     set_state(n, clearrig_idl_NODE_RUNNING, 0, "running");              /* M4 */
   }
