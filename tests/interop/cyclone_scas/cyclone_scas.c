@@ -170,13 +170,17 @@ static void set_state(Node *n, uint32_t state, uint32_t fault_code, const char *
   publish_status(n);
 }
 
-static void reset_flight(Node *n) {  /* L6: the law at the first frame of a run */
+/* L6: the law at the first frame of a flight. The pilot commands are kept: the plant may
+   publish the run's first command before the SCAS has seen CMD_START (other writer, other
+   topic), so they are dropped only at the end of a flight (clear_pilots). */
+static void reset_flight(Node *n) {
   scas_law_reset(&n->law);
   n->answered = 0;
   n->loops = 0;
-  n->n_pilots = n->pilot_head = 0;
   n->pilot_wait_since = 0;
 }
+
+static void clear_pilots(Node *n) { n->n_pilots = n->pilot_head = 0; }
 
 /* ---- QoS and entities (W1, W3, T2) ------------------------------------------------------ */
 
@@ -281,6 +285,7 @@ static void on_config(Node *n, const PlantConfig *c) {
   n->last_step = 0;
   drop_frames(n);
   reset_flight(n);
+  clear_pilots(n);
   const char *problem = scas_config_problem(c);
   if (problem) {
     n->has_cfg = 0;
@@ -345,6 +350,7 @@ static void on_control(Node *n, const RunControl *c) {
       if (n->has_cfg && !n->matching && (c->run_id == n->run_id || c->run_id == 0)) {
         drop_frames(n);
         reset_flight(n);
+        clear_pilots(n);
         set_state(n, clearrig_idl_NODE_READY, 0, "ready");
       }
       break;
@@ -355,6 +361,7 @@ static void on_control(Node *n, const RunControl *c) {
       n->last_step = 0;
       drop_frames(n);
       reset_flight(n);
+      clear_pilots(n);
       set_state(n, clearrig_idl_NODE_UNCONFIGURED, 0, "reset");
       break;
     case clearrig_idl_CMD_SHUTDOWN:
@@ -424,6 +431,7 @@ static int handle_frame(Node *n, const SensorFrame *f) {
   if (f->step + n->cfg.frame_divider >= n->cfg.num_steps) {              /* M5 */
     uint64_t loops = n->loops;
     reset_flight(n);
+    clear_pilots(n);
     n->loops = loops;
     set_state(n, clearrig_idl_NODE_READY, 0, "done");
   }
