@@ -43,3 +43,10 @@ target_compile_definitions(cyclone-scas PRIVATE _POSIX_C_SOURCE=200809L
 target_compile_options(cyclone-scas PRIVATE -Wall -Wextra -Werror -ffp-contract=off)
 find_package(Threads REQUIRED)
 target_link_libraries(cyclone-scas PRIVATE cyclone_scas_idl CycloneDDS::ddsc Threads::Threads m)
+
+# scas_probe: a Cyclone driver+plant stand-in for the cases the campaigns do not reach (README.md).
+add_executable(cyclone-scas-probe scas_probe.c)
+set_target_properties(cyclone-scas-probe PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_definitions(cyclone-scas-probe PRIVATE _POSIX_C_SOURCE=200809L)
+target_compile_options(cyclone-scas-probe PRIVATE -Wall -Wextra -Werror)
+target_link_libraries(cyclone-scas-probe PRIVATE cyclone_scas_idl CycloneDDS::ddsc)

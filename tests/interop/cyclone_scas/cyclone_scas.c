@@ -288,6 +288,7 @@ static void on_config(Node *n, const PlantConfig *c) {
   clear_pilots(n);
   const char *problem = scas_config_problem(c);
   if (problem) {
+    n->run_id = 0;  /* M1: no run is configured (rig-scas reports 0 too) */
     n->has_cfg = 0;
     n->matching = 0;
     char msg[64];
