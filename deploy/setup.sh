@@ -30,6 +30,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   chromium wrk curl strace libxml2-utils
   slurm-wlm munge
+  cyclonedds-dev cyclonedds-tools
 )
 missing=()
 for p in "${packages[@]}"; do

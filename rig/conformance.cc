@@ -209,13 +209,23 @@ bool ConformanceReport::passed() const { return failed_cases() == 0; }
 int ConformanceReport::failed_cases() const {
   return static_cast<int>(std::count_if(cases.begin(), cases.end(), [](const CaseResult& c) { return !c.passed(); }));
 }
+bool CaseResult::undetermined() const {
+  return !broken.empty() && std::all_of(broken.begin(), broken.end(), [](const RuleFinding& b) { return b.rule == "RIG"; });
+}
+
 const RuleFinding* ConformanceReport::first_broken(std::string* case_name) const {
   for (const auto& c : cases) {
-    if (c.broken.empty()) continue;
-    if (case_name != nullptr) *case_name = c.name;
-    return &c.broken.front();
+    for (const auto& b : c.broken) {
+      if (b.rule == "RIG") continue;
+      if (case_name != nullptr) *case_name = c.name;
+      return &b;
+    }
   }
   return nullptr;
+}
+
+int ConformanceReport::undetermined_cases() const {
+  return static_cast<int>(std::count_if(cases.begin(), cases.end(), [](const CaseResult& c) { return c.undetermined(); }));
 }
 
 std::vector<std::string> ConformanceReport::broken_rules() const {
@@ -228,12 +238,30 @@ std::vector<std::string> ConformanceReport::broken_rules() const {
 
 namespace {
 
+// A run that ended as a fault of the rig itself (the plant's real-time loop stalled, a trace
+// block lost, the driver stopped): no fault of the SCAS, and no verdict on it either.
+bool RigSideFault(const Recording& rec) {
+  if (rec.outcome != RunOutcome::kRigFault) return false;
+  for (const char* what : {"real-time loop stalled", "trace incomplete", "not delivered", "interrupted", "plant silent",
+                           "plant not ready", "plant exited"}) {
+    if (rec.message.find(what) != std::string::npos) return true;
+  }
+  return false;
+}
+
+// Flies `config`; a rig-side fault is flown once more (as the runner retries a rig fault).
+Recording FlyOnce(RigClient& client, const RunConfig& config) {
+  Recording r = client.Fly(config);
+  if (RigSideFault(r) && !client.stopped()) r = client.Fly(config);
+  return r;
+}
+
 // The DUT's runs through the driver, each recording kept for the law check.
 class KitPort final : public RunPort {
  public:
   explicit KitPort(RigClient& client) : client_(client) {}
   Recording Fly(RunConfig config) override {
-    Recording r = client_.Fly(std::move(config));
+    Recording r = FlyOnce(client_, config);
     flown.push_back(r);
     return r;
   }
@@ -369,6 +397,10 @@ class Kit {
 
   // Flies `rec`'s config's checks: a completed run, the law rules on it, C1 against the reference.
   void Judge(CaseResult& r, const Recording& rec, const char* exercised) {
+    if (RigSideFault(rec)) {  // twice: the case has no verdict (never pass, never blamed on the SCAS)
+      r.broken.push_back(RuleFinding{"RIG", -1, "undetermined, the rig failed twice: " + rec.message});
+      return;
+    }
     if (rec.outcome == RunOutcome::kRigFault) {
       r.broken.push_back(RuleFinding{"A1", -1, rec.message});
       return;
@@ -388,7 +420,7 @@ class Kit {
   void Behaviour(const std::string& name, const std::string& what, std::vector<std::string> rules,
                  const std::function<RunConfig()>& make, const std::function<const char*(const LawCheck&)>& exercised) {
     Case(name, what, std::move(rules), [&](CaseResult& r) {
-      const Recording rec = client_.Fly(make());
+      const Recording rec = FlyOnce(client_, make());
       const char* ex = "";
       if (exercised && rec.outcome != RunOutcome::kRigFault) {
         // Whether the case exercised its rule is a property of the reference run, not of the SCAS under test.
@@ -529,7 +561,7 @@ class Kit {
         r.broken.push_back(RuleFinding{"T2", -1, "real-time frame period " + Num(period) + " s: actuator writer offers " +
                                                      (offered < 0 ? std::string("an infinite deadline") : Num(offered) + " s")});
       }
-      const Recording rec = client_.Fly(c);
+      const Recording rec = FlyOnce(client_, c);
       Judge(r, rec, nullptr);
       for (const auto& [id, v] : client_.nodes()) {
         if (v.status.kind != NodeKind::kPlant || v.status.run_id != rec.config.run_id) continue;
@@ -580,7 +612,7 @@ class Kit {
                 Num(std::round(std::chrono::duration<double>(Clock::now() - t0).count() * 1e4) / 10) + " ms";
     }
     // The next run starts from a fresh law: L6 on its first frame.
-    Judge(r, client_.Fly(base), nullptr);
+    Judge(r, FlyOnce(client_, base), nullptr);
   }
 
   void Commands(CaseResult& r, const RunConfig& base) {
@@ -593,7 +625,7 @@ class Kit {
     }
     const double t = ResetNodes(r);
     if (t >= 0) r.note += "; CMD_RESET: UNCONFIGURED after " + Num(std::round(t * 1e4) / 10) + " ms";
-    Judge(r, client_.Fly(base), nullptr);  // M3 after a reset: configured again, flies
+    Judge(r, FlyOnce(client_, base), nullptr);  // M3 after a reset: configured again, flies
   }
 
   const clearance::CampaignSpec& spec_;
@@ -639,17 +671,20 @@ void PrintConformanceReport(const ConformanceReport& report, std::ostream& out) 
   for (const auto& c : report.cases) {
     char t[32];
     std::snprintf(t, sizeof(t), "%6.1f s", c.seconds);
-    out << (c.passed() ? "  PASS  " : "  FAIL  ") << c.name << "  [" << t << "]  " << c.note << "\n";
+    out << (c.passed() ? "  PASS  " : (c.undetermined() ? "  UNDET " : "  FAIL  ")) << c.name << "  [" << t << "]  " << c.note << "\n";
     for (const auto& b : c.broken) out << "          " << Finding(b) << "\n";
   }
   const auto rules = report.broken_rules();
-  out << (report.passed() ? "CONFORMS" : "DOES NOT CONFORM") << ": " << report.cases.size() - static_cast<size_t>(report.failed_cases())
+  const bool only_rig = !report.passed() && report.first_broken() == nullptr;
+  out << (report.passed() ? "CONFORMS" : (only_rig ? "UNDETERMINED" : "DOES NOT CONFORM")) << ": " << report.cases.size() - static_cast<size_t>(report.failed_cases())
       << " of " << report.cases.size() << " cases passed";
-  if (!rules.empty()) {
+  if (report.undetermined_cases() > 0)
+    out << "; " << report.undetermined_cases() << " case(s) without a verdict (the rig failed twice: RIG, not the SCAS)";
+  std::string where;
+  if (const RuleFinding* first = report.first_broken(&where); first != nullptr) {
     out << "; rules broken:";
-    for (const auto& r : rules) out << " " << r;
-    std::string where;
-    const RuleFinding* first = report.first_broken(&where);
+    for (const auto& r : rules)
+      if (r != "RIG") out << " " << r;
     out << "; first: rule " << first->rule << (first->step >= 0 ? " at step " + std::to_string(first->step) : std::string()) << " in case "
         << where;
   }
@@ -664,7 +699,11 @@ std::string ConformanceJUnit(const ConformanceReport& report) {
     << "\" failures=\"" << report.failed_cases() << "\" time=\"" << total << "\">\n";
   for (const auto& c : report.cases) {
     o << "    <testcase classname=\"conformance." << XmlEscape(report.scas) << "\" name=\"" << XmlEscape(c.name) << "\" time=\"" << c.seconds << "\">\n";
-    if (!c.passed()) {
+    if (c.undetermined()) {
+      std::string text;
+      for (const auto& b : c.broken) text += Finding(b) + "\n";
+      o << "      <error message=\"undetermined: the rig failed twice (no verdict on the SCAS)\">" << XmlEscape(text) << "</error>\n";
+    } else if (!c.passed()) {
       std::string rules, text;
       for (const auto& b : c.broken) {
         rules += (rules.empty() ? "" : " ") + b.rule;

@@ -54,6 +54,9 @@ struct CaseResult {
   std::string note;                 ///< what was measured (frames, held frames, deadline, ...)
   double seconds = 0.0;             ///< wall time
   bool passed() const { return broken.empty(); }
+  /// No verdict: every finding is "RIG" (a run failed twice on the rig's side: the plant's
+  /// real-time loop stalled, a trace block was lost), which is no rule of the SCAS.
+  bool undetermined() const;
 };
 
 /// The kit's outcome.
@@ -61,7 +64,8 @@ struct ConformanceReport {
   std::string scas;                 ///< name of the SCAS node flown (its status name)
   std::vector<CaseResult> cases;
   bool passed() const;
-  int failed_cases() const;
+  int failed_cases() const;      ///< cases not passed (undetermined ones included)
+  int undetermined_cases() const;  ///< cases without a verdict (CaseResult::undetermined)
   /// The first finding of the first failing case (findings are in order of step within a case:
   /// the cause, before the findings that follow from it); null when all passed.
   const RuleFinding* first_broken(std::string* case_name = nullptr) const;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "clearance/models/model_registry.h"
 #include "clearance/models/pi_rate_scas.h"
@@ -138,6 +139,34 @@ TEST(ConformanceRules, a_missing_answer_breaks_A1_and_the_closed_loop_divergence
   EXPECT_NE(FirstDivergence(d, Reference(), 0.0, &step), "");
   EXPECT_EQ(step, 100);
   EXPECT_EQ(FirstDivergence(d, Reference(), 1e-9, &step), "");
+}
+
+TEST(ConformanceReport, a_case_the_rig_failed_is_undetermined_never_blamed_on_the_scas) {
+  ConformanceReport rep;
+  rep.scas = "fc-1";
+  CaseResult pass{"status", "", {"M1"}, {}, "", 1.0};
+  CaseResult rig{"realtime", "", {"T2"}, {RuleFinding{"RIG", -1, "undetermined, the rig failed twice: real-time loop stalled 387 ms"}}, "", 2.0};
+  rep.cases = {pass, rig};
+  EXPECT_FALSE(rep.passed());
+  EXPECT_TRUE(rep.cases[1].undetermined());
+  EXPECT_EQ(rep.first_broken(), nullptr);
+  std::ostringstream text;
+  PrintConformanceReport(rep, text);
+  EXPECT_NE(text.str().find("UNDET realtime"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("UNDETERMINED: 1 of 2 cases passed; 1 case(s) without a verdict"), std::string::npos) << text.str();
+  const std::string junit = ConformanceJUnit(rep);
+  EXPECT_NE(junit.find("<error message=\"undetermined"), std::string::npos);
+  EXPECT_EQ(junit.find("<failure"), std::string::npos);
+  // A broken rule beside it: the SCAS does not conform, and the rule is named first.
+  rep.cases.push_back(CaseResult{"dropout", "", {"L8"}, {RuleFinding{"L8", 400, "held"}}, "", 0.2});
+  std::string where;
+  ASSERT_NE(rep.first_broken(&where), nullptr);
+  EXPECT_EQ(rep.first_broken()->rule, "L8");
+  EXPECT_EQ(where, "dropout");
+  std::ostringstream text2;
+  PrintConformanceReport(rep, text2);
+  EXPECT_NE(text2.str().find("DOES NOT CONFORM: 1 of 3 cases passed; 1 case(s) without a verdict"), std::string::npos) << text2.str();
+  EXPECT_NE(text2.str().find("rules broken: L8; first: rule L8 at step 400 in case dropout"), std::string::npos) << text2.str();
 }
 
 }  // namespace
