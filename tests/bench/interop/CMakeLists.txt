@@ -8,6 +8,7 @@ if(TARGET cyclone-scas)
   target_link_libraries(bench_interop PRIVATE clearrig_rig clearance_models CLI11::CLI11)
   target_compile_definitions(bench_interop PRIVATE CLEARRIG_RIG_PLANT="$<TARGET_FILE:rig-plant>"
                                                    CLEARRIG_RIG_SCAS="$<TARGET_FILE:rig-scas>"
-                                                   CLEARRIG_CYCLONE_SCAS="$<TARGET_FILE:cyclone-scas>")
+                                                   CLEARRIG_CYCLONE_SCAS="$<TARGET_FILE:cyclone-scas>"
+                                                   CLEARRIG_DDS_PROFILE_FILE="${CLEARRIG_DDS_PROFILE}")
   add_dependencies(bench_interop rig-plant rig-scas cyclone-scas)
 endif()
