@@ -22,6 +22,13 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// Milliseconds of a duration in seconds, one decimal.
+std::string Ms(double s) {
+  char b[32];
+  std::snprintf(b, sizeof(b), "%.1f ms", s * 1e3);
+  return b;
+}
+
 std::string Num(double v) {
   char b[40];
   std::snprintf(b, sizeof(b), "%.17g", v);
@@ -29,6 +36,13 @@ std::string Num(double v) {
 }
 
 double Clamp(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
+
+// The kit's tolerance test: bit-identical for t == 0, else |a - b| <= t max(1, |a|, |b|)
+// (relative for magnitudes above 1, absolute below: one figure for channels of any unit).
+bool Within(double a, double b, double t) {
+  if (t == 0.0) return a == b;
+  return std::abs(a - b) <= t * std::max({1.0, std::abs(a), std::abs(b)});
+}
 
 // First finding per rule, kept in order of step.
 class Findings {
@@ -60,7 +74,7 @@ LawCheck CheckLawRules(const Recording& rec, double tol) {
   const double lim = law.integrator_limit > 0.0 ? law.integrator_limit : std::numeric_limits<double>::infinity();
   auto lo = [&](int i) { return law.out_min.empty() ? -100.0 : law.out_min[static_cast<size_t>(i)]; };
   auto hi = [&](int i) { return law.out_max.empty() ? 100.0 : law.out_max[static_cast<size_t>(i)]; };
-  auto same = [tol](double a, double b) { return tol == 0.0 ? a == b : std::abs(a - b) <= tol; };
+  auto same = [tol](double a, double b) { return tol == 0.0 ? a == b : std::abs(a - b) <= tol; };  // in the quantity's unit
   std::map<uint64_t, const PilotSample*> pilots;
   for (const PilotSample& p : rec.pilots) pilots[p.step] = &p;
 
@@ -168,8 +182,9 @@ LawCheck CheckLawRules(const Recording& rec, double tol) {
   return out;
 }
 
-std::string FirstDivergence(const Recording& rec, const Recording& ref, double tol, int64_t* step) {
-  auto same = [tol](double a, double b) { return (std::isnan(a) && std::isnan(b)) || (tol == 0.0 ? a == b : std::abs(a - b) <= tol); };
+std::string FirstDivergence(const Recording& rec, const Recording& ref, double tol, double command_tol, int64_t* step) {
+  auto within = [](double a, double b, double t) { return (std::isnan(a) && std::isnan(b)) || Within(a, b, t); };
+  auto same = [&](double a, double b) { return within(a, b, tol); };
   const size_t n = std::min(rec.sensors.size(), ref.sensors.size());
   size_t ai = 0, bi = 0;
   for (size_t k = 0; k < n; ++k) {
@@ -192,7 +207,8 @@ std::string FirstDivergence(const Recording& rec, const Recording& ref, double t
     if (!ha) continue;
     const ActuatorSample &a = rec.actuators[ai], &b = ref.actuators[bi];
     for (int i = 0; i < kMaxInputs; ++i) {
-      if (!same(a.u_cmd[static_cast<size_t>(i)], b.u_cmd[static_cast<size_t>(i)]))
+      const double ua = a.u_cmd[static_cast<size_t>(i)], ub = b.u_cmd[static_cast<size_t>(i)];
+      if (!(command_tol == 0.0 ? ua == ub : std::abs(ua - ub) <= command_tol))  // % of authority, absolute
         return "u_cmd[" + std::to_string(i) + "] " + Num(a.u_cmd[static_cast<size_t>(i)]) + ", reference " + Num(b.u_cmd[static_cast<size_t>(i)]);
     }
     if (!same(a.integrator, b.integrator)) return "integrator " + Num(a.integrator) + ", reference " + Num(b.integrator);
@@ -413,7 +429,7 @@ class Kit {
     if (rec.config.mode != StepMode::kLockstep) return;
     const Recording ref = SimulateOffline(rec.config);
     int64_t step = -1;
-    const std::string why = FirstDivergence(rec, ref, opt_.trace_tolerance, &step);
+    const std::string why = FirstDivergence(rec, ref, opt_.trace_tolerance, opt_.tolerance, &step);
     if (!why.empty()) r.broken.push_back(RuleFinding{"C1", step, "closed loop differs from the reference SCAS on the same plant: " + why});
   }
 
@@ -482,7 +498,7 @@ class Kit {
     }
     double gap = seen.size() < 2 ? 1.5 : 0.0;
     for (size_t i = 1; i < seen.size(); ++i) gap = std::max(gap, std::chrono::duration<double>(seen[i] - seen[i - 1]).count());
-    r.note = std::to_string(seen.size()) + " SCAS statuses in 1.5 s idle, largest gap " + Num(std::round(gap * 1000)) + " ms";
+    r.note = std::to_string(seen.size()) + " SCAS statuses in 1.5 s idle, largest gap " + Ms(gap);
     if (seen.size() < 5 || gap > 0.4) r.broken.push_back(RuleFinding{"M1", -1, "status not published every 200 ms while idle (" + r.note + ")"});
     if (ids.size() > 1) r.broken.push_back(RuleFinding{"M1", -1, "node_id changed while idle"});
     // M3: READY "configured" with the run id.
@@ -529,8 +545,7 @@ class Kit {
     if (dut.verdict == clearance::HilVerdict::kRigFault) return;  // A1 already says why
     for (size_t k = 0; k < dut.verdicts.size() && k < ref.verdicts.size(); ++k) {
       const auto &a = dut.verdicts[k], &b = ref.verdicts[k];
-      const bool same_margin = opt_.trace_tolerance == 0.0 ? a.margin == b.margin || (std::isnan(a.margin) && std::isnan(b.margin))
-                                                            : std::abs(a.margin - b.margin) <= opt_.trace_tolerance;
+      const bool same_margin = (std::isnan(a.margin) && std::isnan(b.margin)) || Within(a.margin, b.margin, opt_.trace_tolerance);
       if (a.pass != b.pass || !same_margin) {
         r.broken.push_back(RuleFinding{"C2", -1, "criterion '" + plan_.criteria[k]->name() + "': " + (a.pass ? "pass" : "fail") +
                                                      " margin " + Num(a.margin) + ", reference " + (b.pass ? "pass" : "fail") +
@@ -556,7 +571,7 @@ class Kit {
       const double period = std::floor(1e9 * divider / c.plant_rate_hz) * 1e-9;
       const double offered = OfferedDeadline();
       r.note += (r.note.empty() ? "" : "; ") + std::string("real time 1/") + std::to_string(divider) + ": offered deadline " +
-                (offered < 0 ? std::string("infinite") : Num(offered) + " s");
+                (offered < 0 ? std::string("infinite") : Ms(offered));
       if (!(std::abs(offered - period) <= 1e-9)) {
         r.broken.push_back(RuleFinding{"T2", -1, "real-time frame period " + Num(period) + " s: actuator writer offers " +
                                                      (offered < 0 ? std::string("an infinite deadline") : Num(offered) + " s")});
@@ -608,8 +623,7 @@ class Kit {
     if (!ready) {
       r.broken.push_back(RuleFinding{"M6", -1, std::string(name) + ": the SCAS did not report READY within 1 s"});
     } else {
-      r.note += std::string(r.note.empty() ? "" : "; ") + name + ": READY after " +
-                Num(std::round(std::chrono::duration<double>(Clock::now() - t0).count() * 1e4) / 10) + " ms";
+      r.note += std::string(r.note.empty() ? "" : "; ") + name + ": READY after " + Ms(std::chrono::duration<double>(Clock::now() - t0).count());
     }
     // The next run starts from a fresh law: L6 on its first frame.
     Judge(r, FlyOnce(client_, base), nullptr);
@@ -624,7 +638,7 @@ class Kit {
       return;
     }
     const double t = ResetNodes(r);
-    if (t >= 0) r.note += "; CMD_RESET: UNCONFIGURED after " + Num(std::round(t * 1e4) / 10) + " ms";
+    if (t >= 0) r.note += "; CMD_RESET: UNCONFIGURED after " + Ms(t);
     Judge(r, FlyOnce(client_, base), nullptr);  // M3 after a reset: configured again, flies
   }
 

@@ -86,10 +86,10 @@ void RegisterConformanceCommand(CLI::App& app) {
                cmd->add_option("--campaign", a->campaign, "conformance campaign")->capture_default_str();
                cmd->add_option("--junit", a->junit, "write a JUnit XML report (one testcase per case)");
                cmd->add_option("--tolerance", a->tolerance,
-                               "largest |answer - rule| accepted (%, rad, rad s); 0: bit-identical to the reference law")
+                               "law rules and closed-loop commands: the largest |answer - rule| accepted, in the quantity's unit (% for commands, rad, rad s); 0: bit-identical to the reference law")
                    ->check(CLI::Range(0.0, 1e6))->capture_default_str();
                cmd->add_option("--trace-tolerance", a->trace_tolerance,
-                               "largest closed-loop (state, sensor, command) and margin difference from the reference SCAS; 0: bit-identical")
+                               "closed loop (plant state, sensors, integrator) and criterion margins against the reference SCAS: |a - b| <= T max(1, |a|, |b|); 0: bit-identical")
                    ->check(CLI::Range(0.0, 1e6))->capture_default_str();
                cmd->add_option("--plant", a->plant, "local: start rig-plant on the domain; attached: a plant is already there")
                    ->check(CLI::IsMember({"local", "attached"}))->capture_default_str();

@@ -9,6 +9,8 @@
 #   3. each deliberately broken variant of it does not (exit 1), and the first rule the kit
 #      names is the one the variant breaks: no-antiwindup L7, integrator-after-update L6,
 #      ignore-valid-mask L8, wrong-sign L3;
+#      and a flight computer with its own gain table (variant own-tables, k_p 0.2 % high) fails
+#      bit-identity with L3 but conforms within --tolerance 0.5 --trace-tolerance 0.05 (ICD L10);
 #   4. bad input: an unknown option value and a campaign without a hil stage exit 2 naming it;
 #   5. the cases the kit's rig cannot produce, by a Cyclone stand-in driver and plant
 #      (cyclone_scas/scas_probe.c) against rig-scas and cyclone-scas: a refused configuration
@@ -111,6 +113,14 @@ for vr in no-antiwindup:L7 integrator-after-update:L6 ignore-valid-mask:L8 wrong
   grep -q "rules broken: .*$want" "$WORK/$v.xml" || fail "$v: JUnit does not name rule $want"
   say "$v: fails, first broken rule $want ($(tail -1 "$WORK/$v.txt" | sed 's/.*; first: //'))"
 done
+# Own tables (L10): not bit-identical, conforming within stated tolerances.
+kit own-tables own-tables; rc=$KIT_RC
+first=$(sed -n 's/.*; first: rule \([A-Z][0-9]*\).*/\1/p' "$WORK/own-tables.txt")
+[ "$rc" -eq 1 ] && [ "$first" = L3 ] || fail "own-tables at tolerance 0: exit $rc, first rule '$first' (1, L3 expected)"
+kit own-tables own-tables-tol --tolerance 0.5 --trace-tolerance 0.05; rc=$KIT_RC
+[ "$rc" -eq 0 ] || fail "own-tables within --tolerance 0.5 --trace-tolerance 0.05: exit $rc: $(grep -A3 FAIL "$WORK/own-tables-tol.txt" | head -12)"
+say "own-tables: L3 at tolerance 0, conforms within --tolerance 0.5 --trace-tolerance 0.05"
+
 # 5. the probe
 PROBE="$(dirname "$CYCLONE")/cyclone-scas-probe"
 CONFIG="${CYCLONEDDS_URI#file://}"

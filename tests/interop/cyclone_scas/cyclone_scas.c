@@ -521,7 +521,8 @@ static void usage(FILE *out) {
           "  --config FILE    Cyclone DDS XML configuration (default: $CYCLONEDDS_URI if set,\n"
           "                   else %s)\n"
           "  --variant NAME   law variant: reference (default), no-antiwindup,\n"
-          "                   integrator-after-update, ignore-valid-mask, wrong-sign\n"
+          "                   integrator-after-update, ignore-valid-mask, wrong-sign,\n"
+          "                   own-tables (k_p 0.2 %% high: a table of its own, ICD L10)\n"
           "  --name NAME      node name in the status (default cyclone-scas)\n"
           "  --verbose        log state changes and commands to stderr\n"
           "  --help           this text\n",

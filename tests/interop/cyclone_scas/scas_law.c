@@ -6,7 +6,7 @@
 #include <string.h>
 
 static const char *const kVariantNames[] = {
-  "reference", "no-antiwindup", "integrator-after-update", "ignore-valid-mask", "wrong-sign",
+  "reference", "no-antiwindup", "integrator-after-update", "ignore-valid-mask", "wrong-sign", "own-tables",
 };
 
 int scas_variant_from_name(const char *name) {
@@ -30,7 +30,7 @@ static double next_integrator(scas_variant variant, const clearrig_idl_PlantConf
   if (saturated_push && variant != SCAS_NO_ANTIWINDUP) return xi;  /* L7 */
   double v = xi + e * dt;
   double lim = cfg->integrator_limit;
-  if (lim != 0.0) v = clamp(v, -lim, lim);
+  if (lim > 0.0) v = clamp(v, -lim, lim);  /* <= 0: no limit */
   return v;
 }
 
@@ -65,7 +65,7 @@ void scas_law_step(scas_variant variant, const clearrig_idl_PlantConfig *cfg,
   const double rate = cfg->plant_rate_hz / (double)cfg->frame_divider;
   const double dt = 1.0 / rate;
   /* L3 */
-  const double k_p = cfg->gains[0];
+  const double k_p = variant == SCAS_OWN_TABLES ? cfg->gains[0] * 1.002 : cfg->gains[0];
   const double k_i = cfg->gains[1];
   const double e = theta_cmd - theta;
   const double push = k_i * e;                              /* L7 */

@@ -12,7 +12,8 @@ typedef enum {
   SCAS_NO_ANTIWINDUP,          /* L7 ignored: integrates while saturated */
   SCAS_INTEGRATOR_AFTER_UPDATE,/* L6 broken: command and .integrator use xi_{k+1} */
   SCAS_IGNORE_VALID_MASK,      /* L8 broken: valid_mask not looked at (non-finite still holds) */
-  SCAS_WRONG_SIGN              /* L3 broken: raw_j = u_cas - k_rate[j] q */
+  SCAS_WRONG_SIGN,             /* L3 broken: raw_j = u_cas - k_rate[j] q */
+  SCAS_OWN_TABLES              /* L10: its own gain table, k_p 0.2 % above the configuration's */
 } scas_variant;
 
 /* Returns the variant named NAME, or -1. */

@@ -59,7 +59,7 @@ TEST(ConformanceRules, the_reference_scas_breaks_no_rule_and_the_run_exercises_e
   EXPECT_GT(l.windup_frames, 50);
   EXPECT_TRUE(std::isnan(r.sensors[kNanFrom].y[static_cast<size_t>(r.config.q_output)]));  // carried as measured
   int64_t step = 0;
-  EXPECT_EQ(FirstDivergence(r, SimulateOffline(Config()), 0.0, &step), "");
+  EXPECT_EQ(FirstDivergence(r, SimulateOffline(Config()), 0.0, 0.0, &step), "");
 }
 
 // The first finding of a tampered copy of the reference run.
@@ -136,9 +136,9 @@ TEST(ConformanceRules, a_missing_answer_breaks_A1_and_the_closed_loop_divergence
   Recording d = Reference();
   d.sensors[100].x[0] += 1e-12;
   int64_t step = -1;
-  EXPECT_NE(FirstDivergence(d, Reference(), 0.0, &step), "");
+  EXPECT_NE(FirstDivergence(d, Reference(), 0.0, 0.0, &step), "");
   EXPECT_EQ(step, 100);
-  EXPECT_EQ(FirstDivergence(d, Reference(), 1e-9, &step), "");
+  EXPECT_EQ(FirstDivergence(d, Reference(), 1e-9, 0.0, &step), "");
 }
 
 TEST(ConformanceReport, a_case_the_rig_failed_is_undetermined_never_blamed_on_the_scas) {
