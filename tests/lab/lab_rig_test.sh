@@ -331,12 +331,35 @@ for c in "${CASES[@]}"; do
         [ "$n_ep" = 0 ] || { cat "$WORK/sec-rogue-$h.json"; fail "secure: a participant without a certificate on $h discovered $n_ep rig endpoints across the lab"; }
         [ "$n_part" -ge 2 ] || { cat "$WORK/sec-rogue-$h.json"; fail "secure: the participant on $h did not even see the rig's participants ($n_part): the check proves nothing"; }
       done
+      # While the campaign flies, the stranger on host rogue writes actuator frames (full
+      # deflection, guessed run ids), plant configurations and aborts, and reads sensor frames.
+      INJECTOR="$(dirname "$CLEARANCE")/../../tests/security/rogue-injector"
+      [ -x "$INJECTOR" ] || fail "secure: $INJECTOR not built"
+      # The control: against a plain rig (another domain, same hosts) the same injector matches.
+      CTL=$((DOMAIN + 1))
+      "$LAB" exec plant "$PLANT" --domain "$CTL" > "$WORK/sec-ctl-plant.log" 2>&1 & ctl_plant=$!
+      "$LAB" exec fc "$SCAS" --domain "$CTL" > "$WORK/sec-ctl-scas.log" 2>&1 & ctl_scas=$!
+      PIDS+=($ctl_plant $ctl_scas)
+      sleep 1
+      "$LAB" exec rogue "$INJECTOR" --domain "$CTL" --seconds 4 > "$WORK/sec-ctl-inject.json" 2>&1 || true
+      kill -TERM $ctl_plant $ctl_scas 2>/dev/null || true
+      wait $ctl_plant $ctl_scas 2>/dev/null || true
+      grep -q '"actuators_matched": [1-9]' "$WORK/sec-ctl-inject.json" ||
+        { cat "$WORK/sec-ctl-inject.json"; fail "secure: control: the injector did not even match a plain rig: the check proves nothing"; }
+      "$LAB" exec rogue "$INJECTOR" --domain "$DOMAIN" --seconds 15 > "$WORK/sec-inject.json" 2> "$WORK/sec-inject.err" &
+      inject_pid=$!
       "$LAB" exec ws "$CLEARANCE" run "$WORK/sec.yaml" --db "$WORK/sec.db" --security "$WORK/pki" > "$WORK/sec-run.log" 2>&1 &
       finish_run $! sec
+      wait "$inject_pid" || { cat "$WORK/sec-inject.err"; fail "secure: the injector on host rogue failed"; }
+      grep -q '"actuators_matched": 0, "config_matched": 0, "control_matched": 0, "sensors_matched": 0,' "$WORK/sec-inject.json" ||
+        { cat "$WORK/sec-inject.json"; fail "secure: the stranger's endpoints matched the secure rig"; }
+      grep -q '"sensor_frames_read": 0}' "$WORK/sec-inject.json" || { cat "$WORK/sec-inject.json"; fail "secure: the stranger read sensor frames"; }
+      written="$(sed -n 's/.*"written": \([0-9]*\).*/\1/p' "$WORK/sec-inject.json")"
+      [ "${written:-0}" -gt 1000 ] || { cat "$WORK/sec-inject.json"; fail "secure: the injector wrote too little to prove anything"; }
       unset CLEARRIG_LAB_DISCOVERY
       diff "$WORK/loopback.txt" "$WORK/sec.txt" || fail "secure: verdicts across the secure lab differ from the loopback rig"
       grep -q "DDS-Security on" "$WORK/sec-plant.log" || fail "secure: rig-plant does not say it runs secure"
-      echo "secure: the 3 points across the secure lab are bit-identical to the loopback rig; without a certificate (on host rogue and on ws): the rig's participants, 0 of their endpoints"
+      echo "secure: the 3 points across the secure lab are bit-identical to the loopback rig; without a certificate (on host rogue and on ws): the rig's participants, 0 of their endpoints; $written samples injected from host rogue during the campaign, 0 matched, 0 sensor frames read"
       ;;
     *) fail "unknown case '$c'" ;;
   esac

@@ -11,3 +11,10 @@ add_test(NAME security_campaign
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_campaign_test.sh $<TARGET_FILE:clearance>
           $<TARGET_FILE:rig-plant> $<TARGET_FILE:rig-scas> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/security_campaign_work)
 set_tests_properties(security_campaign PROPERTIES LABELS security TIMEOUT 480 SKIP_RETURN_CODE 77)
+
+# A stranger without a certificate that tries to drive and read a rig (the lab test's secure
+# case runs it on the lab's rogue host during a secure campaign).
+add_executable(rogue-injector rogue_injector.cc)
+clearrig_set_warnings(rogue-injector)
+target_include_directories(rogue-injector PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rogue-injector PRIVATE clearrig_rig CLI11::CLI11)
