@@ -1,8 +1,13 @@
 #include "db/sqlite_util.h"
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <mutex>
+#include <tuple>
 
 #include <sqlite3.h>
 
@@ -13,6 +18,53 @@ std::string ErrorText(sqlite3* db, const std::string& path, const char* what) {
   return "results database '" + path + "': " + what + ": " +
          (db ? sqlite3_errmsg(db) : "out of memory");
 }
+
+bool Damaged(int rc) { return (rc & 0xff) == SQLITE_CORRUPT || (rc & 0xff) == SQLITE_NOTADB; }
+
+// Throws the error of a failed call: CorruptError when SQLite says the file is damaged.
+[[noreturn]] void Fail(int rc, const std::string& msg) {
+  if (Damaged(rc)) throw CorruptError(msg + " (the file is damaged)");
+  throw DbError(msg);
+}
+
+// Files that passed the quick check, with the size and modification time they had then: a
+// process opening the same unchanged file again (the web reader pool, a campaign's stores)
+// does not pay the check twice.
+std::mutex g_checked_mu;
+std::map<std::string, std::tuple<off_t, long, long>> g_checked;
+
+// PRAGMA quick_check (SQLite's b-tree structure check without index cross-checks, O(pages)) on
+// an existing non-empty file, before any statement that could write: a damaged file is
+// refused untouched.
+void QuickCheck(sqlite3* db, const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || st.st_size == 0) return;  // a new or empty database
+  const auto key = std::make_tuple(st.st_size, static_cast<long>(st.st_mtim.tv_sec), st.st_mtim.tv_nsec);
+  {
+    std::lock_guard<std::mutex> lock(g_checked_mu);
+    const auto it = g_checked.find(path);
+    if (it != g_checked.end() && it->second == key) return;
+  }
+  sqlite3_stmt* s = nullptr;
+  int rc = sqlite3_prepare_v2(db, "PRAGMA quick_check(5)", -1, &s, nullptr);
+  std::string found;
+  if (rc == SQLITE_OK) {
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+      const char* t = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+      const std::string line = t != nullptr ? t : "";
+      if (line != "ok") found += (found.empty() ? "" : "; ") + line;
+    }
+  }
+  const std::string err = rc != SQLITE_DONE && rc != SQLITE_OK ? sqlite3_errmsg(db) : "";
+  sqlite3_finalize(s);
+  if (Damaged(rc) || !found.empty()) {
+    throw CorruptError("results database '" + path + "' is damaged: " + (found.empty() ? err : found) +
+                       " (nothing was written to it; restore it from a copy or run the campaign again)");
+  }
+  if (rc != SQLITE_DONE) throw DbError("results database '" + path + "': quick check: " + err);
+  std::lock_guard<std::mutex> lock(g_checked_mu);
+  g_checked[path] = key;
+}
 }  // namespace
 
 // ---- Statement ----
@@ -21,13 +73,13 @@ Statement::Statement(sqlite3* db, const std::string& sql, const std::string& pat
     : db_(db), path_(path) {
   int rc = sqlite3_prepare_v3(db_, sql.c_str(), static_cast<int>(sql.size()),
                               SQLITE_PREPARE_PERSISTENT, &stmt_, nullptr);
-  if (rc != SQLITE_OK) throw DbError(ErrorText(db_, path_, ("prepare `" + sql + "`").c_str()));
+  if (rc != SQLITE_OK) Fail(rc, ErrorText(db_, path_, ("prepare `" + sql + "`").c_str()));
 }
 
 Statement::~Statement() { sqlite3_finalize(stmt_); }
 
 void Statement::Check(int rc, const char* what) {
-  if (rc != SQLITE_OK) throw DbError(ErrorText(db_, path_, what));
+  if (rc != SQLITE_OK) Fail(rc, ErrorText(db_, path_, what));
 }
 
 Statement& Statement::Bind(int i, std::int64_t v) {
@@ -60,7 +112,7 @@ bool Statement::Step() {
   if (rc == SQLITE_DONE) return false;
   std::string msg = ErrorText(db_, path_, "step");
   sqlite3_reset(stmt_);
-  throw DbError(msg);
+  Fail(rc, msg);
 }
 
 void Statement::Reset() {
@@ -114,9 +166,16 @@ Connection::Connection(const std::string& path, bool read_only) : path_(path) {
     std::string msg = ErrorText(db_, path_, "open");
     sqlite3_close_v2(db_);
     db_ = nullptr;
-    throw DbError(msg);
+    Fail(rc, msg);
   }
   sqlite3_extended_result_codes(db_, 1);
+  try {
+    if (path.rfind("file:", 0) != 0 && path != ":memory:") QuickCheck(db_, path);
+  } catch (...) {
+    sqlite3_close_v2(db_);
+    db_ = nullptr;
+    throw;
+  }
 }
 
 Connection::~Connection() {
@@ -131,7 +190,7 @@ void Connection::Exec(const std::string& sql) {
     std::string msg = "results database '" + path_ + "': `" + sql.substr(0, 80) + "`: " +
                       (err ? err : sqlite3_errmsg(db_));
     sqlite3_free(err);
-    throw DbError(msg);
+    Fail(rc, msg);
   }
 }
 
@@ -171,7 +230,7 @@ std::size_t BlobReader::Open(std::int64_t rowid) {
                                                       " row " + std::to_string(rowid)).c_str());
     if (blob_) sqlite3_blob_close(blob_);
     blob_ = nullptr;
-    throw DbError(msg);
+    Fail(rc, msg);
   }
   return static_cast<std::size_t>(sqlite3_blob_bytes(blob_));
 }
@@ -180,7 +239,7 @@ void BlobReader::Read(void* out, std::size_t bytes, std::size_t offset) {
   if (!blob_) throw DbError("results database '" + c_.path() + "': blob read before open");
   if (bytes == 0) return;
   int rc = sqlite3_blob_read(blob_, out, static_cast<int>(bytes), static_cast<int>(offset));
-  if (rc != SQLITE_OK) throw DbError(ErrorText(c_.raw(), c_.path(), "read blob"));
+  if (rc != SQLITE_OK) Fail(rc, ErrorText(c_.raw(), c_.path(), "read blob"));
 }
 
 // ---- transactions ----
@@ -222,7 +281,7 @@ void AppendDoubles(const std::vector<double>& v, std::vector<unsigned char>& out
 }
 
 std::vector<double> DecodeDoubles(const unsigned char* data, std::size_t bytes) {
-  if (bytes % 8 != 0) throw DbError("corrupt float64 blob of " + std::to_string(bytes) + " bytes");
+  if (bytes % 8 != 0) throw CorruptError("corrupt float64 blob of " + std::to_string(bytes) + " bytes");
   std::vector<double> v(bytes / 8);
   for (std::size_t k = 0; k < v.size(); ++k) {
     std::uint64_t bits = 0;

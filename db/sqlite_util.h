@@ -23,6 +23,15 @@ class DbError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The file is damaged (SQLite reports it corrupt or not a database: a truncated copy, flipped
+/// bits in its structure). Found on open by a quick check before anything is written, or by
+/// any later statement. The message names the file and what SQLite found. Nothing is written
+/// to a damaged file by this layer.
+class CorruptError : public DbError {
+ public:
+  using DbError::DbError;
+};
+
 /// The file's schema is newer than this build understands, or the file is not a ClearRig
 /// database. The message names the file and both versions.
 class SchemaError : public DbError {

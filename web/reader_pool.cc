@@ -6,6 +6,7 @@
 
 #include "clearance/compare/compare.h"
 #include "db/rows.h"
+#include "db/sqlite_util.h"
 #include "web/http_error.h"
 #include "web/json_reader.h"
 
@@ -95,7 +96,11 @@ class ReaderPool final : public DataSource {
       std::unique_ptr<JsonReader>& r;
       ~Return() { pool->Release(std::move(r)); }
     } give_back{this, reader};
-    return f(*reader);
+    try {
+      return f(*reader);
+    } catch (const db::CorruptError& e) {  // damaged after it was opened: say so, by name
+      throw HttpError(500, "damaged_database", e.what());
+    }
   }
 
   std::unique_ptr<JsonReader> Acquire() {
@@ -138,7 +143,34 @@ class ReaderPool final : public DataSource {
   std::size_t opened_ = 0;
 };
 
+// The source of a database that failed its check on open: every call answers HTTP 500 with
+// code "damaged_database" and SQLite's finding, so the dashboard and API clients are told why
+// instead of getting nothing (the server still starts, and exits cleanly).
+class DamagedSource final : public DataSource {
+ public:
+  explicit DamagedSource(std::string why) : why_(std::move(why)) {}
+  json Health() override { Fail(); }
+  json ListCampaigns(std::int64_t, std::int64_t) override { Fail(); }
+  std::optional<json> Campaign(std::int64_t) override { Fail(); }
+  std::optional<json> MapSlice(std::int64_t, std::int64_t, const std::string&, const std::string&,
+                               const std::map<std::string, double>&, std::int64_t, std::int64_t) override {
+    Fail();
+  }
+  std::optional<json> Probabilities(std::int64_t, std::int64_t) override { Fail(); }
+  std::optional<json> Samples(std::int64_t, std::int64_t, const std::string&, std::int64_t, std::int64_t) override { Fail(); }
+  std::optional<json> Mu(std::int64_t, std::int64_t) override { Fail(); }
+  std::optional<json> HilRuns(std::int64_t, std::int64_t, std::int64_t, std::int64_t) override { Fail(); }
+  std::optional<json> HilRun(std::int64_t) override { Fail(); }
+  json Compare(std::int64_t, std::int64_t, const CompareSettings&) override { Fail(); }
+
+ private:
+  [[noreturn]] void Fail() const { throw HttpError(500, "damaged_database", why_); }
+  std::string why_;
+};
+
 }  // namespace
+
+std::shared_ptr<DataSource> MakeDamagedSource(const std::string& why) { return std::make_shared<DamagedSource>(why); }
 
 std::shared_ptr<DataSource> MakeReaderPool(const std::string& db_path, std::size_t max_readers) {
   return std::make_shared<ReaderPool>(db_path, max_readers);

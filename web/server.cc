@@ -19,6 +19,7 @@
 #include <civetweb.h>
 
 #include "web/api.h"
+#include "db/sqlite_util.h"
 #include "web/reader_pool.h"
 
 #ifndef CLEARRIG_VERSION
@@ -164,7 +165,13 @@ void Server::Start() {
 
   if (!data_) {
     if (options_.db_path.empty()) throw std::invalid_argument("db_path: no database given");
-    data_ = MakeReaderPool(options_.db_path, static_cast<std::size_t>(options_.threads));
+    try {
+      data_ = MakeReaderPool(options_.db_path, static_cast<std::size_t>(options_.threads));
+    } catch (const db::CorruptError& e) {
+      // Served anyway: every API request answers 500 naming the damage (the dashboard shows it).
+      std::cerr << "serve: " << e.what() << "; every API request answers HTTP 500 (damaged_database)\n";
+      data_ = MakeDamagedSource(e.what());
+    }
   }
   api_ = std::make_unique<Api>(*data_, options_.token,
                                options_.version.empty() ? CLEARRIG_VERSION : options_.version);

@@ -8,6 +8,7 @@
 #include "clearance/cli/command.h"
 #include "clearance/util/error.h"
 #include "clearance/util/log.h"
+#include "db/sqlite_util.h"
 
 #ifndef CLEARRIG_VERSION
 #define CLEARRIG_VERSION "0.0.0"
@@ -91,6 +92,9 @@ int main(int argc, char** argv) {
       return cli::kExitBadInput;
     }
     return it->second();
+  } catch (const clearrig::db::CorruptError& e) {  // a damaged database given as input
+    log::Error(e.what());
+    return cli::kExitBadInput;
   } catch (const std::invalid_argument& e) {  // includes clearance::InputError
     log::Error(e.what());
     return cli::kExitBadInput;
