@@ -1,6 +1,7 @@
 #include "db/sqlite_util.h"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -31,7 +32,7 @@ bool Damaged(int rc) { return (rc & 0xff) == SQLITE_CORRUPT || (rc & 0xff) == SQ
 // process opening the same unchanged file again (the web reader pool, a campaign's stores)
 // does not pay the check twice.
 std::mutex g_checked_mu;
-std::map<std::string, std::tuple<off_t, long, long>> g_checked;
+std::map<std::string, std::tuple<dev_t, ino_t, off_t, long, long, long, long, off_t>> g_checked;
 
 // PRAGMA quick_check (SQLite's b-tree structure check without index cross-checks, O(pages)) on
 // an existing non-empty file, before any statement that could write: a damaged file is
@@ -39,7 +40,12 @@ std::map<std::string, std::tuple<off_t, long, long>> g_checked;
 void QuickCheck(sqlite3* db, const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0 || st.st_size == 0) return;  // a new or empty database
-  const auto key = std::make_tuple(st.st_size, static_cast<long>(st.st_mtim.tv_sec), st.st_mtim.tv_nsec);
+  // The file's identity and change time as well as size and mtime (a copy with the same size
+  // and mtime is another inode), and the WAL's size (changes that live only there).
+  struct stat wal {};
+  const off_t wal_size = ::stat((path + "-wal").c_str(), &wal) == 0 ? wal.st_size : -1;
+  const auto key = std::make_tuple(st.st_dev, st.st_ino, st.st_size, static_cast<long>(st.st_mtim.tv_sec), st.st_mtim.tv_nsec,
+                                   static_cast<long>(st.st_ctim.tv_sec), st.st_ctim.tv_nsec, wal_size);
   {
     std::lock_guard<std::mutex> lock(g_checked_mu);
     const auto it = g_checked.find(path);
@@ -51,12 +57,17 @@ void QuickCheck(sqlite3* db, const std::string& path) {
   if (rc == SQLITE_OK) {
     while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
       const char* t = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
-      const std::string line = t != nullptr ? t : "";
+      std::string line = t != nullptr ? t : "";
+      for (char& ch : line) ch = ch == '\n' ? ' ' : ch;  // one line per finding
       if (line != "ok") found += (found.empty() ? "" : "; ") + line;
     }
   }
   const std::string err = rc != SQLITE_DONE && rc != SQLITE_OK ? sqlite3_errmsg(db) : "";
   sqlite3_finalize(s);
+  if ((rc & 0xff) == SQLITE_NOTADB) {
+    throw CorruptError("results database '" + path + "' is not an SQLite database, or its header is damaged: " + err +
+                       " (nothing was written to it)");
+  }
   if (Damaged(rc) || !found.empty()) {
     throw CorruptError("results database '" + path + "' is damaged: " + (found.empty() ? err : found) +
                        " (nothing was written to it; restore it from a copy or run the campaign again)");
@@ -159,6 +170,10 @@ bool Statement::IsNull(int i) const { return sqlite3_column_type(stmt_, i) == SQ
 // ---- Connection ----
 
 Connection::Connection(const std::string& path, bool read_only) : path_(path) {
+  // Side files the open may create; removed again (when empty) if the file fails its check.
+  struct stat side {};
+  const bool had_wal = ::stat((path + "-wal").c_str(), &side) == 0;
+  const bool had_shm = ::stat((path + "-shm").c_str(), &side) == 0;
   int flags = SQLITE_OPEN_URI | SQLITE_OPEN_NOMUTEX |
               (read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE));
   int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
@@ -169,13 +184,24 @@ Connection::Connection(const std::string& path, bool read_only) : path_(path) {
     Fail(rc, msg);
   }
   sqlite3_extended_result_codes(db_, 1);
+  // A running campaign may hold the file busy (a checkpoint, WAL recovery): wait as the
+  // callers' own busy_timeout does, instead of failing the check at once.
+  sqlite3_busy_timeout(db_, 5000);
+  // The last close of a WAL database checkpoints into the main file: never into a damaged one.
+  sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
   try {
     if (path.rfind("file:", 0) != 0 && path != ":memory:") QuickCheck(db_, path);
   } catch (...) {
     sqlite3_close_v2(db_);
     db_ = nullptr;
+    struct stat wal {};
+    if (!had_wal && ::stat((path + "-wal").c_str(), &wal) == 0 && wal.st_size == 0) {
+      ::unlink((path + "-wal").c_str());
+      if (!had_shm) ::unlink((path + "-shm").c_str());
+    }
     throw;
   }
+  sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 0, nullptr);
 }
 
 Connection::~Connection() {

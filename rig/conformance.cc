@@ -64,7 +64,7 @@ class Findings {
 
 // Recomputes each answer from ICD rules L1-L9 (the rules restated, not the reference code: a
 // check that shares the reference's code could not find the reference's own bugs).
-LawCheck CheckLawRules(const Recording& rec, double tol) {
+LawCheck CheckLawRules(const Recording& rec, double tol, double integrator_tol) {
   LawCheck out;
   Findings f;
   const RunConfig& c = rec.config;
@@ -74,7 +74,10 @@ LawCheck CheckLawRules(const Recording& rec, double tol) {
   const double lim = law.integrator_limit > 0.0 ? law.integrator_limit : std::numeric_limits<double>::infinity();
   auto lo = [&](int i) { return law.out_min.empty() ? -100.0 : law.out_min[static_cast<size_t>(i)]; };
   auto hi = [&](int i) { return law.out_max.empty() ? 100.0 : law.out_max[static_cast<size_t>(i)]; };
-  auto same = [tol](double a, double b) { return tol == 0.0 ? a == b : std::abs(a - b) <= tol; };  // in the quantity's unit
+  auto same = [tol](double a, double b) { return tol == 0.0 ? a == b : std::abs(a - b) <= tol; };  // commands, %
+  // The integrator and the recorded error (rad s, rad): their own bound, since one frame's
+  // integration e * dt is ~1e-3 rad s and a command tolerance would hide L6-L8.
+  auto same_xi = [integrator_tol](double a, double b) { return integrator_tol == 0.0 ? a == b : std::abs(a - b) <= integrator_tol; };
   std::map<uint64_t, const PilotSample*> pilots;
   for (const PilotSample& p : rec.pilots) pilots[p.step] = &p;
 
@@ -110,10 +113,10 @@ LawCheck CheckLawRules(const Recording& rec, double tol) {
     const double xi = a.integrator;
     // L6 / L7 / L8: the integrator reported now follows from the previous frame.
     if (!have_prev) {
-      if (!same(xi, 0.0)) f.Add("L6", k, "integrator at the run's first frame is " + Num(xi) + ", not 0");
+      if (!same_xi(xi, 0.0)) f.Add("L6", k, "integrator at the run's first frame is " + Num(xi) + ", not 0");
     } else if (prev_law_ok) {
       const double expect = prev_held || prev_windup ? prev_xi : Clamp(prev_xi + prev_e * dt, -lim, lim);
-      if (!same(xi, expect)) {
+      if (!same_xi(xi, expect)) {
         const char* rule = prev_held ? "L8" : (prev_windup ? "L7" : "L6");
         f.Add(rule, k, std::string("integrator ") + Num(xi) + ", expected " + Num(expect) +
                            (prev_held   ? " (held: the previous frame's inputs were invalid)"
@@ -139,10 +142,10 @@ LawCheck CheckLawRules(const Recording& rec, double tol) {
           break;
         }
       }
-      if (!same(a.e_theta, 0.0)) f.Add("L9", k, "e_theta " + Num(a.e_theta) + " on a held frame, 0 expected");
+      if (!same_xi(a.e_theta, 0.0)) f.Add("L9", k, "e_theta " + Num(a.e_theta) + " on a held frame, 0 expected");
     } else {
       e = p.theta_cmd_rad - theta;
-      if (!same(a.e_theta, e)) f.Add("L9", k, "e_theta " + Num(a.e_theta) + ", theta_cmd - theta = " + Num(e));
+      if (!same_xi(a.e_theta, e)) f.Add("L9", k, "e_theta " + Num(a.e_theta) + ", theta_cmd - theta = " + Num(e));
       const double u_cas = law.k_p * e + law.k_i * xi;  // L3, with the SCAS's own integrator
       const double push = law.k_i * e;
       std::vector<bool> is_effector(static_cast<size_t>(m), false);
@@ -258,6 +261,10 @@ namespace {
 // block lost, the driver stopped): no fault of the SCAS, and no verdict on it either.
 bool RigSideFault(const Recording& rec) {
   if (rec.outcome != RunOutcome::kRigFault) return false;
+  // The trace's own gaps in the SCAS's answers (TraceGaps) are the SCAS's: rule A1.
+  for (const char* scas : {"actuator frames answering", "answers no sensor frame", "SCAS", "scas "}) {
+    if (rec.message.find(scas) != std::string::npos) return false;
+  }
   for (const char* what : {"real-time loop stalled", "trace incomplete", "not delivered", "interrupted", "plant silent",
                            "plant not ready", "plant exited"}) {
     if (rec.message.find(what) != std::string::npos) return true;
@@ -421,7 +428,7 @@ class Kit {
       r.broken.push_back(RuleFinding{"A1", -1, rec.message});
       return;
     }
-    const LawCheck l = CheckLawRules(rec, opt_.tolerance);
+    const LawCheck l = CheckLawRules(rec, opt_.tolerance, opt_.integrator_tolerance);
     r.broken.insert(r.broken.end(), l.broken.begin(), l.broken.end());
     r.note += (r.note.empty() ? "" : "; ") + std::to_string(l.frames) + " frames, " + std::to_string(l.held_frames) + " held, " +
               std::to_string(l.windup_frames) + " integrator held by anti-windup";
@@ -440,7 +447,7 @@ class Kit {
       const char* ex = "";
       if (exercised && rec.outcome != RunOutcome::kRigFault) {
         // Whether the case exercised its rule is a property of the reference run, not of the SCAS under test.
-        ex = exercised(CheckLawRules(SimulateOffline(rec.config), 0.0));
+        ex = exercised(CheckLawRules(SimulateOffline(rec.config), 0.0, 0.0));
       }
       Judge(r, rec, ex);
     });
@@ -572,7 +579,7 @@ class Kit {
       const double offered = OfferedDeadline();
       r.note += (r.note.empty() ? "" : "; ") + std::string("real time 1/") + std::to_string(divider) + ": offered deadline " +
                 (offered < 0 ? std::string("infinite") : Ms(offered));
-      if (!(std::abs(offered - period) <= 1e-9)) {
+      if (!(std::abs(offered - period) <= 1e-6)) {  // a deadline travels as seconds + fraction: allow its rounding
         r.broken.push_back(RuleFinding{"T2", -1, "real-time frame period " + Num(period) + " s: actuator writer offers " +
                                                      (offered < 0 ? std::string("an infinite deadline") : Num(offered) + " s")});
       }
@@ -658,6 +665,11 @@ class Kit {
 std::string XmlEscape(const std::string& s) {
   std::string o;
   for (char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (u < 0x20 && ch != '\t' && ch != '\n' && ch != '\r') {  // not allowed in XML 1.0 (a SCAS's status text)
+      o += '?';
+      continue;
+    }
     switch (ch) {
       case '<': o += "&lt;"; break;
       case '>': o += "&gt;"; break;
@@ -710,7 +722,8 @@ std::string ConformanceJUnit(const ConformanceReport& report) {
   double total = 0.0;
   for (const auto& c : report.cases) total += c.seconds;
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"scas-conformance\" tests=\"" << report.cases.size()
-    << "\" failures=\"" << report.failed_cases() << "\" time=\"" << total << "\">\n";
+    << "\" failures=\"" << report.failed_cases() - report.undetermined_cases() << "\" errors=\"" << report.undetermined_cases()
+    << "\" time=\"" << total << "\">\n";
   for (const auto& c : report.cases) {
     o << "    <testcase classname=\"conformance." << XmlEscape(report.scas) << "\" name=\"" << XmlEscape(c.name) << "\" time=\"" << c.seconds << "\">\n";
     if (c.undetermined()) {

@@ -36,9 +36,9 @@ struct LawCheck {
 /// Checks every answer of `rec` against rules A1 and L1-L9 on the frames the plant published
 /// and the pilot commands they name, using the SCAS's own reported integrator (so each broken
 /// rule is named where it first breaks, not where its effect shows). `tolerance` bounds
-/// |answer - rule| in the quantity's unit (% for commands, rad, rad s); 0 means bit-identical.
-/// Expects a complete recording (TraceGaps empty).
-LawCheck CheckLawRules(const Recording& rec, double tolerance);
+/// |command - rule| (%), `integrator_tolerance` the integrator (rad s) and the recorded error
+/// (rad); 0 means bit-identical. Expects a complete recording (TraceGaps empty).
+LawCheck CheckLawRules(const Recording& rec, double tolerance, double integrator_tolerance);
 
 /// Rule C1: the first step at which the closed loop of `rec` differs from `reference`: plant
 /// state, sensor values, integrator and recorded error beyond `tolerance` (relative:
@@ -79,7 +79,8 @@ struct ConformanceReport {
 /// Options of a kit run. Plain struct.
 struct ConformanceOptions {
   DdsNodeOptions dds;          ///< the rig's domain and profile (the driver's and the peer check's)
-  double tolerance = 0.0;      ///< law rules and closed-loop commands: |a - b| in the quantity's unit (%); 0 = bit-identical
+  double tolerance = 0.0;      ///< law rules' and closed-loop commands: |a - b| in % of authority; 0 = bit-identical
+  double integrator_tolerance = 0.0;  ///< law rules' integrator (rad s) and recorded error (rad); 0 = bit-identical
   double trace_tolerance = 0.0;  ///< C1 closed loop (plant state, sensors) and C2 margins: |a - b| <= t max(1, |a|, |b|); 0 = bit-identical
   std::function<void(const CaseResult&)> on_case;  ///< called after each case (progress), may be empty
   const std::atomic<bool>* stop = nullptr;  ///< SIGTERM: stop after the case in flight

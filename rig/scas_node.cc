@@ -46,6 +46,7 @@ bool ScasNode::Poll() {
     }
   } catch (const std::exception& e) {
     life_.Refuse(kFaultBadConfig);
+    status_.run_id = 0;  // ICD M3: a refused configuration is no run
     Announce(e.what());
   }
   ControlMsg m;

@@ -90,13 +90,13 @@ class ReaderPool final : public DataSource {
  private:
   template <typename F>
   auto With(F&& f) -> decltype(f(std::declval<JsonReader&>())) {
-    std::unique_ptr<JsonReader> reader = Acquire();
-    struct Return {
-      ReaderPool* pool;
-      std::unique_ptr<JsonReader>& r;
-      ~Return() { pool->Release(std::move(r)); }
-    } give_back{this, reader};
     try {
+      std::unique_ptr<JsonReader> reader = Acquire();  // a reader opened now runs the quick check
+      struct Return {
+        ReaderPool* pool;
+        std::unique_ptr<JsonReader>& r;
+        ~Return() { pool->Release(std::move(r)); }
+      } give_back{this, reader};
       return f(*reader);
     } catch (const db::CorruptError& e) {  // damaged after it was opened: say so, by name
       throw HttpError(500, "damaged_database", e.what());

@@ -27,6 +27,7 @@ struct ConformanceArgs {
   std::string junit;
   double tolerance = 0.0;
   double trace_tolerance = 0.0;
+  double integrator_tolerance = 0.0;
   std::string plant = "local";
   std::string scas = "attached";
 };
@@ -50,9 +51,10 @@ int Run(ConformanceArgs a) {
   o.dds = a.dds;
   o.tolerance = a.tolerance;
   o.trace_tolerance = a.trace_tolerance;
+  o.integrator_tolerance = a.integrator_tolerance;
   o.stop = &g_stop;
   o.on_case = [](const clearrig::rig::CaseResult& c) {
-    std::cerr << "conformance: " << (c.passed() ? "pass " : "FAIL ") << c.name << " (" << c.seconds << " s)\n";
+    std::cerr << "conformance: " << (c.passed() ? "pass " : (c.undetermined() ? "UNDET " : "FAIL ")) << c.name << " (" << c.seconds << " s)\n";
   };
   const clearrig::rig::ConformanceReport report = clearrig::rig::RunConformance(spec, o);
   std::signal(SIGINT, SIG_DFL);
@@ -86,7 +88,11 @@ void RegisterConformanceCommand(CLI::App& app) {
                cmd->add_option("--campaign", a->campaign, "conformance campaign")->capture_default_str();
                cmd->add_option("--junit", a->junit, "write a JUnit XML report (one testcase per case)");
                cmd->add_option("--tolerance", a->tolerance,
-                               "law rules and closed-loop commands: the largest |answer - rule| accepted, in the quantity's unit (% for commands, rad, rad s); 0: bit-identical to the reference law")
+                               "law rules and closed-loop commands: the largest |command - rule| accepted, % of authority; 0: bit-identical to the reference law")
+                   ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+               cmd->add_option("--integrator-tolerance", a->integrator_tolerance,
+                               "law rules: the largest |integrator - rule| (rad s) and |e_theta - rule| (rad) accepted; 0: bit-identical "
+                               "(own gain tables do not change the integration: keep it small)")
                    ->check(CLI::Range(0.0, 1e6))->capture_default_str();
                cmd->add_option("--trace-tolerance", a->trace_tolerance,
                                "closed loop (plant state, sensors, integrator) and criterion margins against the reference SCAS: |a - b| <= T max(1, |a|, |b|); 0: bit-identical")

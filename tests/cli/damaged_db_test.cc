@@ -116,6 +116,26 @@ TEST_F(DamagedDb, compare_and_resume_exit_2_naming_the_file_and_leave_it_untouch
   }
 }
 
+TEST_F(DamagedDb, a_damaged_file_with_a_leftover_wal_is_not_checkpointed_into) {
+  // A WAL database left with committed frames in its -wal (as a killed run leaves it), then
+  // damaged: the last close of a connection would checkpoint the WAL into the main file.
+  const std::string db = t_.path() + "/wal.db";
+  Spit(db, Slurp(good_));
+  const std::string cmd = "sqlite3 " + db + " '.dbconfig no_ckpt_on_close on' 'PRAGMA journal_mode=WAL;' "
+                          "'CREATE TABLE leftover(a); INSERT INTO leftover VALUES (1);' > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  ASSERT_TRUE(std::filesystem::exists(db + "-wal"));
+  std::string bytes = Slurp(db);
+  for (std::size_t i = 0; i < 4; ++i) bytes[2 * 16384 + i] = static_cast<char>(0xA5);
+  Spit(db, bytes);
+  const std::string wal = Slurp(db + "-wal");
+  ASSERT_FALSE(wal.empty());
+  const auto r = RunClearance("--log-level warn run " + campaign_ + " --db " + db + " --resume --quiet", t_.path());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(Slurp(db) == bytes) << "the main file changed";
+  EXPECT_TRUE(Slurp(db + "-wal") == wal) << "the WAL changed or was checkpointed";
+}
+
 TEST_F(DamagedDb, serve_answers_every_api_request_with_a_json_500_naming_the_damage) {
   for (const Damaged& d : MakeDamaged(t_, good_)) {
     if (d.name == "page-header") continue;  // below: the same answer; one file per server start keeps this short

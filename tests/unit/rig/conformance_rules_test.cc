@@ -52,7 +52,7 @@ const Recording& Reference() {
 TEST(ConformanceRules, the_reference_scas_breaks_no_rule_and_the_run_exercises_each) {
   const Recording& r = Reference();
   ASSERT_EQ(r.outcome, RunOutcome::kCompleted) << r.message;
-  const LawCheck l = CheckLawRules(r, 0.0);
+  const LawCheck l = CheckLawRules(r, 0.0, 0.0);
   for (const auto& b : l.broken) ADD_FAILURE() << b.rule << " at " << b.step << ": " << b.what;
   EXPECT_EQ(l.frames, 1200);
   EXPECT_EQ(l.held_frames, static_cast<int>((kDropTo - kDropFrom) + (kNanTo - kNanFrom)));  // the two fault windows
@@ -63,8 +63,8 @@ TEST(ConformanceRules, the_reference_scas_breaks_no_rule_and_the_run_exercises_e
 }
 
 // The first finding of a tampered copy of the reference run.
-RuleFinding FirstOf(const Recording& r, double tol = 0.0) {
-  const LawCheck l = CheckLawRules(r, tol);
+RuleFinding FirstOf(const Recording& r, double tol = 0.0, double integrator_tol = 0.0) {
+  const LawCheck l = CheckLawRules(r, tol, integrator_tol);
   return l.broken.empty() ? RuleFinding{"none", -1, ""} : l.broken.front();
 }
 
@@ -77,6 +77,10 @@ TEST(ConformanceRules, an_integrator_reported_after_its_update_breaks_L6_where_i
   const RuleFinding f = FirstOf(r);
   EXPECT_EQ(f.rule, "L6") << f.what;
   EXPECT_EQ(f.step, static_cast<int64_t>(first_move));
+  // A command tolerance wide enough for a flight computer's own tables does not hide it: the
+  // integrator has its own bound.
+  EXPECT_EQ(FirstOf(r, 0.5).rule, "L6");
+  EXPECT_EQ(FirstOf(r, 0.5, 1e-12).rule, "L6");
 }
 
 TEST(ConformanceRules, integrating_while_a_saturated_effector_is_pushed_further_breaks_L7) {
