@@ -11,7 +11,6 @@
 
 #include "clearance/campaign/campaign.h"
 #include "clearance/runner/hil.h"
-#include "clearance/util/json_writer.h"
 #include "rig/dds_peers.h"
 #include "rig/inprocess_rig.h"
 #include "rig/rig_flier.h"
@@ -306,7 +305,7 @@ class KitPort final : public RunPort {
 class Kit {
  public:
   Kit(const clearance::CampaignSpec& spec, const ConformanceOptions& o)
-      : spec_(spec), opt_(o), client_(ClientOptions(o)), port_(client_), flier_(spec, Settings(spec), port_),
+      : opt_(o), client_(ClientOptions(o)), port_(client_), flier_(spec, Settings(spec), port_),
         ref_port_(nullptr), ref_flier_(spec, Settings(spec), ref_port_) {
     for (const auto& st : spec.stages) {
       if (st.kind != clearance::MethodKind::kHil || !st.node.Has("named")) continue;
@@ -383,8 +382,7 @@ class Kit {
     return c;
   }
   static clearance::RigSection Settings(const clearance::CampaignSpec& spec) {
-    clearance::RigSection s = spec.rig.stations.size() > 1 ? spec.rig.ForStation(0) : spec.rig;
-    return s;
+    return spec.rig.stations.size() > 1 ? spec.rig.ForStation(0) : spec.rig;
   }
   static uint64_t Step(const RunConfig& c, double t_s) { return static_cast<uint64_t>(std::llround(t_s * c.plant_rate_hz)); }
 
@@ -649,7 +647,6 @@ class Kit {
     Judge(r, FlyOnce(client_, base), nullptr);  // M3 after a reset: configured again, flies
   }
 
-  const clearance::CampaignSpec& spec_;
   ConformanceOptions opt_;
   RigClient client_;
   KitPort port_;

@@ -39,8 +39,7 @@ int main(int argc, char** argv) {
   c.command(idl::CMD_ABORT);
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   for (uint64_t k = 0; std::chrono::steady_clock::now() < end; ++k) {
-    a.run_id(0);  // no run id is known to a stranger: try the small ones and a spread of guesses
-    a.step(k % 1000);
+    a.step(k % 1000);  // no run id is known to a stranger: try small ones and a spread of guesses
     for (uint64_t guess : {k % 8, k << 24, k}) {
       a.run_id(guess);
       written += actuators->Write(a) ? 1 : 0;
