@@ -53,8 +53,14 @@ struct SampleView {
   bool pass = false;
   double min_margin = 0.0;
   const unsigned char* params = nullptr;  ///< np little-endian float64
+  const unsigned char* vmargins = nullptr;  ///< nc little-endian float64 (criterion margins)
+  const unsigned char* vpasses = nullptr;   ///< nc bytes (criterion verdicts)
   /// Parameter k (k < np).
   double param(std::size_t k) const { return GetF64(params + 8 * k); }
+  /// Margin of criterion k (k < nc).
+  double criterion_margin(std::size_t k) const { return GetF64(vmargins + 8 * k); }
+  /// Verdict of criterion k (k < nc).
+  bool criterion_pass(std::size_t k) const { return vpasses[k] != 0; }
 };
 
 /// Calls f(const SampleView&) for every stored sample of the stage in chunk order, decoding in
@@ -77,6 +83,8 @@ void ForEachSampleView(Connection& c, std::int64_t stage_id, std::size_t np, std
       v.pass = d[L.pass_off() + i] != 0;
       v.min_margin = GetF64(d + L.margin_off() + 8 * i);
       v.params = d + L.params_off() + 8 * i * np;
+      v.vmargins = d + L.vmargin_off() + 8 * i * nc;
+      v.vpasses = d + L.vpass_off() + i * nc;
       f(static_cast<const SampleView&>(v));
     }
   }

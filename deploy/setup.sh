@@ -28,7 +28,7 @@ packages=(
   libfastrtps-dev fastddsgen fastdds-tools default-jre-headless
   libcivetweb-dev civetweb
   libgtest-dev libgmock-dev libbenchmark-dev
-  chromium wrk curl strace libxml2-utils
+  chromium wrk curl strace libxml2-utils poppler-utils
   slurm-wlm munge
   cyclonedds-dev cyclonedds-tools
 )

@@ -16,7 +16,8 @@ add_custom_command(
   COMMENT "Embedding dashboard assets"
   VERBATIM)
 
-add_library(clearrig_web api.cc query.cc server.cc json_reader.cc reader_pool.cc ${web_assets_cc})
+add_library(clearrig_web api.cc query.cc server.cc json_reader.cc reader_pool.cc render.cc report.cc
+            ${web_assets_cc})
 clearrig_set_warnings(clearrig_web)
 target_include_directories(clearrig_web PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(clearrig_web PRIVATE CLEARRIG_VERSION="${CLEARRIG_VERSION}")

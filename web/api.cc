@@ -9,6 +9,7 @@
 #include "web/assets.h"
 #include "web/http_error.h"
 #include "web/query.h"
+#include "web/report.h"
 
 namespace clearrig::web {
 namespace {
@@ -65,6 +66,48 @@ Response JsonTextResponse(std::string text) {
 
 Response JsonResponse(const json& doc) {
   return JsonTextResponse(doc.dump(-1, ' ', false, json::error_handler_t::replace));
+}
+
+// A view: an HTML fragment of web/report.h for the dashboard to insert.
+Response HtmlResponse(std::string html) {
+  Response r;
+  r.content_type = "text/html; charset=utf-8";
+  r.body = std::move(html);
+  r.headers.emplace_back("Cache-Control", "no-store");
+  return r;
+}
+
+// The plane of a map request (shared by the map document and the stage view).
+struct MapArgs {
+  std::string x, y, criterion;
+  std::map<std::string, double> at;
+};
+MapArgs ParseMapArgs(const Query& q, bool axes_required) {
+  MapArgs m;
+  if (axes_required || q.Has("x") || q.Has("y")) {
+    m.x = ParseName(q.Required("x"), "x");
+    m.y = ParseName(q.Required("y"), "y");
+    if (m.x == m.y) throw HttpError(400, "bad_parameter", "x and y must be different parameters");
+  }
+  if (q.Has("criterion")) m.criterion = ParseName(q.Required("criterion"), "criterion");
+  const auto ats = q.All("at");
+  if (ats.size() > kMaxAtValues) throw HttpError(400, "bad_parameter", "at: more than 32 values");
+  for (const auto& a : ats) {
+    const std::size_t colon = a.find(':');
+    if (colon == std::string::npos) throw HttpError(400, "bad_parameter", "at: expected NAME:VALUE");
+    const std::string name = ParseName(a.substr(0, colon), "at name");
+    if (name == m.x || name == m.y) throw HttpError(400, "bad_parameter", "at: '" + name + "' is a map axis");
+    if (!m.at.emplace(name, ParseFinite(a.substr(colon + 1), "at " + name)).second)
+      throw HttpError(400, "bad_parameter", "at: '" + name + "' given twice");
+  }
+  return m;
+}
+
+// The stage document `mid` of a campaign document, or 404.
+const json& StageOf(const json& campaign, std::int64_t mid, const std::string& what) {
+  for (const json& st : campaign["stages"])
+    if (st.value("id", std::int64_t{0}) == mid) return st;
+  NotFound(what);
 }
 
 // A strong entity tag: 64-bit FNV-1a of `key` in hex, quoted.
@@ -235,7 +278,7 @@ Response Api::RouteApi(const std::vector<std::string>& s, const Request& request
     doc["version"] = version_;
     return JsonResponse(doc);
   }
-  if (n == 1 && s[0] == "compare") {
+  if ((n == 1 || (n == 2 && s[1] == "view")) && s[0] == "compare") {
     q.CheckAllowed({"base", "cand", "tolerance_area", "tolerance_probability", "allow_different",
                     "max_listed"});
     const std::int64_t base = ParseId(q.Required("base"), "base");
@@ -255,7 +298,8 @@ Response Api::RouteApi(const std::vector<std::string>& s, const Request& request
     cs.allow_different = allow == "true";
     if (q.Has("max_listed"))
       cs.max_listed = static_cast<int>(ParseCount(q.Required("max_listed"), 0, 100000, "max_listed"));
-    return JsonResponse(data_.Compare(base, cand, cs));
+    json report = data_.Compare(base, cand, cs);
+    return n == 2 ? HtmlResponse(CompareView(report)) : JsonResponse(report);
   }
   if (n >= 1 && s[0] == "campaigns") {
     if (n == 1) {
@@ -268,43 +312,34 @@ Response Api::RouteApi(const std::vector<std::string>& s, const Request& request
       q.CheckAllowed({});
       return JsonResponse(Unwrap(data_.Campaign(cid), "campaign " + std::to_string(cid)));
     }
+    if (n == 3 && s[2] == "view") {
+      q.CheckAllowed({});
+      return HtmlResponse(CampaignView(data_, Unwrap(data_.Campaign(cid), "campaign " + std::to_string(cid))));
+    }
     if (n == 5 && s[2] == "methods") {
       const std::int64_t mid = ParseId(s[3], "method id");
       const std::string what =
           "method " + std::to_string(mid) + " of campaign " + std::to_string(cid);
       const std::string& leaf = s[4];
       if (leaf == "map") {
-        q.CheckAllowed({"x", "y", "at", "limit", "offset"}, {"at"});
-        const std::string x = ParseName(q.Required("x"), "x");
-        const std::string y = ParseName(q.Required("y"), "y");
-        if (x == y) throw HttpError(400, "bad_parameter", "x and y must be different parameters");
-        const auto ats = q.All("at");
-        if (ats.size() > kMaxAtValues)
-          throw HttpError(400, "bad_parameter", "at: more than 32 values");
-        std::map<std::string, double> at;
-        for (const auto& a : ats) {
-          const std::size_t colon = a.find(':');
-          if (colon == std::string::npos)
-            throw HttpError(400, "bad_parameter", "at: expected NAME:VALUE");
-          const std::string name = ParseName(a.substr(0, colon), "at name");
-          if (name == x || name == y)
-            throw HttpError(400, "bad_parameter", "at: '" + name + "' is a map axis");
-          if (!at.emplace(name, ParseFinite(a.substr(colon + 1), "at " + name)).second)
-            throw HttpError(400, "bad_parameter", "at: '" + name + "' given twice");
-        }
+        q.CheckAllowed({"x", "y", "at", "limit", "offset", "criterion"}, {"at"});
+        const MapArgs m = ParseMapArgs(q, true);
+        const std::string& x = m.x;
+        const std::string& y = m.y;
+        const std::map<std::string, double>& at = m.at;
         const Page p = ParsePage(q, kDefaultMapLimit, kMaxMapLimit);
         // A completed stage's map never changes: it gets an ETag (the stage's tag and the
         // normalized request), and a matching If-None-Match is answered 304 without a query.
         std::string etag;
         if (const auto tag = data_.CompletedStageTag(cid, mid)) {
           std::string key = *tag + "\nmap\n" + x + "\n" + y + "\n" + std::to_string(p.limit) +
-                            "\n" + std::to_string(p.offset);
+                            "\n" + std::to_string(p.offset) + "\n" + m.criterion;
           for (const auto& [name, value] : at)
             key += "\n" + name + ":" + json(value).dump();
           etag = EntityTag(key);
           if (Matches(request.if_none_match, etag)) return NotModified(etag);
         }
-        std::optional<std::string> text = data_.MapSliceText(cid, mid, x, y, at, p.limit, p.offset);
+        std::optional<std::string> text = data_.MapSliceText(cid, mid, x, y, at, p.limit, p.offset, m.criterion);
         if (!text) NotFound(what);
         Response r = JsonTextResponse(std::move(*text));
         if (!etag.empty()) CacheAsImmutable(r, etag);
@@ -331,12 +366,30 @@ Response Api::RouteApi(const std::vector<std::string>& s, const Request& request
         q.CheckAllowed({});
         return JsonResponse(Unwrap(data_.Mu(cid, mid), what));
       }
+      if (leaf == "view") {
+        q.CheckAllowed({"x", "y", "at", "criterion"}, {"at"});
+        const MapArgs m = ParseMapArgs(q, false);
+        const json c = Unwrap(data_.Campaign(cid), "campaign " + std::to_string(cid));
+        StageViewOptions o;
+        o.x = m.x;
+        o.y = m.y;
+        o.at = m.at;
+        if (q.Has("criterion")) o.criteria = {m.criterion};
+        return HtmlResponse(StageView(data_, c, StageOf(c, mid, what), o));
+      }
+      if (leaf == "mu-view") {
+        q.CheckAllowed({"design_point"});
+        const std::string dp = q.Required("design_point");
+        if (dp.size() > 256) throw HttpError(400, "bad_parameter", "design_point: longer than 256 bytes");
+        return HtmlResponse(MuCurvesView(Unwrap(data_.Mu(cid, mid), what), dp));
+      }
     }
   }
-  if (n == 2 && s[0] == "hil-runs") {
+  if ((n == 2 || (n == 3 && s[2] == "view")) && s[0] == "hil-runs") {
     const std::int64_t id = ParseId(s[1], "hil run id");
     q.CheckAllowed({});
-    return JsonResponse(Unwrap(data_.HilRun(id), "hil run " + std::to_string(id)));
+    json run = Unwrap(data_.HilRun(id), "hil run " + std::to_string(id));
+    return n == 3 ? HtmlResponse(HilRunView(run)) : JsonResponse(run);
   }
   NotFound("endpoint");
 }

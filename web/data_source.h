@@ -37,18 +37,20 @@ class DataSource {
   /// One campaign with its stages and their summaries.
   virtual std::optional<nlohmann::json> Campaign(std::int64_t id) = 0;
   /// Map of stage `stage` of `campaign` in parameters x, y; the others fixed at `at` values
-  /// (nominal when absent).
+  /// (nominal when absent); labels and margins of `criterion` ("" = all criteria together).
   virtual std::optional<nlohmann::json> MapSlice(std::int64_t campaign, std::int64_t stage,
                                                  const std::string& x, const std::string& y,
                                                  const std::map<std::string, double>& at,
-                                                 std::int64_t limit, std::int64_t offset) = 0;
+                                                 std::int64_t limit, std::int64_t offset,
+                                                 const std::string& criterion) = 0;
   /// The MapSlice document as JSON text, which is what the API sends. The default dumps
   /// MapSlice(); the database implementation streams the text from the rows instead.
   virtual std::optional<std::string> MapSliceText(std::int64_t campaign, std::int64_t stage,
                                                   const std::string& x, const std::string& y,
                                                   const std::map<std::string, double>& at,
-                                                  std::int64_t limit, std::int64_t offset) {
-    std::optional<nlohmann::json> doc = MapSlice(campaign, stage, x, y, at, limit, offset);
+                                                  std::int64_t limit, std::int64_t offset,
+                                                  const std::string& criterion) {
+    std::optional<nlohmann::json> doc = MapSlice(campaign, stage, x, y, at, limit, offset, criterion);
     if (!doc) return std::nullopt;
     return doc->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   }

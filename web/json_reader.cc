@@ -155,13 +155,26 @@ std::optional<json> JsonReader::Campaign(std::int64_t campaign_id) {
 std::optional<std::string> JsonReader::MapSliceText(std::int64_t campaign_id, std::int64_t stage_id,
                                                const std::string& x, const std::string& y,
                                                const std::map<std::string, double>& at,
-                                               std::int64_t limit, std::int64_t offset) {
+                                               std::int64_t limit, std::int64_t offset,
+                                               const std::string& criterion) {
   CheckPage(limit, offset);
   return reader_.Snapshot([&](db::Connection& conn_) -> std::optional<std::string> {
     auto st = db::ReadStageKey(conn_, campaign_id, stage_id);
     if (!st) return std::nullopt;
     const auto& names = st->parameters;
     const std::size_t np = names.size(), nc = st->criteria.size();
+    // The criterion whose verdict and margin label the samples ("" = all together, the
+    // sample's verdict and min_margin). Boxes carry the stage's one verdict whatever is asked.
+    std::size_t ci = nc;
+    if (!criterion.empty()) {
+      const auto it = std::find(st->criteria.begin(), st->criteria.end(), criterion);
+      if (it == st->criteria.end()) {
+        std::string known;
+        for (const std::string& c : st->criteria) known += (known.empty() ? "" : ", ") + c;
+        throw BadQuery("criterion: '" + criterion + "' is not a criterion of this stage (" + known + ")");
+      }
+      ci = static_cast<std::size_t>(it - st->criteria.begin());
+    }
     geometry::MapSlice plane;
     try {
       plane = geometry::ResolveMapSlice(names, st->nominal, x, y, at);
@@ -262,7 +275,10 @@ std::optional<std::string> JsonReader::MapSliceText(std::int64_t campaign_id, st
         if (cells)
           for (std::size_t k : others)
             if (r.param(k) != slice[k]) return;
-        pts.push_back({r.index, r.pass, r.min_margin, r.param(ix), r.param(iy)});
+        if (ci < nc)
+          pts.push_back({r.index, r.criterion_pass(ci), r.criterion_margin(ci), r.param(ix), r.param(iy)});
+        else
+          pts.push_back({r.index, r.pass, r.min_margin, r.param(ix), r.param(iy)});
       });
       std::sort(pts.begin(), pts.end(),
                 [](const Point& a, const Point& b) { return a.index < b.index; });
@@ -329,7 +345,12 @@ std::optional<std::string> JsonReader::MapSliceText(std::int64_t campaign_id, st
       out += ':';
       AppendInt(out, counts[j].second);
     }
-    out += "},\"items\":[";
+    out += "},\"criterion\":";
+    if (ci < nc)
+      AppendString(out, st->criteria[ci]);
+    else
+      out += "null";
+    out += ",\"items\":[";
     out += items;
     out += "],\"kind\":\"";
     out += kind;
@@ -353,8 +374,8 @@ std::optional<std::string> JsonReader::MapSliceText(std::int64_t campaign_id, st
 std::optional<json> JsonReader::MapSlice(std::int64_t campaign_id, std::int64_t stage_id,
                                      const std::string& x, const std::string& y,
                                      const std::map<std::string, double>& at, std::int64_t limit,
-                                     std::int64_t offset) {
-  std::optional<std::string> text = MapSliceText(campaign_id, stage_id, x, y, at, limit, offset);
+                                     std::int64_t offset, const std::string& criterion) {
+  std::optional<std::string> text = MapSliceText(campaign_id, stage_id, x, y, at, limit, offset, criterion);
   if (!text) return std::nullopt;
   return json::parse(*text);
 }

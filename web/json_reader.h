@@ -60,10 +60,14 @@ class JsonReader {
   /// value is `at[name]`, else the stored nominal. nullopt if the campaign or stage is unknown or
   /// they do not belong together. Throws BadQuery for unknown or repeated names, an `at` on x/y,
   /// a non-finite value, a missing nominal with no `at`, or a bad limit/offset.
+  /// `criterion` non-empty: samples are labelled and coloured by that criterion's verdict and
+  /// margin instead of all criteria together (BadQuery when the stage has no such criterion);
+  /// boxes keep the stage's verdict. The document names it in "criterion" (null = all).
   std::optional<nlohmann::json> MapSlice(std::int64_t campaign_id, std::int64_t stage_id,
                                          const std::string& x, const std::string& y,
                                          const std::map<std::string, double>& at,
-                                         std::int64_t limit, std::int64_t offset);
+                                         std::int64_t limit, std::int64_t offset,
+                                         const std::string& criterion = "");
 
   /// The same map document as MapSlice, as JSON text streamed from the rows (no document is
   /// built; numbers are shortest round-trip, keys sorted as nlohmann::json::dump sorts them).
@@ -71,7 +75,8 @@ class JsonReader {
   std::optional<std::string> MapSliceText(std::int64_t campaign_id, std::int64_t stage_id,
                                           const std::string& x, const std::string& y,
                                           const std::map<std::string, double>& at,
-                                          std::int64_t limit, std::int64_t offset);
+                                          std::int64_t limit, std::int64_t offset,
+                                          const std::string& criterion = "");
 
   /// A token naming the final contents of a stage that can no longer change: the stage and its
   /// campaign are both completed (the token covers the campaign's identity and the stored row

@@ -38,15 +38,16 @@ class ReaderPool final : public DataSource {
   }
   std::optional<json> MapSlice(std::int64_t campaign, std::int64_t stage, const std::string& x,
                                const std::string& y, const std::map<std::string, double>& at,
-                               std::int64_t limit, std::int64_t offset) override {
-    return With([&](JsonReader& r) { return r.MapSlice(campaign, stage, x, y, at, limit, offset); });
+                               std::int64_t limit, std::int64_t offset, const std::string& criterion) override {
+    return With([&](JsonReader& r) { return r.MapSlice(campaign, stage, x, y, at, limit, offset, criterion); });
   }
   std::optional<std::string> MapSliceText(std::int64_t campaign, std::int64_t stage,
                                           const std::string& x, const std::string& y,
                                           const std::map<std::string, double>& at,
-                                          std::int64_t limit, std::int64_t offset) override {
+                                          std::int64_t limit, std::int64_t offset,
+                                          const std::string& criterion) override {
     return With(
-        [&](JsonReader& r) { return r.MapSliceText(campaign, stage, x, y, at, limit, offset); });
+        [&](JsonReader& r) { return r.MapSliceText(campaign, stage, x, y, at, limit, offset, criterion); });
   }
   std::optional<std::string> CompletedStageTag(std::int64_t campaign, std::int64_t stage) override {
     return With([&](JsonReader& r) { return r.CompletedStageTag(campaign, stage); });
@@ -153,7 +154,8 @@ class DamagedSource final : public DataSource {
   json ListCampaigns(std::int64_t, std::int64_t) override { Fail(); }
   std::optional<json> Campaign(std::int64_t) override { Fail(); }
   std::optional<json> MapSlice(std::int64_t, std::int64_t, const std::string&, const std::string&,
-                               const std::map<std::string, double>&, std::int64_t, std::int64_t) override {
+                               const std::map<std::string, double>&, std::int64_t, std::int64_t,
+                               const std::string&) override {
     Fail();
   }
   std::optional<json> Probabilities(std::int64_t, std::int64_t) override { Fail(); }

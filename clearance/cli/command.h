@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -32,5 +33,19 @@ void RegisterMergeCommand(CLI::App& app);
 void RegisterSubmitCommand(CLI::App& app);
 void RegisterCheckCommand(CLI::App& app);
 void RegisterConformanceCommand(CLI::App& app);
+void RegisterReportCommand(CLI::App& app);
+
+/// What `clearance report` writes (report_cmd.cc).
+struct ReportArgs {
+  std::string db;                      ///< results database
+  std::vector<std::string> campaigns;  ///< ids or names; empty = the newest
+  bool all = false;                    ///< every campaign, oldest first
+  std::string out;                     ///< HTML file
+  std::string pdf;                     ///< PDF file ("" = none)
+  std::string baseline;                ///< DB[:CAMPAIGN] to compare with ("" = none)
+};
+/// Writes the report; returns the exit code (1 when the PDF was asked for and not printed).
+/// Throws std::invalid_argument for bad input, db::CorruptError for a damaged database.
+int WriteReport(const ReportArgs& args);
 
 }  // namespace clearance::cli

@@ -46,6 +46,15 @@ void RegisterDemoCommand(CLI::App& app) {
                    const int rc = RunCampaignCommand(r);
                    if (rc != kExitOk) return rc;
                  }
+                 // The report of every demo campaign beside the database (docs/report.md), and
+                 // its PDF when Chromium is installed.
+                 ReportArgs report;
+                 report.db = a->db;
+                 report.all = true;
+                 const std::filesystem::path dir_out = std::filesystem::path(a->db).parent_path();
+                 report.out = (dir_out / "demo-report.html").string();
+                 if (std::filesystem::exists("/usr/bin/chromium")) report.pdf = (dir_out / "demo-report.pdf").string();
+                 if (WriteReport(report) != kExitOk) log::Warn("demo: the report's PDF was not printed");
                  if (*no_serve) return kExitOk;
                  std::cout << "demo results in " << a->db << "; dashboard at http://" << a->listen << "/ (Ctrl-C to stop)" << std::endl;
                  clearrig::web::ServerOptions so;

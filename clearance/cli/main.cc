@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   cli::RegisterSubmitCommand(app);
   cli::RegisterCheckCommand(app);
   cli::RegisterConformanceCommand(app);
+  cli::RegisterReportCommand(app);
   // An unknown subcommand is named in the error (CLI11 alone only says one is required).
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];

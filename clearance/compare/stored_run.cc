@@ -16,45 +16,33 @@ namespace clearance::compare {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+ReadablePath::ReadablePath(const std::string& path) : path_(path) {
+  if (!fs::exists(path))
+    throw std::invalid_argument("results database '" + path + "' does not exist");
+  int version = 0;
+  {
+    clearrig::db::Connection c(path, /*read_only=*/true);
+    version = c.UserVersion();
+  }
+  if (version >= clearrig::db::kSchemaVersion) return;  // a newer one: the schema check says so
+  std::string tmpl = (fs::temp_directory_path() / "clearrig-compare-XXXXXX").string();
+  if (mkdtemp(tmpl.data()) == nullptr)
+    throw std::runtime_error("cannot create a temporary directory to upgrade '" + path + "'");
+  tmp_ = tmpl;
+  const std::string copy = tmp_ + "/upgraded.db";
+  fs::copy_file(path, copy);
+  for (const char* suffix : {"-wal", "-shm"})
+    if (fs::exists(path + suffix)) fs::copy_file(path + suffix, copy + suffix);
+  { clearrig::db::SqliteStore upgrade(copy); }  // migrates the copy
+  path_ = copy;
+}
+
+ReadablePath::~ReadablePath() {
+  std::error_code ec;
+  if (!tmp_.empty()) fs::remove_all(tmp_, ec);
+}
+
 namespace {
-
-/// The path to read `path` through: itself when it is at the current schema, else an upgraded
-/// copy in a temporary directory (removed with this object). The original is never written.
-class ReadablePath {
- public:
-  explicit ReadablePath(const std::string& path) : path_(path) {
-    if (!fs::exists(path))
-      throw std::invalid_argument("results database '" + path + "' does not exist");
-    int version = 0;
-    {
-      clearrig::db::Connection c(path, /*read_only=*/true);
-      version = c.UserVersion();
-    }
-    if (version >= clearrig::db::kSchemaVersion) return;  // a newer one: the schema check says so
-    std::string tmpl = (fs::temp_directory_path() / "clearrig-compare-XXXXXX").string();
-    if (mkdtemp(tmpl.data()) == nullptr)
-      throw std::runtime_error("cannot create a temporary directory to upgrade '" + path + "'");
-    tmp_ = tmpl;
-    const std::string copy = tmp_ + "/upgraded.db";
-    fs::copy_file(path, copy);
-    for (const char* suffix : {"-wal", "-shm"})
-      if (fs::exists(path + suffix)) fs::copy_file(path + suffix, copy + suffix);
-    { clearrig::db::SqliteStore upgrade(copy); }  // migrates the copy
-    path_ = copy;
-  }
-  ~ReadablePath() {
-    std::error_code ec;
-    if (!tmp_.empty()) fs::remove_all(tmp_, ec);
-  }
-  ReadablePath(const ReadablePath&) = delete;
-  ReadablePath& operator=(const ReadablePath&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-  std::string tmp_;
-};
-
 
 StoredStage ReadStage(clearrig::db::Connection& conn, const clearrig::db::StageRow& row) {
   namespace db = clearrig::db;

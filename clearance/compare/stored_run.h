@@ -25,6 +25,24 @@ struct RunRef {
 /// std::invalid_argument for an empty database path.
 RunRef ParseRunRef(const std::string& text);
 
+/// The path to read the database `path` through: itself when it is at the current schema, else
+/// an upgraded copy in a temporary directory (removed with this object); the original is never
+/// written. Throws std::invalid_argument when `path` does not exist, clearrig::db::DbError when
+/// it cannot be read or upgraded.
+class ReadablePath {
+ public:
+  explicit ReadablePath(const std::string& path);
+  ~ReadablePath();
+  ReadablePath(const ReadablePath&) = delete;
+  ReadablePath& operator=(const ReadablePath&) = delete;
+  /// The file to open read-only.
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::string tmp_;
+};
+
 using StoredMuPeak = clearrig::db::MuPeak;
 using StoredHilRun = clearrig::db::HilRunRow;
 

@@ -23,7 +23,7 @@ endforeach()
 
 # A grid on a user model checked against its closed-form stable region, and `run --serve`
 # watched over HTTP while it runs.
-clearrig_add_gtest(test_cli_user cli SOURCES user_model_grid_test.cc run_serve_test.cc damaged_db_test.cc
+clearrig_add_gtest(test_cli_user cli SOURCES user_model_grid_test.cc run_serve_test.cc damaged_db_test.cc report_test.cc
   LIBS clearrig_web clearrig_db nlohmann_json::nlohmann_json TIMEOUT 240)
 target_include_directories(test_cli_user PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_cli_user PRIVATE CLEARANCE_EXE="$<TARGET_FILE:clearance>")

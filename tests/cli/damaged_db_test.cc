@@ -1,6 +1,7 @@
 // A damaged result database (issue 26, item 4): a truncated copy, a b-tree page whose header
-// bytes were overwritten, and a file whose SQLite header was overwritten. `clearance compare`
-// and `clearance run --resume` exit 2 naming the file, and leave it byte for byte as it was;
+// bytes were overwritten, and a file whose SQLite header was overwritten. `clearance compare`,
+// `clearance report` and `clearance run --resume` exit 2 naming the file, and leave it byte for
+// byte as it was;
 // `clearance serve` starts and answers every API request with a JSON 500 naming the damage. A
 // good copy of the same file is the control (it compares, resumes and serves).
 #include <gtest/gtest.h>
@@ -91,11 +92,15 @@ class DamagedDb : public ::testing::Test {
   std::string campaign_, good_;
 };
 
-TEST_F(DamagedDb, compare_and_resume_exit_2_naming_the_file_and_leave_it_untouched) {
-  // The control: a good copy compares and resumes.
+TEST_F(DamagedDb, compare_report_and_resume_exit_2_naming_the_file_and_leave_it_untouched) {
+  // The control: a good copy compares, reports and resumes.
   const std::string copy = t_.path() + "/copy.db";
   Spit(copy, Slurp(good_));
   EXPECT_EQ(RunClearance("compare " + good_ + " " + copy, t_.path()).exit_code, 0);
+  const std::string html = t_.path() + "/report.html";
+  const auto reported = RunClearance("report " + copy + " --out " + html, t_.path());
+  EXPECT_EQ(reported.exit_code, 0) << reported.err;
+  EXPECT_TRUE(std::filesystem::exists(html));
   const auto resumed = RunClearance("--log-level warn run " + campaign_ + " --db " + copy + " --resume --quiet", t_.path());
   EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
   for (const Damaged& d : MakeDamaged(t_, good_)) {
@@ -104,6 +109,12 @@ TEST_F(DamagedDb, compare_and_resume_exit_2_naming_the_file_and_leave_it_untouch
     EXPECT_EQ(c.exit_code, 2) << d.name << ": " << c.err;
     EXPECT_NE(c.err.find(d.path), std::string::npos) << d.name << ": " << c.err;
     EXPECT_NE(c.err.find("damaged"), std::string::npos) << d.name << ": " << c.err;
+    const std::string bad_html = t_.path() + "/" + d.name + ".html";
+    const auto rep = RunClearance("report " + d.path + " --out " + bad_html, t_.path());
+    EXPECT_EQ(rep.exit_code, 2) << d.name << ": " << rep.err;
+    EXPECT_NE(rep.err.find(d.path), std::string::npos) << d.name << ": " << rep.err;
+    EXPECT_FALSE(std::filesystem::exists(bad_html)) << d.name << ": a report was written from a damaged file";
+    EXPECT_TRUE(Slurp(d.path) == before) << d.name << ": report changed the damaged file";
     const auto r = RunClearance("--log-level warn run " + campaign_ + " --db " + d.path + " --resume --quiet", t_.path());
     EXPECT_EQ(r.exit_code, 2) << d.name << ": " << r.err;
     EXPECT_NE(r.err.find(d.path), std::string::npos) << d.name << ": " << r.err;

@@ -1,7 +1,7 @@
 # HTTP tests: a real server on an ephemeral loopback port over a real SQLite file.
 clearrig_add_gtest(test_web_api web
   SOURCES web_api_test.cc web_bad_input_test.cc web_concurrency_test.cc web_map_text_test.cc
-    web_compare_test.cc json_text_test.cc
+    web_compare_test.cc json_text_test.cc web_report_test.cc
   LIBS clearrig_web clearrig_compare clearrig_db nlohmann_json::nlohmann_json
   TIMEOUT 120)
 target_include_directories(test_web_api PRIVATE ${PROJECT_SOURCE_DIR})

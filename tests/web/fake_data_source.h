@@ -24,7 +24,8 @@ class FakeDataSource : public DataSource {
   std::optional<nlohmann::json> MapSlice(std::int64_t c, std::int64_t s, const std::string& x,
                                          const std::string& y,
                                          const std::map<std::string, double>& at,
-                                         std::int64_t limit, std::int64_t offset) override {
+                                         std::int64_t limit, std::int64_t offset,
+                                         const std::string& /*criterion*/) override {
     if (c != 1 || s != 2) return std::nullopt;
     if (x == "nope") throw std::invalid_argument("unknown parameter 'nope'");
     return nlohmann::json{{"x", x}, {"y", y}, {"at", at}, {"limit", limit}, {"offset", offset}};

@@ -216,7 +216,7 @@ class WebMapTextTest : public ::testing::Test {
     }
     return {{"campaign_id", campaign_}, {"stage_id", poly_},         {"method", "polynomial"},
             {"kind", "boxes"},          {"x", Axis("a", 0.0, 4.0)}, {"y", Axis("b", 0.0, 4.0)},
-            {"at", {{"c", c}}},         {"counts", counts},          {"items", items},
+            {"at", {{"c", c}}},         {"counts", counts}, {"criterion", nullptr},          {"items", items},
             {"limit", limit},           {"offset", offset},          {"total", total}};
   }
 
@@ -277,7 +277,7 @@ TEST_F(WebMapTextTest, GridMapCellsMatchTheStoredSamples) {
   const json want = {{"campaign_id", campaign_}, {"stage_id", grid_},
                      {"method", "grid"},         {"kind", "cells"},
                      {"x", Axis("a", 0.0, 4.0)}, {"y", Axis("b", 0.0, 4.0)},
-                     {"at", json::object()},     {"counts", counts},
+                     {"at", json::object()},     {"counts", counts}, {"criterion", nullptr},
                      {"items", items},           {"limit", 10000},
                      {"offset", 0},              {"total", 20}};
   ExpectSameJson(want, Served(grid_, "x=a&y=b"));
@@ -301,7 +301,7 @@ TEST_F(WebMapTextTest, PointMapMatchesTheStoredSamplesInIndexOrder) {
   const json want = {{"campaign_id", campaign_}, {"stage_id", prob_},
                      {"method", "probabilistic"}, {"kind", "points"},
                      {"x", Axis("b", 0.0, 4.0)},  {"y", Axis("a", 0.0, 4.0)},
-                     {"at", json::object()},      {"counts", counts},
+                     {"at", json::object()},      {"counts", counts}, {"criterion", nullptr},
                      {"items", items},            {"limit", 200},
                      {"offset", 10},              {"total", 300}};
   ExpectSameJson(want, Served(prob_, "x=b&y=a&limit=200&offset=10"));

@@ -104,16 +104,38 @@ TEST(WebPageTest, DashboardDrawsTheBoxesTheApiReturned) {
   EXPECT_EQ(count("class=\"box cleared\"") + count("class=\"box not_cleared\"") +
                 count("class=\"box undetermined\""),
             poly_boxes + grid_cells);
-  // The other panels drew: the degradation curve, the mu curves and a HIL trace.
-  EXPECT_NE(dom.find("class=\"plot prob\" data-curve-count=\"1\""), std::string::npos);
-  EXPECT_NE(dom.find("class=\"plot mu\" data-curve-count=\"2\""), std::string::npos);
-  EXPECT_NE(dom.find("class=\"plot trace\" data-run=\"" + std::to_string(ids.hil_run) +
-                     "\" data-channel-count=\"2\""),
-            std::string::npos);
+  // The other views drew: the degradation curve, the mu curves and the HIL traces (one plot
+  // per unit: theta_rad and q_rad_s), and the tables (verdicts, summaries, HIL runs) instead of
+  // raw JSON.
+  EXPECT_TRUE(std::regex_search(dom, std::regex("class=\"plot prob\"[^>]*data-curve-count=\"1\"")));
+  EXPECT_TRUE(std::regex_search(dom, std::regex("class=\"plot mu\"[^>]*data-curve-count=\"2\"")));
+  EXPECT_TRUE(std::regex_search(dom, std::regex("class=\"plot trace\"[^>]*data-run=\"" +
+                                                std::to_string(ids.hil_run) + "\" data-unit=\"rad\"")));
+  EXPECT_TRUE(std::regex_search(dom, std::regex("class=\"plot trace\"[^>]*data-unit=\"rad_s\"")));
+  EXPECT_NE(dom.find("<table class=\"verdicts\">"), std::string::npos);
+  EXPECT_EQ(count("<table class=\"summary\">"), 5u);
+  EXPECT_EQ(dom.find("<pre"), std::string::npos);
   EXPECT_NE(dom.find("demo"), std::string::npos);
+  // Every map stage has a criterion selector.
+  EXPECT_EQ(count("<select class=\"criterion\">"), 3u);
   // The HIL table names the station of each point.
-  EXPECT_NE(dom.find("<td class=\"station\">bench-a</td>"), std::string::npos);
-  EXPECT_NE(dom.find("<td class=\"station\">bench-b</td>"), std::string::npos);
+  EXPECT_NE(dom.find("<td>bench-a</td>"), std::string::npos);
+  EXPECT_NE(dom.find("<td>bench-b</td>"), std::string::npos);
+  // Layout at 1400 x 900: the first map of every mapped stage within two screen heights (1800
+  // px) of its stage title (the page measures it after drawing, data-map-offset).
+  const std::string laid =
+      RunShell(ChromiumCommand(dir.File("profile3")) + " --virtual-time-budget=15000 --window-size=1400,900 --dump-dom '" +
+                   url + "' 2>/dev/null",
+               &code);
+  ASSERT_EQ(code, 0);
+  std::size_t measured = 0;
+  const std::regex off_re("data-map-offset=\"(-?[0-9.]+)\"");
+  for (auto it = std::sregex_iterator(laid.begin(), laid.end(), off_re); it != std::sregex_iterator(); ++it) {
+    ++measured;
+    EXPECT_LE(std::stod((*it)[1].str()), 1800.0);
+    EXPECT_GT(std::stod((*it)[1].str()), 0.0);
+  }
+  EXPECT_EQ(measured, 3u) << "poly, grid and prob each have a map";
 
   // Screenshot for a person to look at.
   const char* bin = std::getenv("CLEARRIG_BINARY_DIR");

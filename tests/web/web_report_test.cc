@@ -1,0 +1,271 @@
+// The renderer (web/render.h) and the views and report (web/report.h) on the web fixture's
+// database (a real SQLite file read through the server's reader pool): figures carry what the
+// documents hold, verdicts and not-cleared regions match what the fixture's closed forms say,
+// and the report is one self-contained document.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <regex>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "db/sqlite_store.h"
+#include "tests/web/http_client.h"
+#include "tests/web/web_fixture.h"
+#include "web/api.h"
+#include "web/http_error.h"
+#include "web/reader_pool.h"
+#include "web/render.h"
+#include "web/report.h"
+
+namespace clearrig::web {
+namespace {
+
+using nlohmann::json;
+
+std::size_t Count(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (std::size_t p = text.find(needle); p != std::string::npos; p = text.find(needle, p + 1)) ++n;
+  return n;
+}
+
+TEST(Render, TextFromTheDatabaseIsEscaped) {
+  EXPECT_EQ(render::Esc("<a href=\"x\">'&'</a>"), "&lt;a href=&quot;x&quot;&gt;&#39;&amp;&#39;&lt;/a&gt;");
+  const std::string t = render::Table({"<h>"}, {{render::Esc("<script>")}}, "c");
+  EXPECT_EQ(t.find("<script>"), std::string::npos);
+  EXPECT_NE(t.find("&lt;h&gt;"), std::string::npos);
+}
+
+TEST(Render, NumbersPrintAsTheDashboardPrintsThem) {
+  EXPECT_EQ(render::Fmt(0.5), "0.5");
+  EXPECT_EQ(render::Fmt(1.23456), "1.235");
+  EXPECT_EQ(render::Fmt(123456.0), "1.23e+05");
+  EXPECT_EQ(render::Fmt(0.0001234), "1.23e-04");
+  EXPECT_EQ(render::Fmt(0.0), "0");
+  EXPECT_EQ(render::Fmt(std::nan("")), "–");
+  EXPECT_EQ(render::Fmt(json(nullptr)), "–");
+}
+
+TEST(Render, MarginColoursAreRedBelowZeroGreenFromZeroAndDarkerWithTheMargin) {
+  const auto rgb = [](const std::string& c) {
+    return std::array<int, 3>{std::stoi(c.substr(1, 2), nullptr, 16), std::stoi(c.substr(3, 2), nullptr, 16),
+                              std::stoi(c.substr(5, 2), nullptr, 16)};
+  };
+  const auto neg = rgb(render::MarginColour(-0.5, 1)), pos = rgb(render::MarginColour(0.5, 1));
+  EXPECT_GT(neg[0], neg[1]);  // red dominates
+  EXPECT_GT(pos[1], pos[0]);  // green dominates
+  // Darker (lower sum) as |margin| grows; clipped at the scale.
+  const auto sum = [&](double m) {
+    const auto c = rgb(render::MarginColour(m, 2));
+    return c[0] + c[1] + c[2];
+  };
+  EXPECT_GT(sum(0.1), sum(1.0));
+  EXPECT_GT(sum(-0.1), sum(-1.0));
+  EXPECT_EQ(render::MarginColour(-2, 2), render::MarginColour(-7, 2));
+}
+
+TEST(Render, AMapDrawsEveryItemWithItsMarginAndLabel) {
+  const json map = json::parse(R"({"kind":"cells","total":3,"counts":{"cleared":2,"not_cleared":1},"at":{},
+    "x":{"name":"a","lo":0,"hi":2},"y":{"name":"b","lo":0,"hi":1},
+    "items":[{"index":0,"label":"cleared","margin":1.0,"x":[-0.5,0.5],"y":[0,1],"x_value":0,"y_value":0.5},
+             {"index":1,"label":"cleared","margin":0.25,"x":[0.5,1.5],"y":[0,1],"x_value":1,"y_value":0.5},
+             {"index":2,"label":"not_cleared","margin":-0.5,"x":[1.5,2.5],"y":[0,1],"x_value":2,"y_value":0.5}]})");
+  render::MapStyle style;
+  style.criterion = "stab";
+  style.stage_id = 7;
+  const std::string svg = render::MapFigure(map, style);
+  EXPECT_EQ(Count(svg, "<rect class=\"box cleared\""), 2u);
+  EXPECT_EQ(Count(svg, "<rect class=\"box not_cleared\""), 1u);
+  // Colours on the scale of the largest |margin| drawn (1.0).
+  EXPECT_NE(svg.find("fill=\"" + render::MarginColour(-0.5, 1.0) + "\""), std::string::npos);
+  EXPECT_NE(svg.find("fill=\"" + render::MarginColour(0.25, 1.0) + "\""), std::string::npos);
+  EXPECT_NE(svg.find("data-box-count=\"3\""), std::string::npos);
+  EXPECT_NE(svg.find("data-criterion=\"stab\""), std::string::npos);
+  EXPECT_NE(svg.find("data-stage=\"7\""), std::string::npos);
+  EXPECT_NE(svg.find("<title>#2 not_cleared"), std::string::npos);
+  // The nominal stage: the same item as a point, not as the box.
+  style.nominal_as_point = true;
+  const std::string pts = render::MapFigure(map, style);
+  EXPECT_EQ(Count(pts, "<rect class=\"box"), 0u);
+  EXPECT_EQ(Count(pts, "<circle class=\"pt"), 3u);
+}
+
+TEST(Render, ALinePlotLeavesGapsAtMissingValuesAndSkipsNonPositiveOnLogAxes) {
+  render::Series s;
+  s.label = "c";
+  s.x = {1, 2, 3, 4, 5};
+  s.y = {1, 2, std::nan(""), 4, 5};
+  render::PlotSpec spec;
+  const std::string lin = render::LinePlot(spec, {s});
+  // Two sub-paths: M..L, then M..L after the gap.
+  const std::smatch m = [&] {
+    std::smatch r;
+    std::regex_search(lin, r, std::regex("<path class=\"curve\"[^>]* d=\"([^\"]*)\""));
+    return r;
+  }();
+  ASSERT_FALSE(m.empty());
+  EXPECT_EQ(Count(m[1].str(), "M"), 2u);
+  EXPECT_EQ(Count(m[1].str(), "L"), 2u);
+  spec.log_y = true;
+  s.y = {1, -2, 3, 0, 5};
+  const std::string lg = render::LinePlot(spec, {s});
+  std::smatch m2;
+  ASSERT_TRUE(std::regex_search(lg, m2, std::regex("<path class=\"curve\"[^>]* d=\"([^\"]*)\"")));
+  EXPECT_EQ(Count(m2[1].str(), "M"), 3u);  // 1 | 3 | 5
+  EXPECT_EQ(Count(m2[1].str(), "L"), 0u);
+}
+
+class ReportViews : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = dir_.File("views.db");
+    {
+      db::SqliteStore store(path_);
+      ids_ = testing::FillDemo(store);
+    }
+    data_ = MakeReaderPool(path_, 2);
+    campaign_ = *data_->Campaign(ids_.campaign);
+  }
+  const json& Stage(std::int64_t id) const {
+    for (const json& s : campaign_["stages"])
+      if (s["id"] == id) return s;
+    throw std::runtime_error("no stage");
+  }
+  testing::TempDir dir_;
+  std::string path_;
+  testing::DemoIds ids_;
+  std::shared_ptr<DataSource> data_;
+  json campaign_;
+};
+
+TEST_F(ReportViews, GridVerdictCountsTheClearedNodesAndFindsTheWorstOne) {
+  // The fixture's grid: margin 4.5 - a - b on a in 0..4, b in 0..3; cleared iff a + b < 4.5.
+  int cleared = 0;
+  for (int a = 0; a <= 4; ++a)
+    for (int b = 0; b <= 3; ++b) cleared += a + b < 4.5;
+  const auto lines = StageVerdicts(*data_, campaign_, Stage(ids_.grid));
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0].criterion, "stab");
+  EXPECT_EQ(lines[0].result.rfind(std::to_string(cleared) + " of 20", 0), 0u) << lines[0].result;
+  ASSERT_TRUE(lines[0].worst_margin.has_value());
+  EXPECT_DOUBLE_EQ(*lines[0].worst_margin, 4.5 - 4 - 3);
+  EXPECT_EQ(lines[0].where, "a=4, b=3");
+  // The stage is completed (its campaign still runs): its verdict stands.
+  EXPECT_EQ(lines[0].status, "not cleared");
+}
+
+TEST_F(ReportViews, NotClearedCellsThatShareAnEdgeAreOneRegionDescribedByItsBounds) {
+  // Failing nodes a + b >= 4.5: (2,3) (3,2) (3,3) (4,1) (4,2) (4,3), edge-connected; cells reach
+  // halfway to the neighbouring grid values, and the words keep to the range a, b in [0, 4].
+  double a0 = 1e9, a1 = -1e9, b0 = 1e9, b1 = -1e9, worst = 1e9;
+  int n = 0;
+  for (int a = 0; a <= 4; ++a)
+    for (int b = 0; b <= 3; ++b)
+      if (a + b >= 4.5) {
+        ++n;
+        a0 = std::min(a0, std::max(0.0, a - 0.5)), a1 = std::max(a1, std::min(4.0, a + 0.5));
+        b0 = std::min(b0, std::max(0.0, b - 0.5)), b1 = std::max(b1, std::min(4.0, b + 0.5));
+        worst = std::min(worst, 4.5 - a - b);
+      }
+  const auto regions = NotClearedRegions(*data_, campaign_, Stage(ids_.grid));
+  ASSERT_EQ(regions.size(), 1u);
+  const std::string expected = "grid: a " + render::Fmt(a0, 3) + "–" + render::Fmt(a1, 3) + " × b " +
+                               render::Fmt(b0, 3) + "–" + render::Fmt(b1, 3) + ": stab not met (" +
+                               std::to_string(n) + " nodes, worst margin " + render::Fmt(worst) + ")";
+  EXPECT_EQ(regions[0], expected);
+}
+
+TEST_F(ReportViews, PolynomialBoxesAreDescribedOnTheSliceAtTheNominal) {
+  // Boxes 1 and 4 (labels i % 3 == 1) are not cleared and span all of c; box 7 (c in [-1,-0.5])
+  // does not hold the nominal c = 0. Box 1: a 1-2, b 0-2; box 4: a 0-1, b 2-4: they touch only
+  // at the corner (1, 2), so they are two regions.
+  const auto regions = NotClearedRegions(*data_, campaign_, Stage(ids_.poly));
+  ASSERT_EQ(regions.size(), 2u);
+  EXPECT_NE(regions[0].find("a 1–2 × b 0–2: not cleared (1 boxes, worst margin 0.1)"), std::string::npos) << regions[0];
+  EXPECT_NE(regions[1].find("a 0–1 × b 2–4: not cleared (1 boxes, worst margin 0.4)"), std::string::npos) << regions[1];
+  EXPECT_NE(regions[0].find("[slice at c=0]"), std::string::npos);
+}
+
+TEST_F(ReportViews, StageViewDrawsAMapPerCriterionAskedAndTheReportDrawsTheHilTraces) {
+  StageViewOptions o;
+  const std::string grid = StageView(*data_, campaign_, Stage(ids_.grid), o);
+  // One criterion: one map ("all"); asking for the criterion gives its own map.
+  EXPECT_EQ(Count(grid, "class=\"plot map\""), 1u);
+  o.criteria = {"stab"};
+  const std::string one = StageView(*data_, campaign_, Stage(ids_.grid), o);
+  EXPECT_NE(one.find("data-criterion=\"stab\""), std::string::npos);
+  EXPECT_EQ(Count(one, "<rect class=\"box"), 20u);
+  // The HIL stage lists both runs with links to their traces; the report draws the traces.
+  StageViewOptions r;
+  r.report = true;
+  const std::string hil = StageView(*data_, campaign_, Stage(ids_.hil), r);
+  EXPECT_EQ(Count(hil, "class=\"hil-run\""), 2u);
+  EXPECT_EQ(Count(hil, "class=\"hil-run-view\""), 2u);
+  EXPECT_NE(hil.find("class=\"plot trace\" viewBox"), std::string::npos);
+}
+
+TEST_F(ReportViews, TheReportIsOneSelfContainedDocumentWithEveryStage) {
+  ReportProvenance p;
+  p.database = path_;
+  p.version = "test";
+  const std::string doc = ReportDocument(*data_, {ids_.campaign, ids_.older}, p, {}, "body{}");
+  EXPECT_EQ(doc.rfind("<!doctype html>", 0), 0u);
+  EXPECT_EQ(doc.find("<script"), std::string::npos);
+  EXPECT_EQ(doc.find(" src="), std::string::npos);
+  EXPECT_EQ(doc.find("href=\"http"), std::string::npos);
+  EXPECT_EQ(doc.find("<link"), std::string::npos);
+  EXPECT_EQ(Count(doc, "<section class=\"stage\""), 5u);
+  EXPECT_EQ(Count(doc, "<section class=\"campaign\""), 2u);
+  for (std::int64_t s : {ids_.poly, ids_.grid, ids_.prob, ids_.mu, ids_.hil})
+    EXPECT_NE(doc.find("id=\"stage-" + std::to_string(s) + "\""), std::string::npos) << s;
+  EXPECT_NE(doc.find("name: demo\nseed: 7"), std::string::npos);  // the campaign text, appendix
+  EXPECT_NE(doc.find("class=\"plot prob\""), std::string::npos);
+  EXPECT_NE(doc.find("class=\"plot mu\""), std::string::npos);
+  EXPECT_NE(doc.find(path_), std::string::npos);
+  EXPECT_NE(doc.find("incomplete"), std::string::npos);  // the running campaign's stages
+  // An unknown campaign is an error, not an empty chapter.
+  EXPECT_THROW(ReportDocument(*data_, {999}, p, {}, ""), HttpError);
+}
+
+TEST_F(ReportViews, TheApiServesTheViewsAsHtmlAndRefusesBadQueriesAsJson) {
+  Api api(*data_, "", "test");
+  const std::string base = "/api/v1/campaigns/" + std::to_string(ids_.campaign);
+  auto get = [&](const std::string& path, const std::string& query = "") {
+    Request r;
+    r.method = "GET";
+    r.path = path;
+    r.query = query;
+    return api.Handle(r);
+  };
+  const Response cv = get(base + "/view");
+  EXPECT_EQ(cv.status, 200);
+  EXPECT_EQ(cv.content_type, "text/html; charset=utf-8");
+  EXPECT_NE(cv.body.find("<table class=\"verdicts\">"), std::string::npos);
+  const Response sv = get(base + "/methods/" + std::to_string(ids_.grid) + "/view", "criterion=stab");
+  EXPECT_EQ(sv.status, 200);
+  EXPECT_EQ(sv.body, StageView(*data_, campaign_, Stage(ids_.grid), [] {
+              StageViewOptions o;
+              o.criteria = {"stab"};
+              return o;
+            }()));
+  const Response bad = get(base + "/methods/" + std::to_string(ids_.grid) + "/view", "criterion=nope");
+  EXPECT_EQ(bad.status, 400);
+  EXPECT_NE(json::parse(bad.body)["error"]["message"].get<std::string>().find("nope"), std::string::npos);
+  EXPECT_EQ(get(base + "/methods/999/view").status, 404);
+  const Response mu = get(base + "/methods/" + std::to_string(ids_.mu) + "/mu-view", "design_point=tilt_15%2Fbaseline%2FWP0");
+  EXPECT_EQ(mu.status, 200);
+  EXPECT_NE(mu.body.find("class=\"plot mu\""), std::string::npos);
+  const Response run = get("/api/v1/hil-runs/" + std::to_string(ids_.hil_run) + "/view");
+  EXPECT_EQ(run.status, 200);
+  EXPECT_NE(run.body.find("data-unit=\"rad\""), std::string::npos);
+  EXPECT_NE(run.body.find("data-unit=\"rad_s\""), std::string::npos);
+  // The map document names its criterion, and filters by it.
+  const Response map = get(base + "/methods/" + std::to_string(ids_.grid) + "/map", "x=a&y=b&criterion=stab");
+  EXPECT_EQ(map.status, 200);
+  EXPECT_EQ(json::parse(map.body)["criterion"], "stab");
+  EXPECT_TRUE(json::parse(get(base + "/methods/" + std::to_string(ids_.grid) + "/map", "x=a&y=b").body)["criterion"].is_null());
+}
+
+}  // namespace
+}  // namespace clearrig::web
