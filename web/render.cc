@@ -273,8 +273,11 @@ std::string MapFigure(const json& map, const MapStyle& style) {
   for (const json& b : items) {
     const std::string label = b.value("label", "");
     const double mg = Num(b, "margin");
+    // Hue from the verdict (a certified box's label, a sample's pass), shade from |margin|: a
+    // not-cleared box whose centre margin is positive is still drawn red.
+    const double signed_margin = label == "cleared" ? std::abs(mg) : -std::abs(mg);
     std::string fill = label == "undetermined" ? "url(#hatch)"
-                       : std::isfinite(mg)     ? MarginColour(mg, scale)
+                       : std::isfinite(mg)     ? MarginColour(signed_margin, scale)
                        : label == "cleared"    ? "#2e9d4f"
                                                : "#d0342c";
     std::string title = "#" + std::to_string(b.value("index", 0)) + " " + label;

@@ -68,7 +68,8 @@ struct MapStyle {
 };
 
 /// The map document of GET .../map (kind boxes, cells or points) as an <svg>: each item filled
-/// by its margin on the diverging scale (MarginColour, scale = the largest |margin| drawn),
+/// green when cleared, red when not, the shade by |margin| (MarginColour, scale = the largest
+/// |margin| drawn),
 /// undetermined boxes hatched grey, an item without a margin filled by its label alone; a
 /// <title> per item (index, label, ranges, margin) is the tooltip. Followed by the colour bar
 /// and the label counts. The svg carries data-kind, data-box-count (items drawn), data-total

@@ -8,6 +8,12 @@ const state = { campaign: null, offset: 0, pageSize: 50, timer: null, lastProgre
                 pending: 0 };
 
 // ---------- small helpers ----------
+// Every request answered: the page is drawn. data-settled-ms is the time since navigation of
+// the last such moment (the first render's cost, read by tests/bench/report/bench_report.sh).
+function settled() {
+  document.body.dataset.ready = '1';
+  document.body.dataset.settledMs = String(Math.round(performance.now()));
+}
 function el(tag, attrs, ...children) {
   const e = document.createElement(tag);
   for (const [k, v] of Object.entries(attrs || {})) {
@@ -27,7 +33,7 @@ async function getJson(path) {
     return body;
   } finally {
     state.pending--;
-    if (state.pending === 0) document.body.dataset.ready = '1';
+    if (state.pending === 0) settled();
   }
 }
 // A view (HTML fragment) of the API; the error body of a failed request is JSON.
@@ -44,7 +50,7 @@ async function getView(path) {
     return text;
   } finally {
     state.pending--;
-    if (state.pending === 0) document.body.dataset.ready = '1';
+    if (state.pending === 0) settled();
   }
 }
 // Fills `holder` with the view at `path` (or the error), then calls `after(holder)`.
