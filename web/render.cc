@@ -228,7 +228,10 @@ std::string LinePlot(const PlotSpec& spec, const std::vector<Series>& series) {
           svg += " [" + Fmt(s.band_lo[i]) + ", " + Fmt(s.band_hi[i]) + "]";
         svg += "</title></circle>";
       }
-    legend += "<span><span class=\"swatch\" style=\"background:" + colour + "\"></span>" + Esc(s.label) + "</span>";
+    // The swatch is SVG (a fill attribute), not an inline style: the server's CSP allows no
+    // inline styles.
+    legend += "<span><svg class=\"swatch\" width=\"10\" height=\"10\"><rect width=\"10\" height=\"10\" fill=\"" +
+              colour + "\"/></svg>" + Esc(s.label) + "</span>";
   }
   svg += "</svg>";
   return "<figure class=\"plot-figure\">" + svg + legend + "</div></figure>";

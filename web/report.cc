@@ -656,7 +656,7 @@ std::string StageView(DataSource& data, const json& campaign, const json& stage,
     std::vector<std::string> criteria = o.criteria;
     if (criteria.empty()) {
       criteria.push_back("");
-      if (n.value("boxes", 0) == 0 && stage["criteria"].size() > 1 && method != "nominal")
+      if (o.report && n.value("boxes", 0) == 0 && stage["criteria"].size() > 1 && method != "nominal")
         for (const json& c : stage["criteria"]) criteria.push_back(c.get<std::string>());
     }
     std::optional<std::pair<double, double>> nominal;

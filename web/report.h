@@ -21,7 +21,8 @@ namespace clearrig::web {
 struct StageViewOptions {
   std::string x, y;           ///< map axes; "" = the stage's first two parameters
   std::map<std::string, double> at;  ///< slice values of the other parameters (nominal if absent)
-  std::vector<std::string> criteria; ///< maps drawn, one per criterion; empty = "" (all) then each
+  std::vector<std::string> criteria; ///< maps drawn, one per criterion ("" = all together);
+                                     ///< empty = all together, and in the report also each
   bool report = false;        ///< the report: every HIL trace inline, mu curves as figures
   std::size_t max_hil_traces = 8;  ///< report: HIL runs whose traces are drawn (worst first)
 };

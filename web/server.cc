@@ -231,7 +231,9 @@ void Server::Start() {
                           "request_timeout_ms", timeout.c_str(),
                           "max_request_size",   max_size.c_str(),
                           "enable_keep_alive",  "yes",
-                          "keep_alive_timeout_ms", "5000",
+                          // An idle keep-alive connection holds a worker thread: a browser's
+                          // seventh request waited this long for one (the dashboard, 5 s).
+                          "keep_alive_timeout_ms", "1000",
                           "decode_url",         "yes",
                           // Headers and body go out in two writes; without TCP_NODELAY, Nagle
                           // plus delayed ACK stalls every keep-alive response by ~40 ms.

@@ -30,7 +30,8 @@ struct ServerOptions {
                                           ///< "[::1]"; PORT 0 picks a free port (see port())
   std::string db_path;                    ///< SQLite file written by `clearance run`
   std::string token;      ///< bearer token; required when HOST is not loopback ("" = none)
-  int threads = 4;        ///< worker threads (1..64)
+  int threads = 16;       ///< worker threads (1..64): CivetWeb holds one per open connection,
+                          ///< and a browser opens up to 6 (docs/api.md "Conventions")
   int request_timeout_ms = 10000;         ///< per-request read/write timeout (ms, 100..600000)
   std::int64_t max_request_size = 16384;  ///< largest request line + headers (bytes, 1 KiB..1 MiB)
   std::string version;    ///< version string reported by /api/v1/health ("" = build version)

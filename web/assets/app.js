@@ -8,12 +8,8 @@ const state = { campaign: null, offset: 0, pageSize: 50, timer: null, lastProgre
                 pending: 0 };
 
 // ---------- small helpers ----------
-// Every request answered: the page is drawn. data-settled-ms is the time since navigation of
-// the last such moment (the first render's cost, read by tests/bench/report/bench_report.sh).
-function settled() {
-  document.body.dataset.ready = '1';
-  document.body.dataset.settledMs = String(Math.round(performance.now()));
-}
+// Every request answered: the page is drawn (data-ready, read by the page test and the bench).
+function settled() { document.body.dataset.ready = '1'; }
 function el(tag, attrs, ...children) {
   const e = document.createElement(tag);
   for (const [k, v] of Object.entries(attrs || {})) {
@@ -180,7 +176,7 @@ function stageCard(c, s) {
       return o;
     }));
     const xs = pick('x', names[0]), ys = pick('y', names[1]);
-    const crit = el('select', { class: 'criterion' }, el('option', { value: '' }, 'all criteria, then each'),
+    const crit = el('select', { class: 'criterion' }, el('option', { value: '' }, 'all criteria'),
                     ...s.criteria.map(k => el('option', { value: k }, k)));
     const atInputs = {};
     for (const p of s.parameters) {

@@ -2,11 +2,11 @@
 # Report and dashboard cost against fetching the same data from the API (docs/benchmarks.md,
 # "Report and dashboard"). Same database, same machine, same script:
 #   A. `clearance report DB --all` (HTML only), median of RUNS runs;
-#   B. baseline: every JSON document the report reads, fetched with curl from `clearance serve`
+#   B. baseline: every JSON document the report reads, fetched by one client from `clearance serve`
 #      on the same file (campaigns, per stage the maps of each criterion, probabilities, mu,
 #      samples pages, HIL runs and every run), one pass, median of RUNS passes;
-#   C. the dashboard's first render in headless Chromium: performance.now() when its last
-#      request of the first drawing was answered (data-settled-ms), median of RUNS loads.
+#   C. the dashboard's first render in headless Chromium (wall time minus a blank page's), median
+#      of RUNS loads.
 # Usage: tests/bench/report/bench_report.sh CLEARANCE_EXE DB [RUNS]
 set -euo pipefail
 exe="$1"; db="$2"; runs="${3:-5}"
@@ -58,21 +58,43 @@ for u in urls: print(base + u)
 PY
 nurls=$(wc -l < "$work/urls")
 for _ in $(seq "$runs"); do
-  t0=$(now_ms); xargs -a "$work/urls" curl -sf -o /dev/null; t1=$(now_ms)
-  echo $((t1 - t0))
+  python3 - "$work/urls" <<'PY'
+import sys, time, urllib.request
+urls = open(sys.argv[1]).read().split()
+t0 = time.monotonic()
+for u in urls: urllib.request.urlopen(u).read()
+print(round(1000 * (time.monotonic() - t0)))
+PY
 done > "$work/b"
 
-# C. the dashboard's first render (newest campaign, as a user opening the page sees it).
-for i in $(seq "$runs"); do
+# C. the dashboard's first render: wall time of a headless Chromium that loads the page and
+# stops when it is idle (virtual time runs ahead only while nothing is pending: fetches and
+# drawing take real time), minus the same for a blank page (start-up and teardown). The budget
+# (5 s) is below the page's 10 s refresh, so nothing is fetched twice.
+chrome() {
+  local t0 t1
+  t0=$(now_ms)
   timeout 60 chromium --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking \
-    --disable-component-update --disable-sync --disable-extensions --user-data-dir="$work/prof$i" \
-    --window-size=1400,900 --virtual-time-budget=20000 --dump-dom "$base/" 2>/dev/null |
-    grep -o 'data-settled-ms="[0-9]*"' | tail -1 | grep -o '[0-9]*' || echo NA
-done > "$work/c"
+    --disable-component-update --disable-sync --disable-extensions --user-data-dir="$work/prof" \
+    --window-size=1400,900 --virtual-time-budget=5000 --dump-dom "$1" > "$work/dom" 2>/dev/null
+  t1=$(now_ms)
+  echo $((t1 - t0))
+}
+echo '<!doctype html><title>blank</title>' > "$work/blank.html"
+chrome "file://$work/blank.html" >/dev/null  # first start creates the profile
+for view in "" "#campaign=1"; do
+  for _ in $(seq "$runs"); do
+    blank=$(chrome "file://$work/blank.html")
+    page=$(chrome "$base/$view")
+    grep -q 'data-ready="1"' "$work/dom" || { echo "bench_report: the dashboard did not finish drawing" >&2; exit 1; }
+    echo $((page - blank))
+  done > "$work/c$view"
+done
 
-a=$(median < "$work/a"); b=$(median < "$work/b"); c=$(grep -v NA "$work/c" | median)
+a=$(median < "$work/a"); b=$(median < "$work/b"); c=$(median < "$work/c"); c1=$(median < "$work/c#campaign=1")
 echo "database: $db ($(stat -c %s "$db") bytes); runs: $runs"
 echo "A report generation (clearance report --all, HTML $size bytes): median ${a} ms  [$(paste -sd' ' "$work/a")]"
-echo "B the same JSON from the API ($nurls requests, curl): median ${b} ms  [$(paste -sd' ' "$work/b")]"
-echo "C dashboard first render (Chromium, to the last answer): median ${c} ms  [$(paste -sd' ' "$work/c")]"
-awk -v a="$a" -v b="$b" -v c="$c" 'BEGIN {printf "ratios: report / API fetch = %.2f; dashboard first render / API fetch = %.2f\n", a / b, c / b}'
+echo "B the same JSON from the API ($nurls requests, one client): median ${b} ms  [$(paste -sd' ' "$work/b")]"
+echo "C dashboard first render (Chromium wall time minus a blank page), newest campaign: median ${c} ms  [$(paste -sd' ' "$work/c")]"
+echo "C1 the same for campaign 1 (#campaign=1): median ${c1} ms  [$(paste -sd' ' "$work/c#campaign=1")]"
+awk -v a="$a" -v b="$b" -v c="$c" -v c1="$c1" 'BEGIN {printf "ratios: report / API fetch = %.2f; dashboard first render / API fetch = %.2f (campaign 1: %.2f)\n", a / b, c / b, c1 / b}'
