@@ -9,6 +9,7 @@
 #include "web/assets.h"
 #include "web/http_error.h"
 #include "web/query.h"
+#include "web/render.h"
 #include "web/report.h"
 
 namespace clearrig::web {
@@ -105,8 +106,8 @@ MapArgs ParseMapArgs(const Query& q, bool axes_required) {
 
 // The stage document `mid` of a campaign document, or 404.
 const json& StageOf(const json& campaign, std::int64_t mid, const std::string& what) {
-  for (const json& st : campaign["stages"])
-    if (st.value("id", std::int64_t{0}) == mid) return st;
+  for (const json& st : render::At(campaign, "stages"))
+    if (render::I(st, "id") == mid) return st;
   NotFound(what);
 }
 
@@ -375,7 +376,22 @@ Response Api::RouteApi(const std::vector<std::string>& s, const Request& request
         o.y = m.y;
         o.at = m.at;
         if (q.Has("criterion")) o.criteria = {m.criterion};
-        return HtmlResponse(StageView(data_, c, StageOf(c, mid, what), o));
+        const json& stage = StageOf(c, mid, what);
+        // The view checks what the map would: its axes and criterion belong to the stage.
+        const auto has = [](const json& list, const std::string& name, bool named) {
+          for (const json& e : list)
+            if ((named ? render::S(e, "name") : (e.is_string() ? e.get<std::string>() : "")) == name) return true;
+          return false;
+        };
+        for (const std::string* axis : {&m.x, &m.y})
+          if (!axis->empty() && !has(render::At(stage, "parameters"), *axis, true))
+            throw HttpError(400, "bad_parameter", "'" + *axis + "' is not a parameter of " + what);
+        for (const auto& [name, value] : m.at)
+          if (!has(render::At(stage, "parameters"), name, true))
+            throw HttpError(400, "bad_parameter", "at: '" + name + "' is not a parameter of " + what);
+        if (!m.criterion.empty() && !has(render::At(stage, "criteria"), m.criterion, false))
+          throw HttpError(400, "bad_parameter", "criterion: '" + m.criterion + "' is not a criterion of " + what);
+        return HtmlResponse(StageView(data_, c, stage, o));
       }
       if (leaf == "mu-view") {
         q.CheckAllowed({"design_point"});

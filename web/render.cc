@@ -124,6 +124,40 @@ std::string Mix(unsigned a, unsigned b, double t) {
 
 }  // namespace
 
+const json& At(const json& j, const char* key) {
+  static const json kNull;
+  if (!j.is_object()) return kNull;
+  const auto it = j.find(key);
+  return it == j.end() ? kNull : *it;
+}
+
+const json& Idx(const json& j, std::size_t k) {
+  static const json kNull;
+  return j.is_array() && k < j.size() ? j[k] : kNull;
+}
+
+double D(const json& v) { return v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN(); }
+
+std::string S(const json& j, const char* key) {
+  const json& v = At(j, key);
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_null()) return "";
+  return v.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+bool B(const json& j, const char* key, bool fallback) {
+  const json& v = At(j, key);
+  return v.is_boolean() ? v.get<bool>() : fallback;
+}
+
+std::int64_t I(const json& j, const char* key, std::int64_t fallback) {
+  const json& v = At(j, key);
+  if (v.is_number_integer()) return v.get<std::int64_t>();
+  if (v.is_number() && std::isfinite(v.get<double>()) && std::abs(v.get<double>()) < 9e18)
+    return static_cast<std::int64_t>(v.get<double>());
+  return fallback;
+}
+
 std::string Esc(std::string_view text) {
   std::string out;
   out.reserve(text.size());
@@ -240,7 +274,7 @@ std::string LinePlot(const PlotSpec& spec, const std::vector<Series>& series) {
 std::string MapFigure(const json& map, const MapStyle& style) {
   const Margins m;
   const json empty = json::array();
-  const json& items = map.contains("items") && map["items"].is_array() ? map["items"] : empty;
+  const json& items = map.contains("items") && At(map, "items").is_array() ? At(map, "items") : empty;
   const json& xa = map.value("x", json::object());
   const json& ya = map.value("y", json::object());
   // Axis range: the stage's parameter range joined with every drawn box (grid cells reach
@@ -248,33 +282,30 @@ std::string MapFigure(const json& map, const MapStyle& style) {
   std::vector<double> xs = {Num(xa, "lo"), Num(xa, "hi")}, ys = {Num(ya, "lo"), Num(ya, "hi")};
   double scale = 0;
   for (const json& b : items) {
-    if (b.contains("x") && b["x"].is_array() && !style.nominal_as_point) {
-      for (const json& v : b["x"]) xs.push_back(v.is_number() ? v.get<double>() : NAN);
-      for (const json& v : b["y"]) ys.push_back(v.is_number() ? v.get<double>() : NAN);
+    if (b.contains("x") && At(b, "x").is_array() && !style.nominal_as_point) {
+      for (const json& v : At(b, "x")) xs.push_back(v.is_number() ? v.get<double>() : NAN);
+      for (const json& v : At(b, "y")) ys.push_back(v.is_number() ? v.get<double>() : NAN);
     } else {
       xs.push_back(Num(b, "x_value"));
       ys.push_back(Num(b, "y_value"));
     }
     const double mg = Num(b, "margin");
-    if (std::isfinite(mg)) scale = std::max(scale, std::abs(mg));
+    // The scale ignores the sentinel margins of failed evaluations (-1e300: no margin).
+    if (std::isfinite(mg) && std::abs(mg) < 1e100) scale = std::max(scale, std::abs(mg));
   }
   if (!(scale > 0)) scale = 1;
   const Axis X = MakeAxis(false, xs, m.l, style.width - m.r);
   const Axis Y = MakeAxis(false, ys, style.height - m.b, m.t);
-  const std::string xname = xa.value("name", ""), yname = ya.value("name", "");
-  std::string svg = SvgOpen("map", style.width, style.height,
-                            {{"kind", map.value("kind", "")},
-                             {"box-count", std::to_string(items.size())},
-                             {"total", std::to_string(map.value("total", 0))},
-                             {"criterion", style.criterion.empty() ? "all" : style.criterion},
-                             {"stage", std::to_string(style.stage_id)}});
+  const std::string xname = S(xa, "name"), yname = S(ya, "name");
+  std::string svg;  // the frame and items; the <svg> tag with the drawn count goes in front
+  std::size_t drawn = 0;
   svg += "<defs><pattern id=\"hatch\" width=\"6\" height=\"6\" patternUnits=\"userSpaceOnUse\" "
          "patternTransform=\"rotate(45)\"><rect width=\"6\" height=\"6\" fill=\"#cfd3da\"/>"
          "<line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"6\" stroke=\"#8a919c\" stroke-width=\"2\"/></pattern></defs>";
   DrawFrame(svg, X, Y, style.width, style.height, m, xname, yname);
   svg += "<g class=\"items\">";
   for (const json& b : items) {
-    const std::string label = b.value("label", "");
+    const std::string label = S(b, "label");
     const double mg = Num(b, "margin");
     // Hue from the verdict (a certified box's label, a sample's pass), shade from |margin|: a
     // not-cleared box whose centre margin is positive is still drawn red.
@@ -283,18 +314,19 @@ std::string MapFigure(const json& map, const MapStyle& style) {
                        : std::isfinite(mg)     ? MarginColour(signed_margin, scale)
                        : label == "cleared"    ? "#2e9d4f"
                                                : "#d0342c";
-    std::string title = "#" + std::to_string(b.value("index", 0)) + " " + label;
-    const bool box = b.contains("x") && b["x"].is_array() && b["x"].size() == 2 && !style.nominal_as_point;
+    std::string title = "#" + std::to_string(I(b, "index")) + " " + Esc(label);
+    const bool box = b.contains("x") && At(b, "x").is_array() && At(b, "x").size() == 2 && !style.nominal_as_point;
     if (box) {
-      const double bx0 = b["x"][0].is_number() ? b["x"][0].get<double>() : NAN;
-      const double bx1 = b["x"][1].is_number() ? b["x"][1].get<double>() : NAN;
-      const double by0 = b["y"][0].is_number() ? b["y"][0].get<double>() : NAN;
-      const double by1 = b["y"][1].is_number() ? b["y"][1].get<double>() : NAN;
+      const double bx0 = Idx(At(b, "x"), 0).is_number() ? Idx(At(b, "x"), 0).get<double>() : NAN;
+      const double bx1 = Idx(At(b, "x"), 1).is_number() ? Idx(At(b, "x"), 1).get<double>() : NAN;
+      const double by0 = Idx(At(b, "y"), 0).is_number() ? Idx(At(b, "y"), 0).get<double>() : NAN;
+      const double by1 = Idx(At(b, "y"), 1).is_number() ? Idx(At(b, "y"), 1).get<double>() : NAN;
       if (!std::isfinite(bx0 + bx1 + by0 + by1)) continue;
       title += "\n" + Esc(xname) + " in [" + Fmt(bx0) + ", " + Fmt(bx1) + "]\n" + Esc(yname) + " in [" + Fmt(by0) +
                ", " + Fmt(by1) + "]";
       title += "\nmargin " + Fmt(mg);
-      if (b.contains("depth")) title += "\ndepth " + Fmt(b["depth"]) + ", fit error " + Fmt(b.value("fit_error", json()));
+      if (b.contains("depth")) title += "\ndepth " + Fmt(At(b, "depth")) + ", fit error " + Fmt(b.value("fit_error", json()));
+      ++drawn;
       svg += "<rect class=\"box " + Esc(label) + "\" fill=\"" + fill + "\" x=\"" + Px(X(bx0)) + "\" y=\"" + Px(Y(by1)) +
              "\" width=\"" + Px(std::max(0.5, X(bx1) - X(bx0))) + "\" height=\"" + Px(std::max(0.5, Y(by0) - Y(by1))) +
              "\"><title>" + title + "</title></rect>";
@@ -302,6 +334,7 @@ std::string MapFigure(const json& map, const MapStyle& style) {
       const double xv = Num(b, "x_value"), yv = Num(b, "y_value");
       if (!std::isfinite(xv) || !std::isfinite(yv)) continue;
       title += "\n" + Esc(xname) + " = " + Fmt(xv) + "\n" + Esc(yname) + " = " + Fmt(yv) + "\nmargin " + Fmt(mg);
+      ++drawn;
       svg += "<circle class=\"pt " + Esc(label) + "\" fill=\"" + fill + "\" r=\"" +
              (style.nominal_as_point ? "7" : "3") + "\" cx=\"" + Px(X(xv)) + "\" cy=\"" + Px(Y(yv)) + "\"><title>" +
              title + "</title></circle>";
@@ -313,7 +346,13 @@ std::string MapFigure(const json& map, const MapStyle& style) {
     svg += "<path class=\"nominal\" d=\"M" + Px(cx - 6) + "," + Px(cy) + "L" + Px(cx + 6) + "," + Px(cy) + "M" +
            Px(cx) + "," + Px(cy - 6) + "L" + Px(cx) + "," + Px(cy + 6) + "\"><title>nominal</title></path>";
   }
-  svg += "</svg>";
+  svg = SvgOpen("map", style.width, style.height,
+                {{"kind", S(map, "kind")},
+                 {"box-count", std::to_string(drawn)},
+                 {"total", std::to_string(I(map, "total"))},
+                 {"criterion", style.criterion.empty() ? "all" : style.criterion},
+                 {"stage", std::to_string(style.stage_id)}}) +
+        svg + "</svg>";
   // Colour bar: -scale .. 0 .. +scale, and the label counts.
   std::string bar = "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"colour-bar\" width=\"" +
                     std::to_string(style.width) + "\" height=\"30\" viewBox=\"0 0 " + std::to_string(style.width) +
@@ -338,8 +377,8 @@ std::string MapFigure(const json& map, const MapStyle& style) {
   std::string at;
   const json at_values = map.value("at", json::object());
   for (const auto& [k, v] : at_values.items()) at += (at.empty() ? "" : ", ") + Esc(k) + "=" + Fmt(v);
-  legend += "</div><div class=\"muted\">" + Esc(map.value("kind", "")) + ": " + std::to_string(items.size()) + " of " +
-            std::to_string(map.value("total", 0)) + " drawn" + (at.empty() ? "" : " · slice " + at) + "</div>";
+  legend += "</div><div class=\"muted\">" + Esc(S(map, "kind")) + ": " + std::to_string(drawn) + " of " +
+            std::to_string(I(map, "total")) + " drawn" + (at.empty() ? "" : " · slice " + at) + "</div>";
   return "<figure class=\"map-figure\">" + svg + bar + legend + "</figure>";
 }
 

@@ -16,6 +16,22 @@
 
 namespace clearrig::web::render {
 
+/// Member `key` of `j`, or a null value when `j` is not an object or has no such member (the
+/// documents rendered here may hold whatever a method or the rig stored: no lookup may throw
+/// or index past the end).
+const nlohmann::json& At(const nlohmann::json& j, const char* key);
+/// Element `k` of `j`, or null when `j` is not an array or is shorter.
+const nlohmann::json& Idx(const nlohmann::json& j, std::size_t k);
+/// `v` as a double; NaN when it is not a number.
+double D(const nlohmann::json& v);
+/// Member `key` of `j` as text: a string as it is, "" when missing or null, any other value
+/// as its JSON text (never throws, unlike json::value with a typed default).
+std::string S(const nlohmann::json& j, const char* key);
+/// Member `key` of `j` when it is a boolean, else `fallback`.
+bool B(const nlohmann::json& j, const char* key, bool fallback = false);
+/// Member `key` of `j` as an integer when it is a number, else `fallback`.
+std::int64_t I(const nlohmann::json& j, const char* key, std::int64_t fallback = 0);
+
 /// `text` with &, <, >, " and ' escaped for HTML text and attribute values.
 std::string Esc(std::string_view text);
 

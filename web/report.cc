@@ -15,6 +15,12 @@ namespace {
 using nlohmann::json;
 using render::Esc;
 using render::Fmt;
+using render::At;
+using render::Idx;
+using render::D;
+using render::S;
+using render::B;
+using render::I;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Samples read per page while looking for each criterion's worst margin (JsonReader's limit).
@@ -22,6 +28,19 @@ constexpr std::int64_t kSamplePage = 10000;
 constexpr int kMaxSamplePages = 20;
 // A mu stage with more design points than this shows its curves in the report's appendix.
 constexpr std::size_t kInlineMuCurves = 2;
+// Most not-cleared cells or boxes of one map split into connected regions.
+constexpr std::size_t kMaxRegionItems = 5000;
+
+// `j` when it is an object, else an empty object (value() on anything else throws).
+json ObjectOr(const json& j) { return j.is_object() ? j : json::object(); }
+// Array `j` with every element that is not an object replaced by an empty one (indices kept),
+// so each can be read with value(); an empty array when `j` is not one.
+json ArrayOf(const json& j) {
+  json out = json::array();
+  if (j.is_array())
+    for (const json& e : j) out.push_back(e.is_object() ? e : json::object());
+  return out;
+}
 
 double Num(const json& j, const char* key) {
   const auto it = j.find(key);
@@ -42,24 +61,33 @@ std::string StatusCell(const std::string& status) {
   return "<span class=\"verdict " + Esc(cls) + "\">" + Esc(status) + "</span>";
 }
 
-// The first two parameters of a stage (the default map plane); empty when fewer.
+// The default map plane of a stage: its `axes` setting (grid, polynomial) when it names two
+// of its parameters, else its first two parameters; empty when it has fewer.
 std::pair<std::string, std::string> DefaultAxes(const json& stage) {
-  const json& p = stage["parameters"];
+  const json& p = At(stage, "parameters");
   if (!p.is_array() || p.size() < 2) return {};
+  const json settings = stage.value("settings", json::object());
+  const json axes = settings.is_object() ? settings.value("axes", json()) : json();
+  if (axes.is_array() && axes.size() >= 2 && axes[0].is_string() && axes[1].is_string() && axes[0] != axes[1]) {
+    int found = 0;
+    for (const json& q : p)
+      if (S(q, "name") == axes[0] || S(q, "name") == axes[1]) ++found;
+    if (found == 2) return {axes[0].get<std::string>(), axes[1].get<std::string>()};
+  }
   return {p[0].value("name", ""), p[1].value("name", "")};
 }
 
 bool HasMap(const json& stage) {
-  const json& n = stage["counts"];
-  if (stage.value("method", "") == "hil" || stage.value("method", "") == "mu") return false;
+  const json& n = At(stage, "counts");
+  if (S(stage, "method") == "hil" || S(stage, "method") == "mu") return false;
   if (DefaultAxes(stage).first.empty()) return false;
-  return n.value("boxes", 0) > 0 || n.value("samples", 0) > 0;
+  return I(n, "boxes") > 0 || I(n, "samples") > 0;
 }
 
 std::optional<json> StageMap(DataSource& data, const json& campaign, const json& stage,
                              const std::string& x, const std::string& y,
                              const std::map<std::string, double>& at, const std::string& criterion) {
-  return data.MapSlice(campaign["id"].get<std::int64_t>(), stage["id"].get<std::int64_t>(), x, y, at,
+  return data.MapSlice(At(campaign, "id").get<std::int64_t>(), At(stage, "id").get<std::int64_t>(), x, y, at,
                        10000, 0, criterion);
 }
 
@@ -80,30 +108,30 @@ struct SampleScan {
 };
 SampleScan ScanSamples(DataSource& data, const json& campaign, const json& stage, bool count_all) {
   SampleScan scan;
-  for (const json& c : stage["criteria"]) scan.worst[c.get<std::string>()];
-  if (stage["counts"].value("samples", 0) == 0) {
+  for (const json& c : At(stage, "criteria")) scan.worst[c.get<std::string>()];
+  if (At(stage, "counts").value("samples", 0) == 0) {
     scan.read_all = true;
     return scan;
   }
   double last = -std::numeric_limits<double>::infinity();
   std::int64_t offset = 0, total = 0;
   for (int page = 0; page < kMaxSamplePages; ++page) {
-    const auto doc = data.Samples(campaign["id"].get<std::int64_t>(), stage["id"].get<std::int64_t>(), "all",
+    const auto doc = data.Samples(At(campaign, "id").get<std::int64_t>(), At(stage, "id").get<std::int64_t>(), "all",
                                   kSamplePage, offset);
     if (!doc) break;
     total = doc->value("total", 0);
-    for (const json& s : (*doc)["items"]) {
+    for (const json& s : At((*doc), "items")) {
       const double mm = Num(s, "min_margin");
       if (std::isfinite(mm)) last = mm;
-      for (const json& v : s["verdicts"]) {
-        auto it = scan.worst.find(v.value("criterion", ""));
+      for (const json& v : At(s, "verdicts")) {
+        auto it = scan.worst.find(S(v, "criterion"));
         if (it == scan.worst.end()) continue;
         ++it->second.n;
-        if (v.value("pass", false)) ++it->second.passed;
+        if (B(v, "pass", false)) ++it->second.passed;
         const double m = Num(v, "margin");
         if (!std::isfinite(m) || m >= it->second.margin) continue;
         it->second.margin = m;
-        it->second.where = ParamsText(s["params"]);
+        it->second.where = ParamsText(At(s, "params"));
       }
     }
     offset += kSamplePage;
@@ -146,13 +174,13 @@ std::size_t Find(std::vector<std::size_t>& parent, std::size_t i) {
 
 std::vector<VerdictLine> StageVerdicts(DataSource& data, const json& campaign, const json& stage) {
   std::vector<VerdictLine> out;
-  const std::string method = stage.value("method", ""), status = stage.value("status", "");
-  const json summary = stage.value("summary", json::object());
+  const std::string method = S(stage, "method"), status = S(stage, "status");
+  const json summary = ObjectOr(At(stage, "summary"));
   const bool complete = status == "completed";
   auto line = [&](const std::string& criterion) {
     VerdictLine l;
-    l.stage = stage.value("name", "");
-    l.stage_id = stage.value("id", std::int64_t{0});
+    l.stage = S(stage, "name");
+    l.stage_id = I(stage, "id");
     l.method = method;
     l.criterion = criterion;
     return l;
@@ -162,25 +190,30 @@ std::vector<VerdictLine> StageVerdicts(DataSource& data, const json& campaign, c
     out.push_back(std::move(l));
   };
   if (method == "nominal" || method == "grid" || method == "probabilistic") {
-    const json per = summary.value("criteria", json::object());
+    const json per = ObjectOr(At(summary, "criteria"));
     // Counts from the stored summary; from the samples themselves when it has none.
     const auto scan = ScanSamples(data, campaign, stage, per.empty());
     const auto& worst = scan.worst;
-    for (const json& cj : stage["criteria"]) {
+    for (const json& cj : At(stage, "criteria")) {
       const std::string c = cj.get<std::string>();
       VerdictLine l = line(c);
-      json s = per.value(c, json::object());
+      json s = ObjectOr(At(per, c.c_str()));
       const auto counted = worst.find(c);
       if (s.empty() && scan.read_all && counted != worst.end()) {
         s = {{"passed", counted->second.passed}, {"passes", counted->second.passed}, {"trials", counted->second.n}};
       }
       const std::int64_t nodes = s.empty() ? std::int64_t{0}
                                  : per.empty() ? counted->second.n
-                                               : (method == "nominal" ? summary.value("evaluated", 0)
-                                                                      : summary.value("nodes", summary.value("evaluated", 0)));
-      bool cleared = false;
-      if (method == "probabilistic") {
-        const std::int64_t passes = s.value("passes", 0), trials = s.value("trials", 0);
+                                               : (method == "nominal" ? I(summary, "evaluated")
+                                                                      : I(summary, "nodes", I(summary, "evaluated")));
+      bool cleared = false, undetermined = false;
+      if (per.empty() && !scan.read_all) {
+        // Neither a stored summary nor all samples read: no count, so no verdict.
+        l.result = "not counted (no stored summary; more than " + std::to_string(kMaxSamplePages * kSamplePage) +
+                   " samples)";
+        undetermined = true;
+      } else if (method == "probabilistic") {
+        const std::int64_t passes = I(s, "passes"), trials = I(s, "trials");
         const double prob = s.contains("probability") ? Num(s, "probability")
                             : trials > 0 ? static_cast<double>(passes) / static_cast<double>(trials) : kNaN;
         l.result = "P = " + Fmt(prob) + " (" + std::to_string(passes) + "/" + std::to_string(trials) + ")";
@@ -188,21 +221,23 @@ std::vector<VerdictLine> StageVerdicts(DataSource& data, const json& campaign, c
           l.interval = "[" + Fmt(Num(s, "ci_lo")) + ", " + Fmt(Num(s, "ci_hi")) + "] at " +
                        Percent(Num(summary, "confidence")) + " (Clopper-Pearson)";
         cleared = trials > 0 && passes == trials;
+        undetermined = trials == 0;  // nothing sampled: no evidence either way
       } else {
-        const std::int64_t passed = s.value("passed", 0);
+        const std::int64_t passed = I(s, "passed");
         l.result = method == "nominal" ? (passed == nodes && nodes > 0 ? "pass" : "fail") : Cleared(passed, nodes) + " nodes";
         cleared = nodes > 0 && passed == nodes;
+        undetermined = nodes == 0;
       }
       const auto it = worst.find(c);
       if (it != worst.end() && std::isfinite(it->second.margin)) {
         l.worst_margin = it->second.margin;
         l.where = it->second.where + (it->second.exact ? "" : " (lowest of the samples read)");
       }
-      finish(std::move(l), cleared);
+      finish(std::move(l), cleared, undetermined);
     }
   } else if (method == "polynomial") {
     std::string names;
-    for (const json& c : stage["criteria"]) names += (names.empty() ? "" : ", ") + c.get<std::string>();
+    for (const json& c : At(stage, "criteria")) names += (names.empty() ? "" : ", ") + c.get<std::string>();
     VerdictLine l = line(names);
     const double cf = Num(summary, "cleared_fraction"), nf = Num(summary, "not_cleared_fraction"),
                  uf = Num(summary, "undetermined_fraction");
@@ -213,27 +248,31 @@ std::vector<VerdictLine> StageVerdicts(DataSource& data, const json& campaign, c
     if (!x.empty()) {
       if (const auto map = StageMap(data, campaign, stage, x, y, {}, "")) {
         double worst = std::numeric_limits<double>::infinity();
-        for (const json& b : (*map)["items"]) {
+        for (const json& b : At((*map), "items")) {
           const double m = Num(b, "margin");
           if (std::isfinite(m) && m < worst) {
             worst = m;
-            l.where = Esc(x) + " " + Fmt(b["x"][0]) + "–" + Fmt(b["x"][1]) + ", " + Esc(y) + " " + Fmt(b["y"][0]) + "–" +
-                      Fmt(b["y"][1]) + " (box centre)";
+            l.where = Esc(x) + " " + Fmt(Idx(At(b, "x"), 0)) + "–" + Fmt(Idx(At(b, "x"), 1)) + ", " + Esc(y) + " " + Fmt(Idx(At(b, "y"), 0)) + "–" +
+                      Fmt(Idx(At(b, "y"), 1)) + " (box centre)";
           }
         }
         if (std::isfinite(worst)) l.worst_margin = worst;
       }
     }
-    finish(std::move(l), cf >= 1.0, !(nf > 0) && uf > 0);
+    // The method's certified labels decide: any not-cleared volume is not cleared; else all of
+    // the box cleared (to rounding, as the method itself counts) is cleared; else undetermined.
+    const bool all_cleared = cf >= 1.0 - 1e-12 && !(nf > 0) && !(uf > 0);
+    finish(std::move(l), all_cleared, !(nf > 0) && !all_cleared);
   } else if (method == "mu") {
     if (summary.contains("points")) {
       // The QTW robustness study: each figure cleared where it stays below 1 at every design point.
-      for (const json& cj : stage["criteria"]) {
+      for (const json& cj : At(stage, "criteria")) {
         const std::string c = cj.get<std::string>();
         VerdictLine l = line(c);
         std::int64_t below = 0, n = 0;
         double worst = -std::numeric_limits<double>::infinity();
-        for (const json& p : summary["points"]) {
+        for (const json& point : At(summary, "points")) {
+          const json p = ObjectOr(point);
           const double v = Num(p, c.c_str());
           if (!std::isfinite(v)) continue;
           ++n;
@@ -249,75 +288,79 @@ std::vector<VerdictLine> StageVerdicts(DataSource& data, const json& campaign, c
           l.worst_margin = 1.0 - worst;
           l.interval = "highest peak " + Fmt(worst);
         }
-        finish(std::move(l), n > 0 && below == n);
+        finish(std::move(l), n > 0 && below == n, n == 0);
       }
     } else {
-      VerdictLine l = line(stage["criteria"].empty() ? "mu" : stage["criteria"][0].get<std::string>());
+      VerdictLine l = line(At(stage, "criteria").empty() ? "mu" : Idx(At(stage, "criteria"), 0).get<std::string>());
       const double up = Num(summary, "mu_upper"), lo = Num(summary, "mu_lower");
       l.result = "mu peak " + Fmt(up) + " at " + Fmt(Num(summary, "peak_rad_s")) + " rad/s; stability margin " +
                  Fmt(Num(summary, "stability_margin"));
       l.interval = "[" + Fmt(lo) + ", " + Fmt(up) + "] (lower, upper bound)";
       if (std::isfinite(up)) l.worst_margin = 1.0 - up;
       l.where = "gain " + Fmt(summary.value("gain", json()));
-      finish(std::move(l), std::isfinite(up) && up < 1);
+      finish(std::move(l), std::isfinite(up) && up < 1, !std::isfinite(up));
     }
   } else if (method == "hil") {
-    const auto runs = data.HilRuns(campaign["id"].get<std::int64_t>(), stage["id"].get<std::int64_t>(), 1000, 0);
-    const std::int64_t flown = summary.value("flown", 0), passed = summary.value("passed", 0),
-                       faults = summary.value("rig_faults", 0);
+    const auto runs = data.HilRuns(At(campaign, "id").get<std::int64_t>(), At(stage, "id").get<std::int64_t>(), 1000, 0);
+    const std::int64_t flown = I(summary, "flown"), passed = I(summary, "passed"),
+                       faults = I(summary, "rig_faults");
     VerdictLine l = line([&] {
       std::string names;
-      for (const json& c : stage["criteria"]) names += (names.empty() ? "" : ", ") + c.get<std::string>();
+      for (const json& c : At(stage, "criteria")) names += (names.empty() ? "" : ", ") + c.get<std::string>();
       return names;
     }());
     l.result = "passed on the rig " + Cleared(passed, flown) + " points";
     l.interval = std::to_string(faults) + " rig faults; rig and model agree at " +
-                 std::to_string(summary.value("model_agreement", 0)) + " of " + std::to_string(summary.value("judged", 0));
+                 std::to_string(I(summary, "model_agreement")) + " of " + std::to_string(I(summary, "judged"));
     if (runs) {
       double worst = std::numeric_limits<double>::infinity();
-      for (const json& r : (*runs)["items"]) {
+      for (const json& r : At((*runs), "items")) {
         const double m = Num(r, "margin");
         if (std::isfinite(m) && m < worst) {
           worst = m;
-          l.where = Esc(r.value("point_label", ""));
+          l.where = Esc(S(r, "point_label"));
         }
       }
       if (std::isfinite(worst)) l.worst_margin = worst;
     }
-    finish(std::move(l), flown > 0 && passed == flown, faults > 0 && passed + faults == flown);
+    finish(std::move(l), flown > 0 && passed == flown, flown == 0 || (faults > 0 && passed + faults == flown));
   }
   return out;
 }
 
 std::vector<std::string> NotClearedRegions(DataSource& data, const json& campaign, const json& stage) {
   std::vector<std::string> out;
-  if (!HasMap(stage) || stage.value("method", "") == "nominal") return out;
+  if (!HasMap(stage) || S(stage, "method") == "nominal") return out;
   const auto [x, y] = DefaultAxes(stage);
   std::vector<std::string> criteria;
-  if (stage["counts"].value("boxes", 0) > 0) {
+  if (At(stage, "counts").value("boxes", 0) > 0) {
     criteria.push_back("");
   } else {
-    for (const json& c : stage["criteria"]) criteria.push_back(c.get<std::string>());
+    for (const json& c : At(stage, "criteria")) criteria.push_back(c.get<std::string>());
   }
   for (const std::string& c : criteria) {
     const auto map = StageMap(data, campaign, stage, x, y, {}, c);
-    if (!map || (*map)["kind"] == "points") continue;
+    if (!map || At((*map), "kind") == "points") continue;
     std::vector<Item> bad;
-    for (const json& b : (*map)["items"]) {
-      if (b.value("label", "") != "not_cleared" || !b["x"].is_array()) continue;
-      bad.push_back({b["x"][0].get<double>(), b["x"][1].get<double>(), b["y"][0].get<double>(),
-                     b["y"][1].get<double>(), Num(b, "margin")});
-      if (bad.size() > 5000) break;  // a map that large is described by its bounding box below
+    for (const json& b : At((*map), "items")) {
+      if (S(b, "label") != "not_cleared" || !At(b, "x").is_array()) continue;
+      const Item item{D(Idx(At(b, "x"), 0)), D(Idx(At(b, "x"), 1)), D(Idx(At(b, "y"), 0)), D(Idx(At(b, "y"), 1)),
+                      Num(b, "margin")};
+      if (!std::isfinite(item.x0 + item.x1 + item.y0 + item.y1)) continue;  // a stored NaN bound
+      bad.push_back(item);
     }
+    // Up to kMaxRegionItems cells are joined into regions (a quadratic search); more are
+    // described by their one bounding box, and the sentence says so.
+    const bool joined = bad.size() <= kMaxRegionItems;
     if (bad.empty()) continue;
     std::vector<std::size_t> parent(bad.size());
     std::iota(parent.begin(), parent.end(), std::size_t{0});
-    if (bad.size() <= 5000)
+    if (joined)
       for (std::size_t i = 0; i < bad.size(); ++i)
         for (std::size_t j = i + 1; j < bad.size(); ++j)
           if (Touch(bad[i], bad[j])) parent[Find(parent, i)] = Find(parent, j);
     std::map<std::size_t, std::vector<std::size_t>> groups;
-    for (std::size_t i = 0; i < bad.size(); ++i) groups[bad.size() <= 5000 ? Find(parent, i) : 0].push_back(i);
+    for (std::size_t i = 0; i < bad.size(); ++i) groups[joined ? Find(parent, i) : 0].push_back(i);
     std::vector<std::pair<double, std::string>> sentences;
     for (const auto& [root, members] : groups) {
       Item box{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
@@ -335,22 +378,29 @@ std::vector<std::string> NotClearedRegions(DataSource& data, const json& campaig
         const double lo = Num(axis, "lo"), hi = Num(axis, "hi");
         return std::isfinite(lo) && std::isfinite(hi) ? std::clamp(v, lo, hi) : v;
       };
-      box.x0 = clip(box.x0, (*map)["x"]);
-      box.x1 = clip(box.x1, (*map)["x"]);
-      box.y0 = clip(box.y0, (*map)["y"]);
-      box.y1 = clip(box.y1, (*map)["y"]);
-      const std::string unit = (*map)["kind"] == "boxes" ? " boxes" : " nodes";
+      box.x0 = clip(box.x0, At((*map), "x"));
+      box.x1 = clip(box.x1, At((*map), "x"));
+      box.y0 = clip(box.y0, At((*map), "y"));
+      box.y1 = clip(box.y1, At((*map), "y"));
+      const std::string unit = At((*map), "kind") == "boxes" ? " boxes" : " nodes";
       std::string s = Esc(x) + " " + Fmt(box.x0, 3) + "–" + Fmt(box.x1, 3) + " × " + Esc(y) + " " + Fmt(box.y0, 3) +
                       "–" + Fmt(box.y1, 3) + ": " + (c.empty() ? "not cleared" : Esc(c) + " not met") + " (" +
-                      std::to_string(members.size()) + unit +
+                      std::to_string(members.size()) + unit + (joined ? "" : ", not split into regions: their bounding box") +
                       (std::isfinite(box.margin) ? ", worst margin " + Fmt(box.margin) : "") + ")";
       sentences.emplace_back(box.margin, s);
     }
     std::sort(sentences.begin(), sentences.end());
+    // The words are on the slice at the nominal of the other parameters: named when there are
+    // few, counted when there are many (the stage's map and summary give the values).
     std::string at;
-    for (const auto& [k, v] : (*map)["at"].items()) at += (at.empty() ? "" : ", ") + Esc(k) + "=" + Fmt(v);
+    const json& at_doc = At((*map), "at");
+    if (at_doc.size() <= 3) {
+      for (const auto& [k, v] : at_doc.items()) at += (at.empty() ? "" : ", ") + Esc(k) + "=" + Fmt(v);
+    } else {
+      at = "the nominal of the " + std::to_string(at_doc.size()) + " other parameters";
+    }
     for (const auto& [m, s] : sentences)
-      out.push_back(Esc(stage.value("name", "")) + ": " + s + (at.empty() ? "" : " [slice at " + at + "]"));
+      out.push_back(Esc(S(stage, "name")) + ": " + s + (at.empty() ? "" : " [slice at " + at + "]"));
   }
   return out;
 }
@@ -370,7 +420,7 @@ std::string VerdictTable(const std::vector<VerdictLine>& lines) {
 
 std::string SummaryTable(const json& stage) {
   std::vector<std::vector<std::string>> rows;
-  const json summary = stage.value("summary", json::object());
+  const json summary = ObjectOr(At(stage, "summary"));
   for (const auto& [k, v] : summary.items()) {
     if (k == "criteria" || k == "points" || k == "runs" || k == "all") continue;  // shown by their own tables
     std::string cell;
@@ -397,20 +447,21 @@ std::string SummaryTable(const json& stage) {
 std::string MuTable(const json& stage) {
   // Seed-002 Table 14 layout: one row per design point, J_RS, J_NP, J_RP (with J_RP's lower
   // bound) per schedule and weight set.
-  const json& points = stage["summary"]["points"];
+  const json& points = At(At(stage, "summary"), "points");
   std::vector<std::vector<std::string>> rows;
-  for (const json& p : points) {
+  for (const json& point : points) {
+    const json p = ObjectOr(point);
     auto peak = [&](const char* k) {
       const double v = Num(p, k);
       return std::string(std::isfinite(v) && v >= 1 ? "<b class=\"over\">" : "<span>") + Fmt(v) +
              (std::isfinite(v) && v >= 1 ? "</b>" : "</span>");
     };
-    const std::string name = p.value("point", json()).is_string() ? p["point"].get<std::string>() : Fmt(p["point"]);
-    const std::string dp = name + "/" + p.value("schedule", "") + "/" + p.value("weights", "");
+    const std::string name = p.value("point", json()).is_string() ? At(p, "point").get<std::string>() : Fmt(At(p, "point"));
+    const std::string dp = name + "/" + S(p, "schedule") + "/" + S(p, "weights");
     rows.push_back({"<a class=\"mu-point\" data-design-point=\"" + Esc(dp) + "\" href=\"#mu-" + Esc(dp) + "\">" +
                         Esc(name) + "</a>",
-                    Esc(p.value("schedule", "")), Esc(p.value("weights", "")), peak("j_rs"), peak("j_np"), peak("j_rp"),
-                    Fmt(Num(p, "j_rp_lower")), p.value("nominally_stable", false) ? "yes" : "<b class=\"over\">no</b>"});
+                    Esc(S(p, "schedule")), Esc(S(p, "weights")), peak("j_rs"), peak("j_np"), peak("j_rp"),
+                    Fmt(Num(p, "j_rp_lower")), B(p, "nominally_stable", false) ? "yes" : "<b class=\"over\">no</b>"});
   }
   return render::Table({"design point", "schedule", "weights", "J_RS", "J_NP", "J_RP", "J_RP lower", "nominally stable"},
                        rows, "mu-table");
@@ -418,8 +469,8 @@ std::string MuTable(const json& stage) {
 
 std::string SensitivityBars(const json& summary) {
   // Parametric mu sensitivities as a ranked bar chart (largest first).
-  const json& names = summary["parameters"];
-  const json& sens = summary["sensitivity"];
+  const json& names = At(summary, "parameters");
+  const json& sens = At(summary, "sensitivity");
   if (!names.is_array() || !sens.is_array() || names.size() != sens.size() || names.empty()) return "";
   std::vector<std::pair<double, std::string>> bars;
   for (std::size_t k = 0; k < names.size(); ++k)
@@ -444,11 +495,11 @@ std::string SensitivityBars(const json& summary) {
 
 std::string ProbabilityFigure(const json& prob) {
   std::vector<render::Series> series;
-  for (const json& c : prob["curves"]) {
+  for (const json& c : At(prob, "curves")) {
     render::Series s;
-    s.label = c.value("criterion", "") + (c.value("candidate", "").empty() ? "" : " / " + c.value("candidate", ""));
+    s.label = S(c, "criterion") + (S(c, "candidate").empty() ? "" : " / " + S(c, "candidate"));
     s.dots = true;
-    for (const json& q : c["points"]) {
+    for (const json& q : At(c, "points")) {
       s.x.push_back(Num(q, "rho"));
       s.y.push_back(Num(q, "p_hat"));
       s.band_lo.push_back(Num(q, "ci_lo"));
@@ -469,8 +520,8 @@ std::string ProbabilityFigure(const json& prob) {
 
 std::string ProbabilityTable(const json& prob) {
   std::vector<std::vector<std::string>> rows;
-  for (const json& it : prob["items"])
-    rows.push_back({Esc(it.value("criterion", "")), Esc(it.value("candidate", "")), Fmt(Num(it, "rho")),
+  for (const json& it : At(prob, "items"))
+    rows.push_back({Esc(S(it, "criterion")), Esc(S(it, "candidate")), Fmt(Num(it, "rho")),
                     Fmt(it.value("passes", json())) + "/" + Fmt(it.value("n", json())), Fmt(Num(it, "p_hat")),
                     "[" + Fmt(Num(it, "ci_lo")) + ", " + Fmt(Num(it, "ci_hi")) + "]", Fmt(Num(it, "confidence")),
                     Fmt(Num(it, "chernoff_eps"))});
@@ -480,14 +531,15 @@ std::string ProbabilityTable(const json& prob) {
 
 std::string HilTable(const json& runs) {
   std::vector<std::vector<std::string>> rows;
-  for (const json& r : runs["items"]) {
+  for (const json& r : At(runs, "items")) {
     const json agree = r.value("agreement", json());
-    rows.push_back({"<a class=\"hil-run\" data-run=\"" + std::to_string(r.value("id", 0)) + "\" href=\"#run-" +
-                        std::to_string(r.value("id", 0)) + "\">" + Esc(r.value("point_label", "")) + "</a>",
-                    StatusCell(r.value("verdict", "")), Fmt(Num(r, "margin")),
-                    r["model"].value("pass", false) ? "pass" : "fail", Fmt(Num(r["model"], "margin")),
+    rows.push_back({"<a class=\"hil-run\" data-run=\"" + std::to_string(I(r, "id")) + "\" data-margin=\"" +
+                        Fmt(Num(r, "margin"), 17) + "\" href=\"#run-" +
+                        std::to_string(I(r, "id")) + "\">" + Esc(S(r, "point_label")) + "</a>",
+                    StatusCell(S(r, "verdict")), Fmt(Num(r, "margin")),
+                    At(r, "model").value("pass", false) ? "pass" : "fail", Fmt(Num(At(r, "model"), "margin")),
                     agree.is_null() ? "–" : agree.get<bool>() ? "yes" : "<b class=\"over\">NO</b>",
-                    Esc(r.value("fault", "")), Esc(r.value("station", ""))});
+                    Esc(S(r, "fault")), Esc(S(r, "station"))});
   }
   return render::Table({"point", "rig", "rig margin", "model", "model margin", "agree", "fault", "station"}, rows,
                        "hil-table");
@@ -496,23 +548,23 @@ std::string HilTable(const json& runs) {
 }  // namespace
 
 std::string MuCurvesView(const json& mu, const std::string& design_point) {
-  for (const json& dp : mu["design_points"]) {
-    if (dp.value("name", "") != design_point) continue;
+  for (const json& dp : At(mu, "design_points")) {
+    if (S(dp, "name") != design_point) continue;
     std::vector<render::Series> series;
-    for (const auto& [name, c] : dp["curves"].items()) {
+    for (const auto& [name, c] : At(dp, "curves").items()) {
       render::Series s;
-      const json peak = dp["peaks"].value(name, json::object());
+      const json peak = At(dp, "peaks").value(name, json::object());
       s.label = name + (peak.contains("upper") ? " (peak " + Fmt(Num(peak, "upper")) + " at " +
                                                      Fmt(Num(peak, "frequency_rad_s")) + " rad/s)"
                                                : "");
       if (name == "inv_ws") s.dash = "6 3";
-      for (std::size_t i = 0; i < c["frequency_rad_s"].size(); ++i) {
-        s.x.push_back(c["frequency_rad_s"][i].is_number() ? c["frequency_rad_s"][i].get<double>() : kNaN);
-        s.y.push_back(c["upper"][i].is_number() ? c["upper"][i].get<double>() : kNaN);
+      for (std::size_t i = 0; i < At(c, "frequency_rad_s").size(); ++i) {
+        s.x.push_back(Idx(At(c, "frequency_rad_s"), i).is_number() ? Idx(At(c, "frequency_rad_s"), i).get<double>() : kNaN);
+        s.y.push_back(Idx(At(c, "upper"), i).is_number() ? Idx(At(c, "upper"), i).get<double>() : kNaN);
       }
       series.push_back(s);
       bool lower = false;
-      for (const json& v : c["lower"]) lower = lower || v.is_number();
+      for (const json& v : At(c, "lower")) lower = lower || v.is_number();
       if (lower) {
         render::Series l;
         l.label = name + " lower bound";
@@ -520,7 +572,7 @@ std::string MuCurvesView(const json& mu, const std::string& design_point) {
         l.width = 1;
         l.colour = render::Palette(series.size() - 1);
         l.x = s.x;
-        for (const json& v : c["lower"]) l.y.push_back(v.is_number() ? v.get<double>() : kNaN);
+        for (const json& v : At(c, "lower")) l.y.push_back(v.is_number() ? v.get<double>() : kNaN);
         series.push_back(std::move(l));
       }
     }
@@ -539,37 +591,73 @@ std::string MuCurvesView(const json& mu, const std::string& design_point) {
 }
 
 std::string HilRunView(const json& run) {
-  const json& t = run["trace"];
-  std::string out = "<div class=\"hil-run-view\" id=\"run-" + std::to_string(run.value("id", 0)) + "\" data-run=\"" +
-                    std::to_string(run.value("id", 0)) + "\">";
-  out += "<h4>HIL run " + std::to_string(run.value("id", 0)) + ": " + Esc(run.value("point_label", "")) + " — rig " +
-         StatusCell(run.value("verdict", "")) + (run.value("station", "").empty() ? "" : " on station " + Esc(run["station"].get<std::string>())) +
-         (run.value("fault", "").empty() ? "" : " (fault: " + Esc(run["fault"].get<std::string>()) + ")") + "</h4>";
+  const json t = run.value("trace", json::object());
+  std::string out = "<div class=\"hil-run-view\" id=\"run-" + std::to_string(I(run, "id")) + "\" data-run=\"" +
+                    std::to_string(I(run, "id")) + "\">";
+  out += "<h4>HIL run " + std::to_string(I(run, "id")) + ": " + Esc(S(run, "point_label")) + " — rig " +
+         StatusCell(S(run, "verdict")) + (S(run, "station").empty() ? "" : " on station " + Esc(At(run, "station").get<std::string>())) +
+         (S(run, "fault").empty() ? "" : " (fault: " + Esc(At(run, "fault").get<std::string>()) + ")") + "</h4>";
   out += "<div class=\"muted\">" + ParamsText(run.value("params", json::object())) + "</div>";
   // The criteria judged on the rig trace beside the linear model's judgement of the same runs.
   std::vector<std::vector<std::string>> rows;
-  const json details = run.value("details", json::object());
-  const json runs = details.value("runs", json::array());
-  const json model_runs = details.value("model_runs", json::array());
+  // Stored as the rig wrote it: only objects are read as objects.
+  const json details = ObjectOr(At(run, "details"));
+  const json runs = ArrayOf(At(details, "runs"));
+  const json model_runs = ArrayOf(At(details, "model_runs"));
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    const json& r = runs[k];
-    const json m = k < model_runs.size() ? model_runs[k].value("verdicts", json::object()) : json::object();
-    const json man = r.value("manoeuvre", json::object());
-    const json verdicts = r.value("verdicts", json::object());
-    for (const auto& [c, v] : verdicts.items()) {
-      const json mv = m.value(c, json::object());
-      rows.push_back({std::to_string(k + 1) + ". " + Esc(man.value("kind", "")), Esc(c),
-                      v.value("pass", false) ? "pass" : "<b class=\"over\">fail</b>", Fmt(Num(v, "margin")),
-                      mv.empty() ? "–" : mv.value("pass", false) ? "pass" : "fail", Fmt(Num(mv, "margin")),
-                      Esc(r.value("outcome", ""))});
+    const json r = ObjectOr(runs[k]);
+    const json m = ObjectOr(At(Idx(model_runs, k), "verdicts"));
+    const json man = ObjectOr(At(r, "manoeuvre"));
+    const json verdicts = ObjectOr(At(r, "verdicts"));
+    for (const auto& [c, verdict] : verdicts.items()) {
+      const json v = ObjectOr(verdict);
+      const json mv = ObjectOr(At(m, c.c_str()));
+      std::string metrics;
+      const json m_rig = ObjectOr(At(At(r, "metrics"), c.c_str()));
+      for (const auto& [mk, mval] : m_rig.items()) metrics += (metrics.empty() ? "" : ", ") + Esc(mk) + " " + Fmt(mval);
+      rows.push_back({std::to_string(k + 1) + ". " + Esc(S(man, "kind")), Esc(c),
+                      B(v, "pass", false) ? "pass" : "<b class=\"over\">fail</b>", Fmt(Num(v, "margin")),
+                      mv.empty() ? "–" : B(mv, "pass", false) ? "pass" : "fail", Fmt(Num(mv, "margin")),
+                      Esc(S(r, "outcome")), metrics});
     }
   }
   if (rows.empty())
     for (const json& v : run.value("verdicts", json::array()))
-      rows.push_back({"–", Esc(v.value("criterion", "")), v.value("pass", false) ? "pass" : "<b class=\"over\">fail</b>",
-                      Fmt(Num(v, "margin")), run["model"].value("pass", false) ? "pass" : "fail",
-                      Fmt(Num(run["model"], "margin")), ""});
-  out += render::Table({"run", "criterion", "rig", "rig margin", "model", "model margin", "outcome"}, rows, "hil-criteria");
+      rows.push_back({"–", Esc(S(v, "criterion")), B(v, "pass", false) ? "pass" : "<b class=\"over\">fail</b>",
+                      Fmt(Num(v, "margin")), At(run, "model").value("pass", false) ? "pass" : "fail",
+                      Fmt(Num(At(run, "model"), "margin")), "", ""});
+  out += render::Table({"run", "criterion", "rig", "rig margin", "model", "model margin", "outcome", "metrics (rig)"}, rows,
+                       "hil-criteria");
+  // How it was flown: the rig's setup and the manoeuvres' cost, the faults injected, and each
+  // node's loop statistics (docs/hil.md "What is stored").
+  std::string setup = "mode " + Fmt(details.value("mode", json())) + " · plant " + Fmt(details.value("plant_rate_hz", json())) +
+                      " Hz · frame divider " + Fmt(details.value("frame_divider", json()));
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    setup += " · run " + std::to_string(k + 1) + ": " + Fmt(runs[k].value("steps", json())) + " steps in " +
+             Fmt(runs[k].value("wall_s", json())) + " s";
+  out += "<div class=\"muted\">" + setup + "</div>";
+  const json faults = details.value("faults", json::array());
+  if (faults.is_array() && !faults.empty()) {
+    std::vector<std::vector<std::string>> fr;
+    for (const json& fault : faults) {
+      const json f = ObjectOr(fault);
+      fr.push_back({Fmt(f.value("kind", json())), Fmt(f.value("channel", json())), Fmt(f.value("start_s", json())),
+                    Fmt(f.value("end_s", json())), Fmt(f.value("value", json()))});
+    }
+    out += "<strong>Faults injected</strong>" + render::Table({"kind", "channel", "start (s)", "end (s)", "value"}, fr, "hil-faults");
+  }
+  const json nodes = details.value("nodes", json::array());
+  if (nodes.is_array() && !nodes.empty()) {
+    std::vector<std::vector<std::string>> nr;
+    for (const json& node : nodes) {
+      const json nd = ObjectOr(node);
+      nr.push_back({Fmt(nd.value("name", json())), Fmt(nd.value("state", json())), Fmt(nd.value("loops", json())),
+                    Fmt(nd.value("late_loops", json())), Fmt(nd.value("overruns", json())),
+                    Fmt(nd.value("jitter_p50_ns", json())), Fmt(nd.value("jitter_p99_ns", json()))});
+    }
+    out += render::Table({"node", "state", "loops", "late loops", "overruns", "jitter p50 (ns)", "jitter p99 (ns)"}, nr,
+                         "hil-nodes");
+  }
   // One plot per unit (the channel name's suffix), so attitudes are not flattened by commands.
   std::vector<std::string> units;
   std::map<std::string, std::vector<std::string>> by_unit;
@@ -588,6 +676,57 @@ std::string HilRunView(const json& run) {
   std::vector<double> time;
   for (const json& v : t.value("time_s", json::array())) time.push_back(v.is_number() ? v.get<double>() : kNaN);
   out += "<div class=\"row\">";
+  // Rig vs model: the rig's command and response channels with the model's response of each
+  // run (stored with the run's model verdicts, details.model_runs[k].trace, times from the
+  // onset) placed at the run's onset in the rig trace (trace_from_s[k] + start_s).
+  {
+    render::Series model;
+    model.label = "model";
+    model.dash = "5 3";
+    model.colour = "#000000";
+    model.width = 1.2;
+    std::string response, command;
+    const json from = details.value("trace_from_s", json::array());
+    const double start_s = Num(details, "start_s");
+    for (std::size_t k = 0; k < model_runs.size(); ++k) {
+      const json mt = ObjectOr(At(model_runs[k], "trace"));
+      if (!mt.contains("time_s") || !std::isfinite(D(Idx(from, k)))) continue;
+      response = S(mt, "response");
+      command = S(mt, "command");
+      const double onset = D(Idx(from, k)) + (std::isfinite(start_s) ? start_s : 0.0);
+      const json& ts = At(mt, "time_s");
+      const json ys = mt.value("response_values", json::array());
+      for (std::size_t i = 0; i < ts.size() && i < ys.size(); ++i) {
+        model.x.push_back(ts[i].is_number() ? onset + ts[i].get<double>() : kNaN);
+        model.y.push_back(ys[i].is_number() ? ys[i].get<double>() : kNaN);
+      }
+      model.x.push_back(kNaN);  // a gap between runs
+      model.y.push_back(kNaN);
+    }
+    if (!model.x.empty()) {
+      std::vector<render::Series> series;
+      const json& values = t.value("values", json::object());
+      for (const std::string& c : {command + "_rad", response + "_rad"}) {
+        if (!values.contains(c)) continue;
+        render::Series s;
+        s.label = c + " (rig)";
+        s.x = time;
+        s.width = 1.4;
+        for (const json& v : At(values, c.c_str())) s.y.push_back(v.is_number() ? v.get<double>() : kNaN);
+        series.push_back(std::move(s));
+      }
+      model.label = response + " (model)";
+      series.push_back(std::move(model));
+      render::PlotSpec spec;
+      spec.width = 420;
+      spec.height = 200;
+      spec.x_label = "rig time (s)";
+      spec.y_label = "rad";
+      spec.css_class = "trace rig-vs-model";
+      spec.data = {{"run", std::to_string(I(run, "id"))}, {"unit", "rig-vs-model"}};
+      out += render::LinePlot(spec, series);
+    }
+  }
   for (const std::string& u : units) {
     std::vector<render::Series> series;
     for (const std::string& c : by_unit[u]) {
@@ -595,7 +734,7 @@ std::string HilRunView(const json& run) {
       s.label = c;
       s.x = time;
       s.width = 1.4;
-      for (const json& v : t["values"][c]) s.y.push_back(v.is_number() ? v.get<double>() : kNaN);
+      for (const json& v : At(At(t, "values"), c.c_str())) s.y.push_back(v.is_number() ? v.get<double>() : kNaN);
       series.push_back(std::move(s));
     }
     render::PlotSpec spec;
@@ -604,7 +743,7 @@ std::string HilRunView(const json& run) {
     spec.x_label = "rig time (s)";
     spec.y_label = u;
     spec.css_class = "trace";
-    spec.data = {{"run", std::to_string(run.value("id", 0))}, {"unit", u}};
+    spec.data = {{"run", std::to_string(I(run, "id"))}, {"unit", u}};
     out += render::LinePlot(spec, series);
   }
   out += "</div>";
@@ -614,22 +753,22 @@ std::string HilRunView(const json& run) {
 std::string CampaignView(DataSource& data, const json& campaign) {
   std::string out;
   const json progress = campaign.value("progress", json::object());
-  out += "<div class=\"provenance muted\">campaign " + std::to_string(campaign.value("id", 0)) + " · status " +
-         StatusCell(campaign.value("status", "")) + " · seed " + Fmt(campaign.value("seed", json())) + " · text hash " +
-         Esc(campaign.value("text_hash", "")) + " · created " + Esc(campaign.value("created_utc", "")) +
-         (campaign["finished_utc"].is_string() ? " · finished " + Esc(campaign["finished_utc"].get<std::string>()) : "") +
+  out += "<div class=\"provenance muted\">campaign " + std::to_string(I(campaign, "id")) + " · status " +
+         StatusCell(S(campaign, "status")) + " · seed " + Fmt(campaign.value("seed", json())) + " · text hash " +
+         Esc(S(campaign, "text_hash")) + " · created " + Esc(S(campaign, "created_utc")) +
+         (At(campaign, "finished_utc").is_string() ? " · finished " + Esc(At(campaign, "finished_utc").get<std::string>()) : "") +
          " · progress " + Fmt(progress.value("done", json())) + "/" + Fmt(progress.value("total", json())) +
-         (campaign.value("source_path", "").empty() ? "" : " · " + Esc(campaign["source_path"].get<std::string>())) +
+         (S(campaign, "source_path").empty() ? "" : " · " + Esc(At(campaign, "source_path").get<std::string>())) +
          "</div>";
   std::vector<VerdictLine> lines;
   std::vector<std::string> regions;
-  for (const json& stage : campaign["stages"]) {
+  for (const json& stage : At(campaign, "stages")) {
     for (VerdictLine& l : StageVerdicts(data, campaign, stage)) lines.push_back(std::move(l));
     for (std::string& r : NotClearedRegions(data, campaign, stage)) regions.push_back(std::move(r));
   }
   out += "<h3>Verdict</h3>" + VerdictTable(lines);
-  if (campaign.value("status", "") != "completed")
-    out += "<p class=\"warning\">The campaign is " + Esc(campaign.value("status", "")) +
+  if (S(campaign, "status") != "completed")
+    out += "<p class=\"warning\">The campaign is " + Esc(S(campaign, "status")) +
            ": stages not completed are <b>incomplete</b>, and no verdict is drawn from them.</p>";
   out += "<h3>Not cleared</h3>";
   if (regions.empty()) {
@@ -645,9 +784,9 @@ std::string CampaignView(DataSource& data, const json& campaign) {
 }
 
 std::string StageView(DataSource& data, const json& campaign, const json& stage, const StageViewOptions& o) {
-  const std::int64_t cid = campaign["id"].get<std::int64_t>(), sid = stage["id"].get<std::int64_t>();
-  const std::string method = stage.value("method", "");
-  const json& n = stage["counts"];
+  const std::int64_t cid = At(campaign, "id").get<std::int64_t>(), sid = At(stage, "id").get<std::int64_t>();
+  const std::string method = S(stage, "method");
+  const json& n = At(stage, "counts");
   std::string out = SummaryTable(stage);
   if (HasMap(stage)) {
     auto [x, y] = DefaultAxes(stage);
@@ -656,14 +795,14 @@ std::string StageView(DataSource& data, const json& campaign, const json& stage,
     std::vector<std::string> criteria = o.criteria;
     if (criteria.empty()) {
       criteria.push_back("");
-      if (o.report && n.value("boxes", 0) == 0 && stage["criteria"].size() > 1 && method != "nominal")
-        for (const json& c : stage["criteria"]) criteria.push_back(c.get<std::string>());
+      if (o.report && I(n, "boxes") == 0 && At(stage, "criteria").size() > 1 && method != "nominal")
+        for (const json& c : At(stage, "criteria")) criteria.push_back(c.get<std::string>());
     }
     std::optional<std::pair<double, double>> nominal;
     double nx = kNaN, ny = kNaN;
-    for (const json& p : stage["parameters"]) {
-      if (p.value("name", "") == x) nx = Num(p, "nominal");
-      if (p.value("name", "") == y) ny = Num(p, "nominal");
+    for (const json& p : At(stage, "parameters")) {
+      if (S(p, "name") == x) nx = Num(p, "nominal");
+      if (S(p, "name") == y) ny = Num(p, "nominal");
     }
     if (std::isfinite(nx) && std::isfinite(ny)) nominal = std::make_pair(nx, ny);
     out += "<div class=\"maps row\">";
@@ -685,20 +824,20 @@ std::string StageView(DataSource& data, const json& campaign, const json& stage,
     }
     out += "</div>";
   }
-  if (n.value("probabilities", 0) > 0)
+  if (I(n, "probabilities") > 0)
     if (const auto prob = data.Probabilities(cid, sid)) out += "<div class=\"row\">" + ProbabilityFigure(*prob) + ProbabilityTable(*prob) + "</div>";
   if (method == "mu") {
-    const json& summary = stage["summary"];
+    const json& summary = At(stage, "summary");
     if (summary.contains("points")) out += MuTable(stage);
     out += SensitivityBars(summary);
     // A few design points: their curves inline (dashboard and report); many: the table links
     // to them (the dashboard opens one on click, the report has them all in its appendix).
-    if (n.value("mu_points", 0) > 0)
+    if (I(n, "mu_points") > 0)
       if (const auto mu = data.Mu(cid, sid)) {
-        const json& dps = (*mu)["design_points"];
+        const json& dps = At((*mu), "design_points");
         if (dps.size() <= kInlineMuCurves) {
           out += "<div class=\"row\">";
-          for (const json& dp : dps) out += MuCurvesView(*mu, dp.value("name", ""));
+          for (const json& dp : dps) out += MuCurvesView(*mu, S(dp, "name"));
           out += "</div>";
         } else if (o.report) {
           out += "<p class=\"muted\">The mu curves of the " + std::to_string(dps.size()) +
@@ -707,28 +846,28 @@ std::string StageView(DataSource& data, const json& campaign, const json& stage,
         }
       }
   }
-  if (n.value("failing_samples", 0) > 0 && method != "hil")
+  if (I(n, "failing_samples") > 0 && method != "hil")
     if (const auto s = data.Samples(cid, sid, "fail", 10, 0)) {
       std::vector<std::vector<std::string>> rows;
-      for (const json& it : (*s)["items"]) {
+      for (const json& it : At((*s), "items")) {
         std::string failed;
-        for (const json& v : it["verdicts"])
-          if (!v.value("pass", true)) failed += (failed.empty() ? "" : ", ") + Esc(v.value("criterion", ""));
-        rows.push_back({std::to_string(it.value("index", 0)), ParamsText(it["params"]), Fmt(Num(it, "min_margin")), failed});
+        for (const json& v : At(it, "verdicts"))
+          if (!B(v, "pass", true)) failed += (failed.empty() ? "" : ", ") + Esc(S(v, "criterion"));
+        rows.push_back({std::to_string(I(it, "index")), ParamsText(At(it, "params")), Fmt(Num(it, "min_margin")), failed});
       }
       out += "<div><strong>Worst failing samples (" + std::to_string(rows.size()) + " of " +
              std::to_string(s->value("total", 0)) + ")</strong>" +
              render::Table({"#", "parameters", "min margin", "failed criteria"}, rows, "samples") + "</div>";
     }
-  if (n.value("hil_runs", 0) > 0)
+  if (I(n, "hil_runs") > 0)
     if (const auto runs = data.HilRuns(cid, sid, 1000, 0)) {
       out += HilTable(*runs);
       if (o.report) {
         // The worst runs first, each with its traces.
         std::vector<std::pair<double, std::int64_t>> order;
-        for (const json& r : (*runs)["items"]) {
+        for (const json& r : At((*runs), "items")) {
           const double m = Num(r, "margin");
-          order.emplace_back(std::isfinite(m) ? m : -std::numeric_limits<double>::infinity(), r.value("id", std::int64_t{0}));
+          order.emplace_back(std::isfinite(m) ? m : -std::numeric_limits<double>::infinity(), I(r, "id"));
         }
         std::sort(order.begin(), order.end());
         for (std::size_t k = 0; k < order.size() && k < o.max_hil_traces; ++k)
@@ -743,8 +882,8 @@ std::string StageView(DataSource& data, const json& campaign, const json& stage,
 
 std::string CompareView(const json& report) {
   // The document of clearance::compare::CompareRuns (docs/ci.md explains every field).
-  std::string out = "<div class=\"compare\"><p>" + Esc(report["campaign"].value("message", "")) + "</p><p>" +
-                    (report.value("regression", false) ? "<b class=\"over\">REGRESSION</b>" : "no regression") +
+  std::string out = "<div class=\"compare\"><p>" + Esc(S(At(report, "campaign"), "message")) + "</p><p>" +
+                    (B(report, "regression", false) ? "<b class=\"over\">REGRESSION</b>" : "no regression") +
                     "</p>";
   auto list = [&](const char* key, const char* title) {
     const json items = report.value(key, json::array());
@@ -758,9 +897,9 @@ std::string CompareView(const json& report) {
   list("notes", "Notes");
   std::vector<std::vector<std::string>> rows;
   for (const json& s : report.value("stages", json::array()))
-    rows.push_back({Esc(s.value("name", "")), Esc(s.value("method", "")), Fmt(s.value("baseline_status", json())),
-                    Fmt(s.value("candidate_status", json())), s.value("comparable", false) ? "yes" : "no",
-                    std::to_string(s.value("regressions", json::array()).size()), Esc(s.value("reason", ""))});
+    rows.push_back({Esc(S(s, "name")), Esc(S(s, "method")), Fmt(s.value("baseline_status", json())),
+                    Fmt(s.value("candidate_status", json())), B(s, "comparable", false) ? "yes" : "no",
+                    std::to_string(s.value("regressions", json::array()).size()), Esc(S(s, "reason"))});
   out += render::Table({"stage", "method", "baseline", "candidate", "compared", "regressions", "reason"}, rows,
                        "compare-table");
   return out + "</div>";
@@ -780,25 +919,25 @@ std::string ReportDocument(DataSource& data, const std::vector<std::int64_t>& ca
             Esc(c->value("name", "")) + "</h2>" + CampaignView(data, *c);
     const auto b = baseline.find(id);
     if (b != baseline.end()) body += "<h3>Against the baseline</h3>" + CompareView(b->second);
-    for (const json& stage : (*c)["stages"]) {
+    for (const json& stage : At((*c), "stages")) {
       StageViewOptions o;
       o.report = true;
-      body += "<section class=\"stage\" id=\"stage-" + std::to_string(stage.value("id", 0)) + "\" data-stage=\"" +
-              std::to_string(stage.value("id", 0)) + "\" data-method=\"" + Esc(stage.value("method", "")) + "\"><h3>" +
-              std::to_string(stage.value("index", 0) + 1) + ". " + Esc(stage.value("name", "")) + " <span class=\"muted\">" +
-              Esc(stage.value("method", "")) + " · stage id " + std::to_string(stage.value("id", 0)) + " · " +
-              std::to_string(stage.value("evaluation_count", 0)) + " evaluations</span> " +
-              StatusCell(stage.value("status", "")) + "</h3>" + StageView(data, *c, stage, o) + "</section>";
+      body += "<section class=\"stage\" id=\"stage-" + std::to_string(I(stage, "id")) + "\" data-stage=\"" +
+              std::to_string(I(stage, "id")) + "\" data-method=\"" + Esc(S(stage, "method")) + "\"><h3>" +
+              std::to_string(I(stage, "index") + 1) + ". " + Esc(S(stage, "name")) + " <span class=\"muted\">" +
+              Esc(S(stage, "method")) + " · stage id " + std::to_string(I(stage, "id")) + " · " +
+              std::to_string(I(stage, "evaluation_count")) + " evaluations</span> " +
+              StatusCell(S(stage, "status")) + "</h3>" + StageView(data, *c, stage, o) + "</section>";
     }
     body += "</section>";
-    for (const json& stage : (*c)["stages"]) {
-      if (stage.value("method", "") != "mu" || stage["counts"].value("mu_points", 0) == 0) continue;
-      const auto mu = data.Mu(id, stage["id"].get<std::int64_t>());
-      if (!mu || (*mu)["design_points"].size() <= kInlineMuCurves) continue;
-      appendix += "<h3 id=\"mu-appendix-" + std::to_string(stage.value("id", 0)) + "\">mu curves of stage " +
-                  std::to_string(stage.value("id", 0)) + " (" + Esc(stage.value("name", "")) + ", campaign " +
+    for (const json& stage : At((*c), "stages")) {
+      if (S(stage, "method") != "mu" || At(stage, "counts").value("mu_points", 0) == 0) continue;
+      const auto mu = data.Mu(id, At(stage, "id").get<std::int64_t>());
+      if (!mu || At((*mu), "design_points").size() <= kInlineMuCurves) continue;
+      appendix += "<h3 id=\"mu-appendix-" + std::to_string(I(stage, "id")) + "\">mu curves of stage " +
+                  std::to_string(I(stage, "id")) + " (" + Esc(S(stage, "name")) + ", campaign " +
                   std::to_string(id) + ")</h3><div class=\"row mu-appendix\">";
-      for (const json& dp : (*mu)["design_points"]) appendix += MuCurvesView(*mu, dp.value("name", ""));
+      for (const json& dp : At((*mu), "design_points")) appendix += MuCurvesView(*mu, S(dp, "name"));
       appendix += "</div>";
     }
     appendix += "<h3 id=\"text-" + std::to_string(id) + "\">Campaign " + std::to_string(id) + " text (hash " +

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -53,8 +54,13 @@ std::string HostName() {
 // Campaign ids named by id or name ("" = the newest), in the order given.
 std::vector<std::int64_t> SelectCampaigns(clearrig::web::DataSource& data, const std::string& db,
                                           const std::vector<std::string>& wanted, bool all) {
-  const json page = data.ListCampaigns(500, 0);
-  const json& items = page["items"];
+  // Every campaign of the file, newest first (the list is paged at 500).
+  json items = json::array();
+  for (std::int64_t offset = 0;; offset += 500) {
+    const json page = data.ListCampaigns(500, offset);
+    for (const json& c : page["items"]) items.push_back(c);
+    if (page["items"].size() < 500 || static_cast<std::int64_t>(items.size()) >= page["total"].get<std::int64_t>()) break;
+  }
   if (items.empty()) return {};
   std::vector<std::int64_t> ids;
   if (all) {
@@ -81,6 +87,28 @@ std::vector<std::int64_t> SelectCampaigns(clearrig::web::DataSource& data, const
 }
 
 // Prints `html` to `pdf` with headless Chromium; returns false (with the reason) when it cannot.
+// `text` as one single-quoted shell word.
+std::string ShellQuote(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// A file: URL of an absolute path (the characters a URL gives meaning to percent-encoded).
+std::string FileUrl(const std::string& path) {
+  std::string out = "file://";
+  for (char c : path) {
+    if (c == '%' || c == '#' || c == '?' || c == ' ') {
+      char buf[4];
+      std::snprintf(buf, sizeof(buf), "%%%02X", static_cast<unsigned char>(c));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 bool PrintPdf(const std::string& html, const std::string& pdf, std::string* why) {
   const char* candidates[] = {"/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/bin/google-chrome"};
   std::string browser;
@@ -97,8 +125,9 @@ bool PrintPdf(const std::string& html, const std::string& pdf, std::string* why)
   const std::string cmd = "timeout 120 " + browser +
                           " --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking"
                           " --disable-component-update --disable-sync --disable-extensions --disable-default-apps"
-                          " --no-pdf-header-footer --user-data-dir='" + profile.string() + "' --print-to-pdf='" +
-                          fs::absolute(pdf).string() + "' 'file://" + fs::absolute(html).string() + "' >/dev/null 2>&1";
+                          " --no-pdf-header-footer --user-data-dir=" + ShellQuote(profile.string()) +
+                          " --print-to-pdf=" + ShellQuote(fs::absolute(pdf).string()) + " " +
+                          ShellQuote(FileUrl(fs::absolute(html).string())) + " >/dev/null 2>&1";
   fs::remove(pdf);
   const int rc = std::system(cmd.c_str());
   std::error_code ec;
@@ -115,6 +144,13 @@ bool PrintPdf(const std::string& html, const std::string& pdf, std::string* why)
 int WriteReport(const ReportArgs& a) {
   if (!fs::exists(a.db)) throw std::invalid_argument("report: results database '" + a.db + "' does not exist");
   if (a.all && !a.campaigns.empty()) throw std::invalid_argument("report: --all and --campaign exclude each other");
+  // The database is never written: the report may not land on it (or its WAL).
+  std::error_code same;
+  for (const std::string& target : {a.out, a.pdf})
+    for (const char* suffix : {"", "-wal", "-shm"})
+      if (!target.empty() && fs::exists(target) && fs::equivalent(target, a.db + suffix, same))
+        throw std::invalid_argument("report: '" + target + "' is the results database" + (suffix[0] != 0 ? " " + std::string(suffix) + " file" : std::string()) +
+                                    "; write the report elsewhere");
   std::string html;
   try {
     // An older schema is read through an upgraded copy, as `compare` reads a baseline.
@@ -148,7 +184,12 @@ int WriteReport(const ReportArgs& a) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::invalid_argument("report: cannot write '" + a.out + "'");
     out << html;
-    if (!out.flush()) throw std::runtime_error("report: writing '" + a.out + "' failed");
+    if (!out.flush()) {
+      out.close();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error("report: writing '" + a.out + "' failed");
+    }
   }
   fs::rename(tmp, a.out);
   std::cout << "report: wrote " << a.out << " (" << html.size() << " bytes)" << std::endl;

@@ -8,6 +8,12 @@
 #include "clearance/util/json_writer.h"
 
 namespace clearance {
+namespace {
+// The model trace stored beside each HIL run: sample period of the simulation and the most
+// samples kept (decimated evenly).
+constexpr double kModelTraceDt_s = 0.01;
+constexpr std::size_t kModelTracePoints = 400;
+}  // namespace
 
 HilPlan MakeHilPlan(const CampaignSpec& campaign, const std::vector<ManoeuvreSpec>& manoeuvres,
                     const std::vector<YamlView>& nodes) {
@@ -121,7 +127,24 @@ Evaluation EvaluatePlanOnModel(const HilPlan& plan, const CampaignSpec& campaign
       w.Key(c.name()).BeginObject().Key("pass").Bool(v.pass).Key("margin").Number(v.margin);
       w.Key("metrics").Raw(metrics).EndObject();
     }
-    w.EndObject().EndObject();
+    w.EndObject();
+    // The model's own time history of the run (command and response from the onset, exact ZOH
+    // simulation of the closed loop, SimulateManoeuvre), at most kModelTracePoints samples: the
+    // report and the dashboard draw it over the rig's trace. None when the loop is unstable.
+    const StateSpace g = CommandResponse(loop, campaign.command_input, campaign.response_output);
+    if (IsStable(g.a)) {
+      const ResponseTrace tr = SimulateManoeuvre(g, r.manoeuvre, r.manoeuvre.record_s(), kModelTraceDt_s);
+      const std::size_t stride = std::max<std::size_t>(1, (tr.time_s.size() + kModelTracePoints - 1) / kModelTracePoints);
+      std::vector<double> t, c, y;
+      for (std::size_t i = 0; i < tr.time_s.size(); i += stride) {
+        t.push_back(tr.time_s[i]);
+        c.push_back(tr.command[i]);
+        y.push_back(tr.response[i]);
+      }
+      w.Key("trace").BeginObject().Key("command").String(campaign.command_input).Key("response").String(campaign.response_output);
+      w.Key("time_s").Numbers(t).Key("command_values").Numbers(c).Key("response_values").Numbers(y).EndObject();
+    }
+    w.EndObject();
   }
   w.EndArray();
   if (runs_json != nullptr) *runs_json = w.str();

@@ -1,10 +1,16 @@
 // Every example campaign in deploy/campaigns/ runs through the real `clearance` executable into
-// a fresh SQLite file: exit code 0, the campaign and every one of its stages stored as completed.
+// a fresh SQLite file: exit code 0, the campaign and every one of its stages stored as completed;
+// then `clearance report` writes its report (docs/report.md): a section per stage, a verdict line
+// per stage and criterion, a map per criterion on grid stages, traces for hil stages; the demo's
+// QTW report is also rendered by headless Chromium.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -15,6 +21,57 @@
 
 namespace clearance::test {
 namespace {
+
+std::size_t Count(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (std::size_t p = text.find(needle); p != std::string::npos; p = text.find(needle, p + 1)) ++n;
+  return n;
+}
+
+// The report of `db` against what the stored campaign holds.
+void CheckReport(const std::string& db, const nlohmann::json& campaign, const std::string& dir, bool in_chromium) {
+  const std::string html = dir + "/report.html";
+  const CommandResult r = RunClearance("report " + db + " --out " + html, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(html, std::ios::binary);
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(doc.find("<script"), std::string::npos);
+  EXPECT_EQ(doc.find(" src="), std::string::npos);
+  EXPECT_EQ(Count(doc, "<section class=\"stage\""), campaign["stages"].size());
+  const std::size_t v0 = doc.find("<table class=\"verdicts\">");
+  ASSERT_NE(v0, std::string::npos);
+  const std::string verdicts = doc.substr(v0, doc.find("</table>", v0) - v0);
+  EXPECT_EQ(Count(verdicts, "verdict incomplete"), 0u);  // every stage completed
+  std::size_t maps = 0;
+  for (const auto& s : campaign["stages"]) {
+    EXPECT_NE(verdicts.find("href=\"#stage-" + std::to_string(s["id"].get<std::int64_t>()) + "\""), std::string::npos)
+        << s["name"] << ": no verdict line";
+    const std::string section = doc.substr(doc.find("id=\"stage-" + std::to_string(s["id"].get<std::int64_t>()) + "\""));
+    const std::string own = section.substr(0, section.find("<section class=\"stage\"", 1));
+    if (s["method"] == "grid") {
+      for (const auto& c : s["criteria"]) {
+        if (s["criteria"].size() > 1) {
+          EXPECT_EQ(Count(own, "data-criterion=\"" + c.get<std::string>() + "\""), 1u) << s["name"] << " " << c;
+        }
+      }
+      EXPECT_EQ(Count(own, "data-criterion=\"all\""), 1u) << s["name"];
+    }
+    if (s["method"] == "hil") {
+      EXPECT_GE(Count(own, "class=\"plot trace\""), 1u) << s["name"];
+    }
+    maps += Count(own, "class=\"plot map\"");
+  }
+  if (!in_chromium || !std::filesystem::exists("/usr/bin/chromium")) return;
+  // Chromium renders the file as written (nothing to fetch): the same maps in its DOM.
+  const std::string dom = dir + "/dom.html";
+  const std::string cmd = "timeout 120 /usr/bin/chromium --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir=" +
+                          dir + "/profile --dump-dom 'file://" + html + "' > " + dom + " 2>/dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream din(dom, std::ios::binary);
+  const std::string rendered((std::istreambuf_iterator<char>(din)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(Count(rendered, "class=\"plot map\""), maps);
+  EXPECT_NE(rendered.find("<table class=\"verdicts\">"), std::string::npos);
+}
 
 std::vector<std::filesystem::path> DeployCampaigns() {
   std::vector<std::filesystem::path> files;
@@ -51,6 +108,9 @@ TEST(DeployCampaigns, EveryExampleRunsToCompletion) {
       EXPECT_EQ(s["status"], "completed") << s["name"];
       EXPECT_GT(s["evaluation_count"].get<std::int64_t>(), 0) << s["name"];
     }
+    const std::string dir = t.path() + "/" + file.stem().string();
+    std::filesystem::create_directories(dir);
+    CheckReport(db, *campaign, dir, file.filename() == "qtw-demo.yaml");
   }
 }
 

@@ -65,6 +65,27 @@ TEST(Render, MarginColoursAreRedBelowZeroGreenFromZeroAndDarkerWithTheMargin) {
   EXPECT_EQ(render::MarginColour(-2, 2), render::MarginColour(-7, 2));
 }
 
+TEST(Render, AStoredLabelCannotInjectMarkupIntoAMap) {
+  const json map = json::parse(R"({"kind":"boxes","total":1,"counts":{},"at":{},
+    "x":{"name":"a<b","lo":0,"hi":1},"y":{"name":"b","lo":0,"hi":1},
+    "items":[{"index":0,"label":"</title></rect><img src=x onerror=alert(1)>","margin":1,"x":[0,1],"y":[0,1]}]})");
+  const std::string svg = render::MapFigure(map, {});
+  EXPECT_EQ(svg.find("<img"), std::string::npos);
+  EXPECT_EQ(svg.find("a<b"), std::string::npos);
+  EXPECT_NE(svg.find("&lt;img src=x"), std::string::npos);
+}
+
+TEST(Render, AFailedEvaluationsSentinelMarginDoesNotFlattenTheColourScale) {
+  // A NaN margin is stored as -1e300 (model_evaluator.cc): the scale stays that of the others.
+  const json map = json::parse(R"({"kind":"cells","total":2,"counts":{},"at":{},"x":{"name":"a","lo":0,"hi":1},
+    "y":{"name":"b","lo":0,"hi":1},"items":[
+      {"index":0,"label":"not_cleared","margin":-1e300,"x":[0,0.5],"y":[0,1],"x_value":0.25,"y_value":0.5},
+      {"index":1,"label":"cleared","margin":0.5,"x":[0.5,1],"y":[0,1],"x_value":0.75,"y_value":0.5}]})");
+  const std::string svg = render::MapFigure(map, {});
+  EXPECT_NE(svg.find("fill=\"" + render::MarginColour(0.5, 0.5) + "\""), std::string::npos);
+  EXPECT_NE(svg.find("fill=\"" + render::MarginColour(-1, 1) + "\""), std::string::npos);  // darkest red
+}
+
 TEST(Render, AMapDrawsEveryItemWithItsMarginAndLabel) {
   const json map = json::parse(R"({"kind":"cells","total":3,"counts":{"cleared":2,"not_cleared":1},"at":{},
     "x":{"name":"a","lo":0,"hi":2},"y":{"name":"b","lo":0,"hi":1},
@@ -116,6 +137,40 @@ TEST(Render, ALinePlotLeavesGapsAtMissingValuesAndSkipsNonPositiveOnLogAxes) {
   EXPECT_EQ(Count(m2[1].str(), "L"), 0u);
 }
 
+TEST(Render, AHilRunIsDrawnRigAgainstModelWithTheModelAtEachRunsOnset) {
+  // Two runs in one trace: the second starts at 10 s; onsets 0.5 s after each run's start.
+  json run = json::parse(R"({"id":7,"point_label":"p","verdict":"pass","station":"","fault":"","params":{"a":1},
+    "model":{"pass":true,"margin":0.5},"verdicts":[],
+    "trace":{"channels":["theta_cmd_rad","theta_rad","d_elv_cmd_pct"],"time_s":[0,5,10,15],
+             "values":{"theta_cmd_rad":[0,0.05,0,0.05],"theta_rad":[0,0.04,0,0.04],"d_elv_cmd_pct":[0,10,0,10]}},
+    "details":{"start_s":0.5,"trace_from_s":[0,10],
+      "runs":[{"manoeuvre":{"kind":"pitch_step"},"verdicts":{"c":{"pass":true,"margin":0.2}},"metrics":{"c":{"overshoot_pct":3}}},
+              {"manoeuvre":{"kind":"doublet"},"verdicts":{"c":{"pass":false,"margin":-0.1}}}],
+      "model_runs":[{"verdicts":{"c":{"pass":true,"margin":0.3}},
+                     "trace":{"command":"theta_cmd","response":"theta","time_s":[0,1,2],"command_values":[0.05,0.05,0.05],"response_values":[0,0.03,0.05]}},
+                    {"verdicts":{"c":{"pass":true,"margin":0.1}},
+                     "trace":{"command":"theta_cmd","response":"theta","time_s":[0,1],"command_values":[0,0],"response_values":[0,0.01]}}],
+      "nodes":[{"name":"rig-plant","state":"ready","loops":100,"late_loops":2,"overruns":0,"jitter_p50_ns":1000,"jitter_p99_ns":9000}]}})");
+  const std::string v = HilRunView(run);
+  EXPECT_NE(v.find("data-unit=\"rig-vs-model\""), std::string::npos);
+  EXPECT_NE(v.find("<title>theta_rad (rig)</title>"), std::string::npos);
+  EXPECT_NE(v.find("<title>theta (model)</title>"), std::string::npos);
+  // One plot per unit besides: rad (2 channels) and pct (1).
+  EXPECT_NE(v.find("data-unit=\"rad\""), std::string::npos);
+  EXPECT_NE(v.find("data-unit=\"pct\""), std::string::npos);
+  // The model curve: two sub-paths (one per run), 3 + 2 points, the gap between them.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(v, m, std::regex("stroke-dasharray=\"5 3\" d=\"([^\"]*)\"")));
+  EXPECT_EQ(Count(m[1].str(), "M"), 2u);
+  EXPECT_EQ(Count(m[1].str(), "L"), 3u);
+  // Criteria per run with the rig's metrics, the model's verdict, and the node statistics.
+  EXPECT_NE(v.find("overshoot_pct 3"), std::string::npos);
+  EXPECT_NE(v.find("<td>rig-plant</td>"), std::string::npos);
+  EXPECT_NE(v.find("<td>9000</td>"), std::string::npos);
+  // The same run without details or trace still renders.
+  EXPECT_NE(HilRunView(json::parse(R"({"id":8,"model":{}})")).find("HIL run 8"), std::string::npos);
+}
+
 class ReportViews : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -138,6 +193,33 @@ class ReportViews : public ::testing::Test {
   std::shared_ptr<DataSource> data_;
   json campaign_;
 };
+
+TEST_F(ReportViews, AStageWithoutEvidenceIsUndeterminedAndPartialPolynomialClearanceIsNotCleared) {
+  // The fixture's polynomial summary says only cleared_fraction 0.5: not all cleared, nothing
+  // said about the rest -> undetermined, never cleared.
+  const auto poly = StageVerdicts(*data_, campaign_, Stage(ids_.poly));
+  ASSERT_EQ(poly.size(), 1u);
+  EXPECT_EQ(poly[0].status, "undetermined");
+  // A completed grid stage that stored no node: no evidence, no verdict either way.
+  const std::string path = dir_.File("empty-stage.db");
+  std::int64_t cid = 0, sid = 0;
+  {
+    db::SqliteStore store(path);
+    clearance::CampaignRecord c;
+    c.name = "empty";
+    c.text = "name: empty\n";
+    c.text_hash = clearance::HashCampaignText(c.text);
+    cid = store.BeginCampaign(c);
+    sid = store.BeginStage(testing::DemoStage(cid, 0, "grid", clearance::MethodKind::kGrid, {"a", "b"}));
+    store.FinishStage(sid, clearance::StageStatus::kCompleted, "{}", 0);
+    store.FinishCampaign(cid, clearance::CampaignStatus::kCompleted);
+  }
+  auto data = MakeReaderPool(path, 1);
+  const json campaign = *data->Campaign(cid);
+  const auto lines = StageVerdicts(*data, campaign, campaign["stages"][0]);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0].status, "undetermined");
+}
 
 TEST_F(ReportViews, GridVerdictCountsTheClearedNodesAndFindsTheWorstOne) {
   // The fixture's grid: margin 4.5 - a - b on a in 0..4, b in 0..3; cleared iff a + b < 4.5.

@@ -22,6 +22,7 @@ function el(tag, attrs, ...children) {
 }
 async function getJson(path) {
   state.pending++;
+  document.body.dataset.ready = '0';
   try {
     const r = await fetch(API + path, { headers: { Accept: 'application/json' } });
     const body = await r.json();
@@ -35,6 +36,7 @@ async function getJson(path) {
 // A view (HTML fragment) of the API; the error body of a failed request is JSON.
 async function getView(path) {
   state.pending++;
+  document.body.dataset.ready = '0';
   try {
     const r = await fetch(API + path, { headers: { Accept: 'text/html' } });
     const text = await r.text();
@@ -50,13 +52,17 @@ async function getView(path) {
   }
 }
 // Fills `holder` with the view at `path` (or the error), then calls `after(holder)`.
+// Only the latest request for a holder fills it: a slow older answer is dropped.
 function loadView(holder, path, after) {
+  const seq = (holder.viewSeq = (holder.viewSeq || 0) + 1);
   holder.classList.add('loading');
   return getView(path).then(html => {
+    if (seq !== holder.viewSeq) return;
     holder.innerHTML = html;
     holder.classList.remove('loading');
     if (after) after(holder);
   }).catch(e => {
+    if (seq !== holder.viewSeq) return;
     holder.replaceChildren(el('span', { class: 'error' }, e.message));
     holder.classList.remove('loading');
   });
@@ -106,8 +112,8 @@ async function selectCampaign(id) {
 }
 
 // ---------- one campaign ----------
-// Redrawn when its progress changes (every 3 s while it runs): the verdict view and the stage
-// views of the stages that changed.
+// Redrawn when its progress changes (checked every 3 s while it runs): the header and verdict
+// view, and the cards of the stages that changed.
 async function renderCampaign(force) {
   const id = state.campaign;
   const main = document.getElementById('detail');
@@ -136,7 +142,17 @@ async function renderCampaign(force) {
              : null,
          verdict, comparePanel(c)));
   loadView(verdict, `/campaigns/${c.id}/view`);
-  for (const s of c.stages) main.append(stageCard(c, s));
+  // A stage whose status and counts did not change keeps its card (and the reader's axes,
+  // criterion, slice and open panel); the others are drawn afresh.
+  const kept = state.cards && state.cards.campaign === c.id ? state.cards.byStage : {};
+  const byStage = {};
+  for (const s of c.stages) {
+    const key = JSON.stringify([s.status, s.counts, s.evaluation_count]);
+    const card = kept[s.id] && kept[s.id].key === key ? kept[s.id].card : stageCard(c, s);
+    byStage[s.id] = { key, card };
+    main.append(card);
+  }
+  state.cards = { campaign: c.id, byStage };
   clearTimeout(state.timer);
   if (c.status === 'running') state.timer = setTimeout(() => renderCampaign(false), 3000);
 }
@@ -175,7 +191,10 @@ function stageCard(c, s) {
       if (nm === sel) o.selected = true;
       return o;
     }));
-    const xs = pick('x', names[0]), ys = pick('y', names[1]);
+    // The stage's own axes (its `axes` setting) when it names two of its parameters, as the report.
+    const axes = s.settings && Array.isArray(s.settings.axes) ? s.settings.axes : [];
+    const own = axes.length >= 2 && axes[0] !== axes[1] && names.includes(axes[0]) && names.includes(axes[1]);
+    const xs = pick('x', own ? axes[0] : names[0]), ys = pick('y', own ? axes[1] : names[1]);
     const crit = el('select', { class: 'criterion' }, el('option', { value: '' }, 'all criteria'),
                     ...s.criteria.map(k => el('option', { value: k }, k)));
     const atInputs = {};
@@ -219,9 +238,14 @@ function stageCard(c, s) {
         a.closest('tr').classList.add('selected');
         loadView(extra, `/hil-runs/${a.dataset.run}/view`);
       });
-    if (runs.length) runs[0].click();
+    // The worst run (lowest rig margin) opens first; a mu design point only when the view has
+    // no curves inline already.
+    let worst = null;
+    for (const a of runs)
+      if (!worst || Number(a.dataset.margin) < Number(worst.dataset.margin)) worst = a;
+    if (worst) worst.click();
     const first = holder.querySelector('a.mu-point');
-    if (first) first.click();
+    if (first && !holder.querySelector('svg.mu')) first.click();
   };
   // After drawing: how far below the stage title the first map starts (px), for the layout test.
   const measure = holder => {
