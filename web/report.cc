@@ -824,6 +824,38 @@ std::string StageView(DataSource& data, const json& campaign, const json& stage,
     }
     out += "</div>";
   }
+  if (At(stage, "parameters").size() == 1 && I(n, "samples") > 0 && method == "grid") {
+    // One parameter: each criterion's margin along it (the 1-D map), 0 the verdict boundary.
+    if (const auto doc = data.Samples(cid, sid, "all", kSamplePage, 0)) {
+      std::map<std::string, std::vector<std::pair<double, double>>> by;
+      for (const json& it : At(*doc, "items")) {
+        double x = kNaN;
+        const json params = ObjectOr(At(it, "params"));  // items() must not outlive its object
+        for (const auto& [name, v] : params.items()) x = D(v);
+        for (const json& v : At(it, "verdicts")) by[S(v, "criterion")].emplace_back(x, Num(v, "margin"));
+      }
+      std::vector<render::Series> series;
+      for (auto& [crit, pts] : by) {
+        std::sort(pts.begin(), pts.end());
+        render::Series sr;
+        sr.label = crit;
+        sr.dots = true;
+        for (const auto& [x, m] : pts) {
+          sr.x.push_back(x);
+          sr.y.push_back(std::abs(m) < 1e100 ? m : kNaN);  // a failed evaluation's sentinel: a gap
+        }
+        series.push_back(std::move(sr));
+      }
+      render::PlotSpec spec;
+      spec.x_label = S(Idx(At(stage, "parameters"), 0), "name");
+      spec.y_label = "margin";
+      spec.css_class = "margins-1d";
+      spec.h_line = 0.0;
+      spec.data = {{"stage", std::to_string(sid)}};
+      out += "<figure class=\"group\"><figcaption>margin of each criterion along " + Esc(spec.x_label) +
+             " (cleared above 0)</figcaption>" + render::LinePlot(spec, series) + "</figure>";
+    }
+  }
   if (I(n, "probabilities") > 0)
     if (const auto prob = data.Probabilities(cid, sid)) out += "<div class=\"row\">" + ProbabilityFigure(*prob) + ProbabilityTable(*prob) + "</div>";
   if (method == "mu") {
@@ -905,6 +937,46 @@ std::string CompareView(const json& report) {
   return out + "</div>";
 }
 
+namespace {
+
+// The grid and the polynomial map of the same axes side by side: the grid judged on the
+// polynomial stage's criterion (the nodes) next to the certified boxes, so a reader sees where
+// the two methods agree. One pair per polynomial stage with a grid stage on the same axes.
+std::string GridBesidePolynomial(DataSource& data, const json& campaign) {
+  std::string out;
+  for (const json& poly : At(campaign, "stages")) {
+    if (S(poly, "method") != "polynomial" || I(At(poly, "counts"), "boxes") == 0) continue;
+    const auto axes = DefaultAxes(poly);
+    if (axes.first.empty()) continue;
+    const json& pc = At(poly, "criteria");
+    const std::string criterion = pc.size() == 1 && pc[0].is_string() ? pc[0].get<std::string>() : "";
+    for (const json& grid : At(campaign, "stages")) {
+      if (S(grid, "method") != "grid" || I(At(grid, "counts"), "samples") == 0 || DefaultAxes(grid) != axes) continue;
+      bool judges = criterion.empty();
+      for (const json& gc : At(grid, "criteria")) judges = judges || (gc.is_string() && gc.get<std::string>() == criterion);
+      if (!judges) continue;
+      const auto gmap = StageMap(data, campaign, grid, axes.first, axes.second, {}, criterion);
+      const auto pmap = StageMap(data, campaign, poly, axes.first, axes.second, {}, "");
+      if (!gmap || !pmap) continue;
+      render::MapStyle gs, ps;
+      gs.width = ps.width = 340;
+      gs.height = ps.height = 290;
+      gs.criterion = criterion;
+      gs.stage_id = I(grid, "id");
+      ps.stage_id = I(poly, "id");
+      out += "<figure class=\"group side-by-side\"><figcaption>" + Esc(axes.first) + " × " + Esc(axes.second) +
+             ": grid stage '" + Esc(S(grid, "name")) + "'" + (criterion.empty() ? "" : " on " + Esc(criterion)) +
+             " beside polynomial stage '" + Esc(S(poly, "name")) + "'</figcaption><div class=\"row\">" +
+             "<div class=\"map-cell\">" + render::MapFigure(*gmap, gs) + "</div><div class=\"map-cell\">" +
+             render::MapFigure(*pmap, ps) + "</div></div></figure>";
+      break;
+    }
+  }
+  return out.empty() ? out : "<h3>Grid and polynomial maps of the same axes</h3>" + out;
+}
+
+}  // namespace
+
 std::string ReportDocument(DataSource& data, const std::vector<std::int64_t>& campaigns, const ReportProvenance& p,
                            const std::map<std::int64_t, json>& baseline, const std::string& css) {
   std::string body;
@@ -917,8 +989,7 @@ std::string ReportDocument(DataSource& data, const std::vector<std::int64_t>& ca
     toc += "<li><a href=\"#" + anchor + "\">" + Esc(c->value("name", "")) + " (campaign " + std::to_string(id) + ")</a></li>";
     body += "<section class=\"campaign\" id=\"" + anchor + "\"><h2>Campaign " + std::to_string(id) + ": " +
             Esc(c->value("name", "")) + "</h2>" + CampaignView(data, *c);
-    const auto b = baseline.find(id);
-    if (b != baseline.end()) body += "<h3>Against the baseline</h3>" + CompareView(b->second);
+
     for (const json& stage : At((*c), "stages")) {
       StageViewOptions o;
       o.report = true;
@@ -929,6 +1000,9 @@ std::string ReportDocument(DataSource& data, const std::vector<std::int64_t>& ca
               std::to_string(I(stage, "evaluation_count")) + " evaluations</span> " +
               StatusCell(S(stage, "status")) + "</h3>" + StageView(data, *c, stage, o) + "</section>";
     }
+    body += GridBesidePolynomial(data, *c);
+    const auto b = baseline.find(id);
+    if (b != baseline.end()) body += "<h3>Against the baseline</h3>" + CompareView(b->second);
     body += "</section>";
     for (const json& stage : At((*c), "stages")) {
       if (S(stage, "method") != "mu" || At(stage, "counts").value("mu_points", 0) == 0) continue;

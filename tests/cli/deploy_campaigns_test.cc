@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <regex>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -48,7 +50,9 @@ void CheckReport(const std::string& db, const nlohmann::json& campaign, const st
         << s["name"] << ": no verdict line";
     const std::string section = doc.substr(doc.find("id=\"stage-" + std::to_string(s["id"].get<std::int64_t>()) + "\""));
     const std::string own = section.substr(0, section.find("<section class=\"stage\"", 1));
-    if (s["method"] == "grid") {
+    if (s["method"] == "grid" && s["parameters"].size() == 1) {
+      EXPECT_EQ(Count(own, "class=\"plot margins-1d\""), 1u) << s["name"];
+    } else if (s["method"] == "grid") {
       for (const auto& c : s["criteria"]) {
         if (s["criteria"].size() > 1) {
           EXPECT_EQ(Count(own, "data-criterion=\"" + c.get<std::string>() + "\""), 1u) << s["name"] << " " << c;
@@ -71,6 +75,40 @@ void CheckReport(const std::string& db, const nlohmann::json& campaign, const st
   const std::string rendered((std::istreambuf_iterator<char>(din)), std::istreambuf_iterator<char>());
   EXPECT_EQ(Count(rendered, "class=\"plot map\""), maps);
   EXPECT_NE(rendered.find("<table class=\"verdicts\">"), std::string::npos);
+  // The QTW demo has a grid and a polynomial map on the same axes: drawn side by side.
+  EXPECT_NE(doc.find("class=\"group side-by-side\""), std::string::npos);
+
+  // The dashboard on the same database: every view answered (no error shown), one map per
+  // mapped stage, a criterion selector on each, the HIL traces drawn.
+  Child server({"serve", "--db", db, "--listen", "127.0.0.1:0"}, dir + "/serve.out", dir + "/serve.err");
+  int port = 0;
+  const std::regex url(R"(serving http://127\.0\.0\.1:(\d+)/)");
+  for (auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+       port == 0 && std::chrono::steady_clock::now() < end && server.Alive();) {
+    std::ifstream so(dir + "/serve.out");
+    const std::string log((std::istreambuf_iterator<char>(so)), std::istreambuf_iterator<char>());
+    std::smatch m;
+    if (std::regex_search(log, m, url)) port = std::stoi(m[1].str());
+    else std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_GT(port, 0) << "clearance serve did not start";
+  const std::string page = dir + "/page.html";
+  const std::string load = "timeout 120 /usr/bin/chromium --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir=" +
+                           dir + "/profile2 --window-size=1400,900 --virtual-time-budget=20000 --dump-dom 'http://127.0.0.1:" +
+                           std::to_string(port) + "/#campaign=" + std::to_string(campaign["id"].get<std::int64_t>()) + "' > " +
+                           page + " 2>/dev/null";
+  ASSERT_EQ(std::system(load.c_str()), 0) << load;
+  std::ifstream pin(page, std::ios::binary);
+  const std::string dash((std::istreambuf_iterator<char>(pin)), std::istreambuf_iterator<char>());
+  EXPECT_NE(dash.find("data-ready=\"1\""), std::string::npos);
+  EXPECT_EQ(dash.find("class=\"error\""), std::string::npos) << "a view failed";
+  std::size_t mapped = 0;
+  for (const auto& s : campaign["stages"])
+    mapped += s["method"] == "grid" || s["method"] == "polynomial" || s["method"] == "nominal";
+  EXPECT_EQ(Count(dash, "class=\"plot map\""), mapped);
+  EXPECT_EQ(Count(dash, "<select class=\"criterion\">"), mapped);
+  EXPECT_GE(Count(dash, "class=\"plot trace"), 1u);
+  EXPECT_NE(dash.find("<table class=\"mu-table\">"), std::string::npos);
 }
 
 std::vector<std::filesystem::path> DeployCampaigns() {

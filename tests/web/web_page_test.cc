@@ -115,6 +115,7 @@ TEST(WebPageTest, DashboardDrawsTheBoxesTheApiReturned) {
   EXPECT_NE(dom.find("<table class=\"verdicts\">"), std::string::npos);
   EXPECT_EQ(count("<table class=\"summary\">"), 5u);
   EXPECT_EQ(dom.find("<pre"), std::string::npos);
+  EXPECT_EQ(dom.find("class=\"error\""), std::string::npos) << "a view or request failed";
   EXPECT_NE(dom.find("demo"), std::string::npos);
   // Every map stage has a criterion selector.
   EXPECT_EQ(count("<select class=\"criterion\">"), 3u);
