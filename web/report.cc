@@ -49,10 +49,22 @@ double Num(const json& j, const char* key) {
 
 std::string Percent(double f) { return std::isfinite(f) ? Fmt(100.0 * f, 4) + " %" : "–"; }
 
-std::string ParamsText(const json& params) {
+// "name=value, ..." of a parameter object; only the names in `only` when it is not empty.
+std::string ParamsText(const json& params, const std::vector<std::string>& only = {}) {
   std::string s;
-  for (const auto& [k, v] : params.items()) s += (s.empty() ? "" : ", ") + Esc(k) + "=" + Fmt(v);
+  for (const auto& [k, v] : params.items())
+    if (only.empty() || std::find(only.begin(), only.end(), k) != only.end())
+      s += (s.empty() ? "" : ", ") + Esc(k) + "=" + Fmt(v);
   return s;
+}
+
+// The parameters a stage varies, when it says (its `axes` setting): a worst case is located by
+// those; the others stay at their nominal.
+std::vector<std::string> SweptAxes(const json& stage) {
+  std::vector<std::string> out;
+  for (const json& a : At(At(stage, "settings"), "axes"))
+    if (a.is_string()) out.push_back(a.get<std::string>());
+  return out;
 }
 
 std::string StatusCell(const std::string& status) {
@@ -108,6 +120,7 @@ struct SampleScan {
 };
 SampleScan ScanSamples(DataSource& data, const json& campaign, const json& stage, bool count_all) {
   SampleScan scan;
+  const std::vector<std::string> swept = SweptAxes(stage);
   for (const json& c : At(stage, "criteria")) scan.worst[c.get<std::string>()];
   if (At(stage, "counts").value("samples", 0) == 0) {
     scan.read_all = true;
@@ -131,7 +144,7 @@ SampleScan ScanSamples(DataSource& data, const json& campaign, const json& stage
         const double m = Num(v, "margin");
         if (!std::isfinite(m) || m >= it->second.margin) continue;
         it->second.margin = m;
-        it->second.where = ParamsText(At(s, "params"));
+        it->second.where = ParamsText(At(s, "params"), swept);
       }
     }
     offset += kSamplePage;
@@ -231,7 +244,8 @@ std::vector<VerdictLine> StageVerdicts(DataSource& data, const json& campaign, c
       const auto it = worst.find(c);
       if (it != worst.end() && std::isfinite(it->second.margin)) {
         l.worst_margin = it->second.margin;
-        l.where = it->second.where + (it->second.exact ? "" : " (lowest of the samples read)");
+        l.where = method == "nominal" ? std::string("the nominal point")
+                                      : it->second.where + (it->second.exact ? "" : " (lowest of the samples read)");
       }
       finish(std::move(l), cleared, undetermined);
     }
@@ -885,7 +899,8 @@ std::string StageView(DataSource& data, const json& campaign, const json& stage,
         std::string failed;
         for (const json& v : At(it, "verdicts"))
           if (!B(v, "pass", true)) failed += (failed.empty() ? "" : ", ") + Esc(S(v, "criterion"));
-        rows.push_back({std::to_string(I(it, "index")), ParamsText(At(it, "params")), Fmt(Num(it, "min_margin")), failed});
+        rows.push_back({std::to_string(I(it, "index")), ParamsText(At(it, "params"), SweptAxes(stage)),
+                        Fmt(Num(it, "min_margin")), failed});
       }
       out += "<div><strong>Worst failing samples (" + std::to_string(rows.size()) + " of " +
              std::to_string(s->value("total", 0)) + ")</strong>" +
