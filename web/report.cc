@@ -33,6 +33,8 @@ constexpr std::size_t kMaxRegionItems = 5000;
 
 // `j` when it is an object, else an empty object (value() on anything else throws).
 json ObjectOr(const json& j) { return j.is_object() ? j : json::object(); }
+// `j` when it is an array, else an empty one.
+json ArrayOrEmpty(const json& j) { return j.is_array() ? j : json::array(); }
 // Array `j` with every element that is not an object replaced by an empty one (indices kept),
 // so each can be read with value(); an empty array when `j` is not one.
 json ArrayOf(const json& j) {
@@ -690,56 +692,80 @@ std::string HilRunView(const json& run) {
   std::vector<double> time;
   for (const json& v : t.value("time_s", json::array())) time.push_back(v.is_number() ? v.get<double>() : kNaN);
   out += "<div class=\"row\">";
-  // Rig vs model: the rig's command and response channels with the model's response of each
-  // run (stored with the run's model verdicts, details.model_runs[k].trace, times from the
-  // onset) placed at the run's onset in the rig trace (trace_from_s[k] + start_s).
+  // Rig vs model: the rig's command and response channels, and its effector commands, with the
+  // model's of each run (stored with the run's model verdicts, details.model_runs[k].trace,
+  // times from the onset) placed at the run's onset in the rig trace (trace_from_s[k] + start_s).
   {
-    render::Series model;
-    model.label = "model";
-    model.dash = "5 3";
-    model.colour = "#000000";
-    model.width = 1.2;
-    std::string response, command;
-    const json from = details.value("trace_from_s", json::array());
+    const json from = ArrayOrEmpty(At(details, "trace_from_s"));
     const double start_s = Num(details, "start_s");
+    std::string response, command;
+    std::map<std::string, render::Series> model;  // "" = the response, else an effector
+    auto append = [&](const std::string& key, double onset, const json& ts, const json& ys) {
+      render::Series& m = model[key];
+      for (std::size_t i = 0; i < ts.size() && i < ys.size(); ++i) {
+        m.x.push_back(std::isfinite(D(ts[i])) ? onset + D(ts[i]) : kNaN);
+        m.y.push_back(D(ys[i]));
+      }
+      m.x.push_back(kNaN);  // a gap between runs
+      m.y.push_back(kNaN);
+    };
     for (std::size_t k = 0; k < model_runs.size(); ++k) {
       const json mt = ObjectOr(At(model_runs[k], "trace"));
-      if (!mt.contains("time_s") || !std::isfinite(D(Idx(from, k)))) continue;
+      if (!At(mt, "time_s").is_array() || !std::isfinite(D(Idx(from, k)))) continue;
       response = S(mt, "response");
       command = S(mt, "command");
       const double onset = D(Idx(from, k)) + (std::isfinite(start_s) ? start_s : 0.0);
-      const json& ts = At(mt, "time_s");
-      const json ys = mt.value("response_values", json::array());
-      for (std::size_t i = 0; i < ts.size() && i < ys.size(); ++i) {
-        model.x.push_back(ts[i].is_number() ? onset + ts[i].get<double>() : kNaN);
-        model.y.push_back(ys[i].is_number() ? ys[i].get<double>() : kNaN);
-      }
-      model.x.push_back(kNaN);  // a gap between runs
-      model.y.push_back(kNaN);
+      append("", onset, At(mt, "time_s"), ArrayOrEmpty(At(mt, "response_values")));
+      const json effectors = ObjectOr(At(mt, "effectors"));  // items() must not outlive it
+      for (const auto& [name, vals] : effectors.items()) append(name, onset, At(mt, "time_s"), ArrayOrEmpty(vals));
     }
-    if (!model.x.empty()) {
-      std::vector<render::Series> series;
-      const json& values = t.value("values", json::object());
-      for (const std::string& c : {command + "_rad", response + "_rad"}) {
-        if (!values.contains(c)) continue;
-        render::Series s;
-        s.label = c + " (rig)";
-        s.x = time;
-        s.width = 1.4;
-        for (const json& v : At(values, c.c_str())) s.y.push_back(v.is_number() ? v.get<double>() : kNaN);
-        series.push_back(std::move(s));
-      }
-      model.label = response + " (model)";
-      series.push_back(std::move(model));
+    const json& values = At(t, "values");
+    auto rig = [&](const std::string& channel) {
+      render::Series s;
+      s.label = channel + " (rig)";
+      s.x = time;
+      s.width = 1.4;
+      for (const json& v : ArrayOrEmpty(At(values, channel.c_str()))) s.y.push_back(D(v));
+      return s;
+    };
+    auto dashed = [](render::Series m, const std::string& label, const std::string& colour) {
+      m.label = label;
+      m.dash = "5 3";
+      m.colour = colour;
+      m.width = 1.2;
+      return m;
+    };
+    auto plot = [&](std::vector<render::Series> series, const std::string& unit, const std::string& key) {
       render::PlotSpec spec;
       spec.width = 420;
       spec.height = 200;
       spec.x_label = "rig time (s)";
-      spec.y_label = "rad";
+      spec.y_label = unit;
       spec.css_class = "trace rig-vs-model";
-      spec.data = {{"run", std::to_string(I(run, "id"))}, {"unit", "rig-vs-model"}};
+      spec.data = {{"run", std::to_string(I(run, "id"))}, {"unit", key}};
       out += render::LinePlot(spec, series);
+    };
+    if (model.count("")) {
+      std::vector<render::Series> series;
+      for (const std::string& c : {command + "_rad", response + "_rad"})
+        if (values.contains(c)) series.push_back(rig(c));
+      series.push_back(dashed(model[""], response + " (model)", "#000000"));
+      plot(std::move(series), "rad", "rig-vs-model");
     }
+    // Effectors: the rig's `<input>_cmd_pct` channel against the model's plant input.
+    std::vector<render::Series> eff;
+    std::size_t k = 0;
+    for (const auto& [name, m] : model) {
+      if (name.empty()) continue;
+      const std::string channel = name + "_cmd_pct";
+      if (!values.contains(channel)) continue;
+      render::Series r = rig(channel);
+      r.colour = render::Palette(k);
+      eff.push_back(r);
+      eff.push_back(dashed(m, name + " (model)", render::Palette(k)));
+      ++k;
+    }
+    if (!eff.empty()) plot(std::move(eff), "pct", "effectors-rig-vs-model");
   }
   for (const std::string& u : units) {
     std::vector<render::Series> series;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "clearance/lti/interconnect.h"
 #include "clearance/lti/modal.h"
 #include "clearance/util/json_writer.h"
 
@@ -142,7 +143,23 @@ Evaluation EvaluatePlanOnModel(const HilPlan& plan, const CampaignSpec& campaign
         y.push_back(tr.response[i]);
       }
       w.Key("trace").BeginObject().Key("command").String(campaign.command_input).Key("response").String(campaign.response_output);
-      w.Key("time_s").Numbers(t).Key("command_values").Numbers(c).Key("response_values").Numbers(y).EndObject();
+      w.Key("time_s").Numbers(t).Key("command_values").Numbers(c).Key("response_values").Numbers(y);
+      // The effector commands the law sends to the plant (the closed loop's outputs named after
+      // the plant's inputs; pass-through inputs such as the throttle left out), same samples.
+      w.Key("effectors").BeginObject();
+      const auto& outs = loop.system.output_names;
+      const auto& ins = loop.system.input_names;
+      for (const std::string& name : loop.plant.input_names) {
+        if (std::find(outs.begin(), outs.end(), name) == outs.end() || std::find(ins.begin(), ins.end(), name) != ins.end())
+          continue;
+        const StateSpace effector = SelectChannels(loop.system, std::vector<int>{loop.system.InputIndex(campaign.command_input)},
+                                            std::vector<int>{loop.system.OutputIndex(name)});
+        const ResponseTrace et = SimulateManoeuvre(effector, r.manoeuvre, r.manoeuvre.record_s(), kModelTraceDt_s);
+        std::vector<double> v;
+        for (std::size_t i = 0; i < et.time_s.size(); i += stride) v.push_back(et.response[i]);
+        w.Key(name).Numbers(v);
+      }
+      w.EndObject().EndObject();
     }
     w.EndObject();
   }

@@ -11,6 +11,7 @@
 
 #include "db/sqlite_store.h"
 #include "tests/cli/cli_test_util.h"
+#include "tests/support/run_shell.h"
 #include "tests/web/web_fixture.h"
 
 namespace clearance::test {
@@ -40,18 +41,6 @@ std::size_t Count(const std::string& text, const std::string& needle) {
   std::size_t n = 0;
   for (std::size_t p = text.find(needle); p != std::string::npos; p = text.find(needle, p + 1)) ++n;
   return n;
-}
-
-std::string Shell(const std::string& cmd, int* rc) {
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[65536];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof(buf), p)) > 0) out.append(buf, n);
-  const int status = ::pclose(p);
-  *rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
 }
 
 // What a report must always hold, whatever the database.
@@ -90,7 +79,7 @@ TEST(Report, AGridOnlyCampaignGetsAVerdictLineAndAMapPerCriterion) {
   if (!std::filesystem::exists(kChromium)) GTEST_SKIP() << "chromium not installed";
   // Chromium renders the file as written: the same maps, and nothing was fetched.
   int rc = 0;
-  const std::string dom = Shell(std::string("timeout 90 ") + kChromium +
+  const std::string dom = clearrig::test_support::RunShell(std::string("timeout 90 ") + kChromium +
                                     " --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir=" + t.path() +
                                     "/profile --dump-dom 'file://" + html + "' 2>/dev/null",
                                 &rc);
@@ -142,7 +131,7 @@ TEST(Report, ARunningCampaignAndAnEmptyDatabaseRenderAndThePdfHasPages) {
   ExpectSelfContained(Slurp(t.path() + "/empty.html"));
   if (!pdf) GTEST_SKIP() << "chromium or pdfinfo (poppler-utils) not installed";
   int rc = 0;
-  const std::string info = Shell("pdfinfo " + t.path() + "/demo.pdf", &rc);
+  const std::string info = clearrig::test_support::RunShell("pdfinfo " + t.path() + "/demo.pdf", &rc);
   ASSERT_EQ(rc, 0) << info;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(info, m, std::regex(R"(Pages:\s+(\d+))"))) << info;

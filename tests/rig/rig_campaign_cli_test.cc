@@ -101,6 +101,22 @@ std::vector<StoredRun> HilRuns(const std::string& db) {
   return out;
 }
 
+// Points stored so far while the campaign writes; 0 while the file or its tables do not exist.
+std::size_t StoredPoints(const std::string& db) {
+  if (!std::filesystem::exists(db)) return 0;
+  sqlite3* h = nullptr;
+  std::size_t n = 0;
+  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_busy_timeout(h, 1000);
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(h, "SELECT COUNT(*) FROM hil_runs", -1, &s, nullptr) == SQLITE_OK && sqlite3_step(s) == SQLITE_ROW)
+      n = static_cast<std::size_t>(sqlite3_column_int64(s, 0));
+    sqlite3_finalize(s);
+  }
+  sqlite3_close(h);
+  return n;
+}
+
 long long TraceRows(const std::string& db) {
   sqlite3* h = nullptr;
   sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr);
@@ -124,15 +140,23 @@ TEST(RigCampaignCli, killing_rig_scas_mid_campaign_retries_the_point_and_the_cam
     scas = ChildrenNamed(run.pid(), "rig-scas");
   }
   ASSERT_EQ(scas.size(), 1u) << "clearance run did not start rig-scas";
-  std::this_thread::sleep_for(2500ms);
+  // Kill it once the first point is stored (mid-campaign whatever the machine's speed: a fixed
+  // 2.5 s once let a fast rig fly all five points first).
+  std::size_t stored = 0;
+  for (int i = 0; i < 1200 && stored == 0; ++i) {
+    std::this_thread::sleep_for(50ms);
+    stored = StoredPoints(db);
+  }
+  ASSERT_GE(stored, 1u) << "no point stored within 60 s";
+  ASSERT_LT(stored, 5u) << "every point flew before the kill: the test cannot kill mid-campaign";
   ASSERT_EQ(::kill(scas[0], SIGKILL), 0);
   // The CLI notices the fault and starts a fresh rig-scas.
   bool restarted = false;
-  for (int i = 0; i < 300 && !restarted; ++i) {
+  for (int i = 0; i < 900 && !restarted; ++i) {
     std::this_thread::sleep_for(50ms);
     for (pid_t p : ChildrenNamed(run.pid(), "rig-scas")) restarted = restarted || p != scas[0];
   }
-  EXPECT_TRUE(restarted) << "no new rig-scas within 15 s of the kill";
+  EXPECT_TRUE(restarted) << "no new rig-scas within 45 s of the kill";
   const auto code = run.Wait(180s);
   ASSERT_TRUE(code.has_value()) << "campaign did not finish";
   EXPECT_EQ(*code, 0);

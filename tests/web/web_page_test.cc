@@ -14,6 +14,7 @@
 #include <string>
 
 #include "db/sqlite_store.h"
+#include "tests/support/run_shell.h"
 #include "tests/web/http_client.h"
 #include "tests/web/web_fixture.h"
 #include "web/server.h"
@@ -25,18 +26,7 @@ using nlohmann::json;
 
 constexpr const char* kChromium = "/usr/bin/chromium";
 
-// Runs a shell command, returns its stdout (the command is bounded by `timeout`).
-std::string RunShell(const std::string& cmd, int* exit_code) {
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[65536];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof(buf), p)) > 0) out.append(buf, n);
-  const int status = ::pclose(p);
-  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
+using test_support::RunShell;
 
 std::string ChromiumCommand(const std::string& profile) {
   return std::string("timeout 90 ") + kChromium +

@@ -147,7 +147,8 @@ TEST(Render, AHilRunIsDrawnRigAgainstModelWithTheModelAtEachRunsOnset) {
       "runs":[{"manoeuvre":{"kind":"pitch_step"},"verdicts":{"c":{"pass":true,"margin":0.2}},"metrics":{"c":{"overshoot_pct":3}}},
               {"manoeuvre":{"kind":"doublet"},"verdicts":{"c":{"pass":false,"margin":-0.1}}}],
       "model_runs":[{"verdicts":{"c":{"pass":true,"margin":0.3}},
-                     "trace":{"command":"theta_cmd","response":"theta","time_s":[0,1,2],"command_values":[0.05,0.05,0.05],"response_values":[0,0.03,0.05]}},
+                     "trace":{"command":"theta_cmd","response":"theta","time_s":[0,1,2],"command_values":[0.05,0.05,0.05],"response_values":[0,0.03,0.05],
+                              "effectors":{"d_elv":[0,8,9]}}},
                     {"verdicts":{"c":{"pass":true,"margin":0.1}},
                      "trace":{"command":"theta_cmd","response":"theta","time_s":[0,1],"command_values":[0,0],"response_values":[0,0.01]}}],
       "nodes":[{"name":"rig-plant","state":"ready","loops":100,"late_loops":2,"overruns":0,"jitter_p50_ns":1000,"jitter_p99_ns":9000}]}})");
@@ -155,6 +156,10 @@ TEST(Render, AHilRunIsDrawnRigAgainstModelWithTheModelAtEachRunsOnset) {
   EXPECT_NE(v.find("data-unit=\"rig-vs-model\""), std::string::npos);
   EXPECT_NE(v.find("<title>theta_rad (rig)</title>"), std::string::npos);
   EXPECT_NE(v.find("<title>theta (model)</title>"), std::string::npos);
+  // The effector: the rig's d_elv_cmd_pct against the model's d_elv (first run only has it).
+  EXPECT_NE(v.find("data-unit=\"effectors-rig-vs-model\""), std::string::npos);
+  EXPECT_NE(v.find("<title>d_elv_cmd_pct (rig)</title>"), std::string::npos);
+  EXPECT_NE(v.find("<title>d_elv (model)</title>"), std::string::npos);
   // One plot per unit besides: rad (2 channels) and pct (1).
   EXPECT_NE(v.find("data-unit=\"rad\""), std::string::npos);
   EXPECT_NE(v.find("data-unit=\"pct\""), std::string::npos);
