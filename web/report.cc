@@ -461,26 +461,56 @@ std::string SummaryTable(const json& stage) {
 }
 
 std::string MuTable(const json& stage) {
-  // Seed-002 Table 14 layout: one row per design point, J_RS, J_NP, J_RP (with J_RP's lower
-  // bound) per schedule and weight set.
+  // Seed-002 Table 14 layout: one table per weight set, a row per design point, and per gain
+  // schedule (controller) the three cost functions J_RS, J_NP, J_RP (J_RP's lower bound below
+  // it); peaks at or above 1 in red, a design point not nominally stable marked. Each J_RP links
+  // to that design point's curves (data-design-point).
   const json& points = At(At(stage, "summary"), "points");
-  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> weights, schedules, names;
+  std::map<std::string, json> cell;  // "point|schedule|weights" -> the summary entry
+  auto add = [](std::vector<std::string>& v, const std::string& x) {
+    if (std::find(v.begin(), v.end(), x) == v.end()) v.push_back(x);
+  };
   for (const json& point : points) {
     const json p = ObjectOr(point);
-    auto peak = [&](const char* k) {
-      const double v = Num(p, k);
-      return std::string(std::isfinite(v) && v >= 1 ? "<b class=\"over\">" : "<span>") + Fmt(v) +
-             (std::isfinite(v) && v >= 1 ? "</b>" : "</span>");
-    };
-    const std::string name = p.value("point", json()).is_string() ? At(p, "point").get<std::string>() : Fmt(At(p, "point"));
-    const std::string dp = name + "/" + S(p, "schedule") + "/" + S(p, "weights");
-    rows.push_back({"<a class=\"mu-point\" data-design-point=\"" + Esc(dp) + "\" href=\"#mu-" + Esc(dp) + "\">" +
-                        Esc(name) + "</a>",
-                    Esc(S(p, "schedule")), Esc(S(p, "weights")), peak("j_rs"), peak("j_np"), peak("j_rp"),
-                    Fmt(Num(p, "j_rp_lower")), B(p, "nominally_stable", false) ? "yes" : "<b class=\"over\">no</b>"});
+    const std::string name = S(p, "point"), sched = S(p, "schedule"), w = S(p, "weights");
+    add(names, name);
+    add(schedules, sched);
+    add(weights, w);
+    cell[name + "|" + sched + "|" + w] = p;
   }
-  return render::Table({"design point", "schedule", "weights", "J_RS", "J_NP", "J_RP", "J_RP lower", "nominally stable"},
-                       rows, "mu-table");
+  auto peak = [](const json& p, const char* k) {
+    const double v = Num(p, k);
+    return std::isfinite(v) && v >= 1 ? "<b class=\"over\">" + Fmt(v) + "</b>" : Fmt(v);
+  };
+  std::string out;
+  for (const std::string& w : weights) {
+    out += "<table class=\"mu-table\" data-weights=\"" + Esc(w) + "\"><thead><tr><th rowspan=\"2\">design point<br>(weights " +
+           Esc(w) + ")</th>";
+    for (const std::string& sched : schedules) out += "<th colspan=\"3\">" + Esc(sched) + "</th>";
+    out += "</tr><tr>";
+    for (std::size_t k = 0; k < schedules.size(); ++k) out += "<th>J_RS</th><th>J_NP</th><th>J_RP (lower)</th>";
+    out += "</tr></thead><tbody>";
+    for (const std::string& name : names) {
+      out += "<tr><td>" + Esc(name) + "</td>";
+      for (const std::string& sched : schedules) {
+        const auto it = cell.find(name + "|" + sched + "|" + w);
+        if (it == cell.end()) {
+          out += "<td>–</td><td>–</td><td>–</td>";
+          continue;
+        }
+        const json& p = it->second;
+        const std::string dp = name + "/" + sched + "/" + w;
+        out += "<td>" + peak(p, "j_rs") + "</td><td>" + peak(p, "j_np") + "</td><td><a class=\"mu-point\" data-design-point=\"" +
+               Esc(dp) + "\" href=\"#mu-" + Esc(dp) + "\">" + peak(p, "j_rp") + "</a> <span class=\"muted\">(" +
+               Fmt(Num(p, "j_rp_lower")) + ")</span>" + (B(p, "nominally_stable", true) ? "" : " <b class=\"over\">unstable</b>") +
+               "</td>";
+      }
+      out += "</tr>";
+    }
+    out += "</tbody></table>";
+  }
+  return out;
 }
 
 std::string SensitivityBars(const json& summary) {

@@ -108,7 +108,7 @@ void CheckReport(const std::string& db, const nlohmann::json& campaign, const st
   EXPECT_EQ(Count(dash, "class=\"plot map\""), mapped);
   EXPECT_EQ(Count(dash, "<select class=\"criterion\">"), mapped);
   EXPECT_GE(Count(dash, "class=\"plot trace"), 1u);
-  EXPECT_NE(dash.find("<table class=\"mu-table\">"), std::string::npos);
+  EXPECT_NE(dash.find("<table class=\"mu-table\""), std::string::npos);
 }
 
 std::vector<std::filesystem::path> DeployCampaigns() {

@@ -226,6 +226,41 @@ TEST_F(ReportViews, AStageWithoutEvidenceIsUndeterminedAndPartialPolynomialClear
   EXPECT_EQ(lines[0].status, "undetermined");
 }
 
+TEST_F(ReportViews, TheMuStudyIsTabulatedAsSeed002Table14) {
+  // Two weight sets, two schedules, two design points: a table per weight set, a row per design
+  // point, J_RS / J_NP / J_RP (lower) per schedule; peaks >= 1 marked.
+  json points = json::array();
+  for (const char* w : {"WP0", "WP1"})
+    for (const char* sched : {"A", "B"})
+      for (const char* pt : {"70", "CLEAN"}) {
+        const double base = (w[2] == '1' ? 0.5 : 0.0) + (sched[0] == 'B' ? 0.25 : 0.0) + (pt[0] == '7' ? 0.1 : 0.0);
+        points.push_back({{"point", pt}, {"schedule", sched}, {"weights", w}, {"j_rs", 0.5 + base}, {"j_np", 0.3 + base},
+                          {"j_rp", 0.8 + base}, {"j_rp_lower", 0.79 + base}, {"nominally_stable", true}});
+      }
+  const json stage = {{"id", 99}, {"index", 0}, {"name", "robustness"}, {"method", "mu"}, {"status", "completed"},
+                      {"parameters", json::array()}, {"criteria", {"j_rs", "j_np", "j_rp"}}, {"settings", json::object()},
+                      {"counts", {{"samples", 0}, {"boxes", 0}, {"probabilities", 0}, {"mu_points", 0}, {"hil_runs", 0},
+                                  {"failing_samples", 0}}},
+                      {"summary", {{"points", points}}}};
+  const std::string v = StageView(*data_, campaign_, stage, {});
+  EXPECT_EQ(Count(v, "<table class=\"mu-table\""), 2u);
+  EXPECT_NE(v.find("data-weights=\"WP1\""), std::string::npos);
+  EXPECT_EQ(Count(v, "<th colspan=\"3\">A</th>"), 2u);
+  EXPECT_EQ(Count(v, "<th>J_RP (lower)</th>"), 4u);
+  EXPECT_EQ(Count(v, "class=\"mu-point\""), 8u);
+  // WP1 / B / 70: J_RP = 0.8 + 0.5 + 0.25 + 0.1 = 1.65 >= 1, marked; WP0 / A / CLEAN: 0.8, not.
+  EXPECT_NE(v.find("data-design-point=\"70/B/WP1\" href=\"#mu-70/B/WP1\"><b class=\"over\">1.65</b>"), std::string::npos);
+  EXPECT_NE(v.find("data-design-point=\"CLEAN/A/WP0\" href=\"#mu-CLEAN/A/WP0\">0.8</a>"), std::string::npos);
+  // The verdict on J_RP: the design points below 1, counted here from the inputs.
+  int below = 0;
+  for (const json& p : points) below += p["j_rp"].get<double>() < 1;
+  const auto lines = StageVerdicts(*data_, campaign_, stage);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[2].criterion, "j_rp");
+  EXPECT_EQ(lines[2].result.rfind("peak < 1 at " + std::to_string(below) + " of 8", 0), 0u) << lines[2].result;
+  EXPECT_DOUBLE_EQ(*lines[2].worst_margin, 1.0 - (0.8 + 0.5 + 0.25 + 0.1));
+}
+
 TEST_F(ReportViews, GridVerdictCountsTheClearedNodesAndFindsTheWorstOne) {
   // The fixture's grid: margin 4.5 - a - b on a in 0..4, b in 0..3; cleared iff a + b < 4.5.
   int cleared = 0;
