@@ -722,6 +722,18 @@ std::string HilRunView(const json& run) {
   std::vector<double> time;
   for (const json& v : t.value("time_s", json::array())) time.push_back(v.is_number() ? v.get<double>() : kNaN);
   out += "<div class=\"row\">";
+  // One trace plot of this run against rig time: y unit, data-unit key, CSS class.
+  auto plot = [&](const std::vector<render::Series>& series, const std::string& unit, const std::string& key,
+                  const std::string& css) {
+    render::PlotSpec spec;
+    spec.width = 420;
+    spec.height = 200;
+    spec.x_label = "rig time (s)";
+    spec.y_label = unit;
+    spec.css_class = css;
+    spec.data = {{"run", std::to_string(I(run, "id"))}, {"unit", key}};
+    out += render::LinePlot(spec, series);
+  };
   // Rig vs model: the rig's command and response channels, and its effector commands, with the
   // model's of each run (stored with the run's model verdicts, details.model_runs[k].trace,
   // times from the onset) placed at the run's onset in the rig trace (trace_from_s[k] + start_s).
@@ -765,22 +777,12 @@ std::string HilRunView(const json& run) {
       m.width = 1.2;
       return m;
     };
-    auto plot = [&](std::vector<render::Series> series, const std::string& unit, const std::string& key) {
-      render::PlotSpec spec;
-      spec.width = 420;
-      spec.height = 200;
-      spec.x_label = "rig time (s)";
-      spec.y_label = unit;
-      spec.css_class = "trace rig-vs-model";
-      spec.data = {{"run", std::to_string(I(run, "id"))}, {"unit", key}};
-      out += render::LinePlot(spec, series);
-    };
     if (model.count("")) {
       std::vector<render::Series> series;
       for (const std::string& c : {command + "_rad", response + "_rad"})
         if (values.contains(c)) series.push_back(rig(c));
       series.push_back(dashed(model[""], response + " (model)", "#000000"));
-      plot(std::move(series), "rad", "rig-vs-model");
+      plot(series, "rad", "rig-vs-model", "trace rig-vs-model");
     }
     // Effectors: the rig's `<input>_cmd_pct` channel against the model's plant input.
     std::vector<render::Series> eff;
@@ -795,7 +797,7 @@ std::string HilRunView(const json& run) {
       eff.push_back(dashed(m, name + " (model)", render::Palette(k)));
       ++k;
     }
-    if (!eff.empty()) plot(std::move(eff), "pct", "effectors-rig-vs-model");
+    if (!eff.empty()) plot(eff, "pct", "effectors-rig-vs-model", "trace rig-vs-model");
   }
   for (const std::string& u : units) {
     std::vector<render::Series> series;
@@ -807,14 +809,7 @@ std::string HilRunView(const json& run) {
       for (const json& v : At(At(t, "values"), c.c_str())) s.y.push_back(v.is_number() ? v.get<double>() : kNaN);
       series.push_back(std::move(s));
     }
-    render::PlotSpec spec;
-    spec.width = 420;
-    spec.height = 200;
-    spec.x_label = "rig time (s)";
-    spec.y_label = u;
-    spec.css_class = "trace";
-    spec.data = {{"run", std::to_string(I(run, "id"))}, {"unit", u}};
-    out += render::LinePlot(spec, series);
+    plot(series, u, u, "trace");
   }
   out += "</div>";
   return out + "</div>";
