@@ -106,10 +106,6 @@ std::string SvgOpen(const std::string& cls, int w, int h,
   return s + ">";
 }
 
-double Num(const json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_number() ? it->get<double>() : std::numeric_limits<double>::quiet_NaN();
-}
 
 // Mixes two #rrggbb colours, t in [0, 1].
 std::string Mix(unsigned a, unsigned b, double t) {

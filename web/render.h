@@ -24,6 +24,8 @@ const nlohmann::json& At(const nlohmann::json& j, const char* key);
 const nlohmann::json& Idx(const nlohmann::json& j, std::size_t k);
 /// `v` as a double; NaN when it is not a number.
 double D(const nlohmann::json& v);
+/// Member `key` of `j` as a double: D(At(j, key)).
+inline double Num(const nlohmann::json& j, const char* key) { return D(At(j, key)); }
 /// Member `key` of `j` as text: a string as it is, "" when missing or null, any other value
 /// as its JSON text (never throws, unlike json::value with a typed default).
 std::string S(const nlohmann::json& j, const char* key);

@@ -18,6 +18,7 @@ using render::Fmt;
 using render::At;
 using render::Idx;
 using render::D;
+using render::Num;
 using render::S;
 using render::B;
 using render::I;
@@ -44,10 +45,6 @@ json ArrayOf(const json& j) {
   return out;
 }
 
-double Num(const json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_number() ? it->get<double>() : kNaN;
-}
 
 std::string Percent(double f) { return std::isfinite(f) ? Fmt(100.0 * f, 4) + " %" : "–"; }
 
