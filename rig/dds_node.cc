@@ -42,10 +42,16 @@ void ApplyDdsLogLevel() {
 }
 }  // namespace
 
+std::unique_lock<std::mutex> LockDdsProfiles() {
+  static std::mutex mutex;
+  return std::unique_lock<std::mutex>(mutex);
+}
+
 DdsNode::DdsNode(const DdsNodeOptions& options)
     : profile_path_(ResolveDdsProfilePath(options.profile_path)), shared_memory_(options.shared_memory) {
   ApplyDdsLogLevel();
   auto* factory = dds::DomainParticipantFactory::get_instance();
+  auto profiles = LockDdsProfiles();
   // The profile may already be loaded (FASTRTPS_DEFAULT_PROFILES_FILE or an earlier node);
   // loading the same profiles twice only logs errors, so load only when it is missing.
   factory->load_profiles();  // FASTRTPS_DEFAULT_PROFILES_FILE first, so it is not loaded after ours
@@ -61,6 +67,7 @@ DdsNode::DdsNode(const DdsNodeOptions& options)
                              profile_path_ + "'" +
                              (loaded == ReturnCode_t::RETCODE_OK ? "" : " (file failed to load)"));
   }
+  profiles.unlock();
   qos.name(options.name);
   if (!shared_memory_) {
     auto& transports = qos.transport().user_transports;
@@ -130,10 +137,12 @@ dds::Topic* DdsNode::GetTopic(const std::string& topic, dds::TypeSupport type) {
 
 dds::DataWriter* DdsNode::CreateWriter(dds::Topic* topic, const std::string& qos_profile) {
   dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+  auto profiles = LockDdsProfiles();
   if (publisher_->get_datawriter_qos_from_profile(topic->get_name(), qos) != ReturnCode_t::RETCODE_OK &&
       publisher_->get_datawriter_qos_from_profile(qos_profile, qos) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("no data_writer profile '" + qos_profile + "' in " + profile_path_);
   }
+  profiles.unlock();
   if (!shared_memory_) qos.data_sharing().off();
   dds::DataWriter* w = publisher_->create_datawriter(topic, qos);
   if (w == nullptr) throw std::runtime_error("cannot create writer on '" + topic->get_name() + "'");
@@ -143,10 +152,12 @@ dds::DataWriter* DdsNode::CreateWriter(dds::Topic* topic, const std::string& qos
 dds::DataReader* DdsNode::CreateReader(dds::Topic* topic, const std::string& qos_profile,
                                        const std::function<void(dds::DataReaderQos&)>& tweak) {
   dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
+  auto profiles = LockDdsProfiles();
   if (subscriber_->get_datareader_qos_from_profile(topic->get_name(), qos) != ReturnCode_t::RETCODE_OK &&
       subscriber_->get_datareader_qos_from_profile(qos_profile, qos) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("no data_reader profile '" + qos_profile + "' in " + profile_path_);
   }
+  profiles.unlock();
   if (tweak) tweak(qos);
   if (!shared_memory_) qos.data_sharing().off();
   dds::DataReader* r = subscriber_->create_datareader(topic, qos);

@@ -62,6 +62,13 @@ struct DdsNodeOptions {
   std::optional<std::string> security_dir{};
 };
 
+/// The lock around Fast DDS's XML profiles in this process. Fast DDS 2.9's XMLProfileManager
+/// keeps them in static maps with no lock of its own: two participants made at once (the rig
+/// stations start in parallel) loaded and read them concurrently, which once corrupted the heap
+/// (a double free at exit, stations_campaign). Every load and every `get_*_qos_from_profile`
+/// of the project holds it.
+std::unique_lock<std::mutex> LockDdsProfiles();
+
 template <class T>
 class Writer;
 template <class T>
@@ -145,6 +152,11 @@ class Writer {
     auto q = writer_->get_qos();
     q.deadline().period = DdsDuration(period);
     return writer_->set_qos(q) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+  /// Waits up to `timeout` until every matched reader acknowledged what was written (reliable
+  /// writers); false on timeout. The last words of a node before it leaves (ICD M8).
+  bool WaitAcknowledged(std::chrono::milliseconds timeout) {
+    return writer_->wait_for_acknowledgments(DdsDuration(timeout)) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
   /// Times a reader was not matched because of incompatible QoS (offered vs requested).
   int incompatible_qos() const {

@@ -143,6 +143,7 @@ class Listener : public dds::DomainParticipantListener {
   /// side of its topic (the QoS profiles of `pub` / `sub`).
   std::vector<PeerParticipant> Judge(dds::Publisher* pub, dds::Subscriber* sub) {
     std::lock_guard<std::mutex> lock(mutex_);
+    auto profiles = LockDdsProfiles();
     std::vector<PeerParticipant> out = participants_;
     for (std::size_t i = 0; i < out.size(); ++i) {
       for (const Raw& e : raw_[i]) {

@@ -5,7 +5,7 @@ target_link_libraries(dds_peer PRIVATE clearrig_rig)
 
 clearrig_add_gtest(test_dds dds
   SOURCES dds_roundtrip_test.cc dds_locator_test.cc dds_discovery_test.cc dds_profile_test.cc
-          convert_test.cc dds_hostile_test.cc
+          convert_test.cc dds_hostile_test.cc dds_concurrent_test.cc
   LIBS clearrig_rig
   TIMEOUT 120)
 target_compile_definitions(test_dds PRIVATE CLEARRIG_DDS_PEER="$<TARGET_FILE:dds_peer>")
