@@ -50,6 +50,7 @@ class InProcessBus {
     bool Publish(const PilotSample& p) override;
     bool Publish(const SensorSample& s) override;
     bool Publish(const StatusSample& s) override;
+    bool FlushStatus(std::chrono::milliseconds) override { return true; }  // delivered when published
     bool Take(ActuatorSample& a) override;
     bool WaitActuators(std::chrono::nanoseconds timeout) override;
     int AliveActuatorWriters() const override { return 1; }
@@ -86,6 +87,7 @@ class InProcessBus {
     bool Take(PilotSample& p) override;
     bool Publish(const ActuatorSample& a) override;
     bool Publish(const StatusSample& s) override;
+    bool FlushStatus(std::chrono::milliseconds) override { return true; }  // delivered when published
 
    private:
     InProcessBus& bus_;

@@ -75,6 +75,9 @@ bool PlantNode::Poll() {
 void PlantNode::Exit() {
   life_.Exit();
   Announce("exiting");
+  // Reliable, but a node that leaves at once takes its retransmissions with it: the driver (or a
+  // third-party one) would miss the "exiting" a lost datagram carried (ICD M8: gone within 1 s).
+  bus_.FlushStatus(std::chrono::milliseconds(500));
 }
 
 void PlantNode::Handle(const ControlMsg& m) {

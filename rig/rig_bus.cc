@@ -99,6 +99,10 @@ bool RigBus::Publish(const StatusSample& s) {
   return status_w_->Write(status_msg_);
 }
 
+bool RigBus::FlushStatus(std::chrono::milliseconds timeout) {
+  return status_w_ && status_w_->WaitAcknowledged(timeout);
+}
+
 void RigBus::BeginTrace(uint64_t run_id) {
   if (!trace_msg_) return;
   trace_msg_->run_id(run_id);

@@ -33,6 +33,7 @@ class RigBus final : public PlantPort, public ScasPort {
   bool Publish(const ActuatorSample& a) override; ///< scas
   bool Publish(const PilotSample& p) override;    ///< plant
   bool Publish(const StatusSample& s) override;   ///< plant, scas
+  bool FlushStatus(std::chrono::milliseconds timeout) override;  ///< plant, scas
 
   bool Take(RunConfig& c) override;       ///< plant, scas; throws std::invalid_argument on an invalid config
   bool Take(ControlMsg& c) override;      ///< plant, scas

@@ -38,6 +38,9 @@ class PlantPort {
   virtual bool Publish(const SensorSample& s) = 0;
   /// Publishes the node's status.
   virtual bool Publish(const StatusSample& s) = 0;
+  /// Waits up to `timeout` until the statuses published so far reached every matched reader
+  /// (a node calls it after its "exiting" status, before it leaves: ICD M8); false on timeout.
+  virtual bool FlushStatus(std::chrono::milliseconds timeout) = 0;
   /// The next actuator frame (of any run).
   virtual bool Take(ActuatorSample& a) = 0;
   /// Waits up to `timeout` for an unread actuator frame.
@@ -107,6 +110,9 @@ class ScasPort {
   virtual bool Publish(const ActuatorSample& a) = 0;
   /// Publishes the node's status.
   virtual bool Publish(const StatusSample& s) = 0;
+  /// Waits up to `timeout` until the statuses published so far reached every matched reader
+  /// (a node calls it after its "exiting" status, before it leaves: ICD M8); false on timeout.
+  virtual bool FlushStatus(std::chrono::milliseconds timeout) = 0;
 };
 
 }  // namespace clearrig::rig

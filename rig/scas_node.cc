@@ -76,6 +76,9 @@ bool ScasNode::Poll() {
 void ScasNode::Exit() {
   life_.Exit();
   Announce("exiting");
+  // Reliable, but a node that leaves at once takes its retransmissions with it: the driver (or a
+  // third-party one) would miss the "exiting" a lost datagram carried (ICD M8: gone within 1 s).
+  bus_.FlushStatus(std::chrono::milliseconds(500));
 }
 
 // Answers every sensor frame of the configured run. Real-time path: no allocation.
