@@ -564,13 +564,28 @@ std::vector<clearance::ProbabilityRecord> SqliteStore::StoredProbabilities(std::
   return ReadProbabilities(conn_, stage_id);
 }
 
-std::vector<std::int64_t> SqliteStore::StoredHilPointIndices(std::int64_t stage_id) {
+std::vector<clearance::HilRunRecord> SqliteStore::StoredHilRuns(std::int64_t stage_id) {
   std::lock_guard<std::mutex> lock(mu_);
-  Statement& s =
-      conn_.Use("SELECT point_index FROM hil_runs WHERE stage_id = ?1 ORDER BY point_index");
+  Statement& s = conn_.Use(
+      "SELECT id, point_index, point_label, verdict, margin, model_pass, model_margin, fault, station "
+      "FROM hil_runs WHERE stage_id = ?1 ORDER BY point_index");
   s.Bind(1, stage_id);
-  std::vector<std::int64_t> out;
-  while (s.Step()) out.push_back(s.Int(0));
+  std::vector<clearance::HilRunRecord> out;
+  while (s.Step()) {
+    clearance::HilRunRecord r;
+    r.id = s.Int(0);
+    r.point_index = s.Int(1);
+    r.point_label = s.Text(2);
+    const auto verdict = clearance::ParseHilVerdict(s.Text(3));
+    if (!verdict) throw CorruptError(path() + ": hil run " + std::to_string(r.id) + " has verdict '" + s.Text(3) + "'");
+    r.verdict = *verdict;
+    r.margin = s.Real(4);
+    r.model_pass = s.Int(5) != 0;
+    r.model_margin = s.Real(6);
+    r.fault = s.Text(7);
+    r.station = s.Text(8);
+    out.push_back(std::move(r));
+  }
   return out;
 }
 

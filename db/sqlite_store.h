@@ -62,7 +62,7 @@ class SqliteStore final : public clearance::ResultSink {
 
   std::vector<std::int64_t> StoredSampleIndices(std::int64_t stage_id) override;
   std::vector<clearance::ProbabilityRecord> StoredProbabilities(std::int64_t stage_id) override;
-  std::vector<std::int64_t> StoredHilPointIndices(std::int64_t stage_id) override;
+  std::vector<clearance::HilRunRecord> StoredHilRuns(std::int64_t stage_id) override;
   std::vector<clearance::SampleRecord> WorstSamples(std::int64_t stage_id,
                                                     std::int64_t limit) override;
 

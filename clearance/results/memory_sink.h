@@ -157,10 +157,10 @@ class MemorySink final : public ResultSink {
     });
     return out;
   }
-  std::vector<std::int64_t> StoredHilPointIndices(std::int64_t stage_id) override {
+  std::vector<HilRunRecord> StoredHilRuns(std::int64_t stage_id) override {
     std::lock_guard<std::mutex> lock(mu_);
-    std::vector<std::int64_t> out;
-    for (const auto& kv : hil_runs_[stage_id]) out.push_back(kv.first);
+    std::vector<HilRunRecord> out;
+    for (const auto& kv : hil_runs_[stage_id]) out.push_back(kv.second);
     return out;
   }
   std::vector<SampleRecord> WorstSamples(std::int64_t stage_id, std::int64_t limit) override {

@@ -76,8 +76,10 @@ class ResultSink {
   virtual std::vector<std::int64_t> StoredSampleIndices(std::int64_t stage_id) = 0;
   /// The probability estimates stored for the stage (ordered by candidate, criterion, rho).
   virtual std::vector<ProbabilityRecord> StoredProbabilities(std::int64_t stage_id) = 0;
-  /// HIL point indices stored for the stage, ascending.
-  virtual std::vector<std::int64_t> StoredHilPointIndices(std::int64_t stage_id) = 0;
+  /// The HIL runs stored for the stage, by point index ascending: what a resumed stage counts
+  /// into its summary besides the points it flies (point_index, point_label, verdict, margin,
+  /// model_pass, model_margin, fault, station; no params, verdicts, details or trace).
+  virtual std::vector<HilRunRecord> StoredHilRuns(std::int64_t stage_id) = 0;
   /// Up to `limit` failing samples of the stage, lowest min_margin first (ties by index):
   /// the worst cases a later stage flies, also after a resume.
   virtual std::vector<SampleRecord> WorstSamples(std::int64_t stage_id, std::int64_t limit) = 0;

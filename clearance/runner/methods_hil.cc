@@ -124,13 +124,40 @@ class HilStage final : public Method {
         points.emplace_back("random#" + std::to_string(i), u);
       }
     }
-    const auto stored = ctx.sink.StoredHilPointIndices(ctx.stage_id);
+    std::int64_t pass = 0, fail = 0, faults = 0, agree = 0, judged = 0;
+    std::map<std::size_t, std::string> run_rows;  // the summary's runs, in point order
+    // Counts one stored run into the summary: those of an earlier, interrupted run of the stage
+    // (--resume) as well as those flown now, so the verdicts, the probability and the criteria
+    // are those of every point, not only of the points left when it resumed.
+    auto count = [&](std::size_t i, const HilRunRecord& run) {
+      if (run.verdict == HilVerdict::kRigFault) {
+        ++faults;
+      } else {
+        ++judged;
+        (run.verdict == HilVerdict::kPass ? pass : fail) += 1;
+        agree += (run.verdict == HilVerdict::kPass) == run.model_pass ? 1 : 0;
+      }
+      JsonWriter row;
+      row.BeginObject().Key("point").String(run.point_label).Key("verdict").String(ToString(run.verdict));
+      row.Key("margin").Number(run.margin).Key("model_pass").Bool(run.model_pass).Key("model_margin").Number(run.model_margin);
+      row.Key("station").String(run.station).EndObject();
+      run_rows[i] = row.str();
+    };
+    std::vector<bool> stored(points.size(), false);
+    std::map<std::string, StationTally> earlier;  // stations of the stored runs
+    for (const HilRunRecord& r : ctx.sink.StoredHilRuns(ctx.stage_id)) {
+      if (r.point_index < 0 || static_cast<std::size_t>(r.point_index) >= points.size()) continue;
+      stored[static_cast<std::size_t>(r.point_index)] = true;
+      count(static_cast<std::size_t>(r.point_index), r);
+      StationTally& t = earlier[r.station];
+      t.name = r.station;
+      ++t.points;
+      if (r.verdict == HilVerdict::kRigFault) ++t.rig_faults;
+    }
     std::vector<std::pair<std::size_t, Eigen::VectorXd>> todo;
     for (std::size_t i = 0; i < points.size(); ++i)
-      if (std::find(stored.begin(), stored.end(), static_cast<std::int64_t>(i)) == stored.end()) todo.emplace_back(i, points[i].second);
-    std::int64_t pass = 0, fail = 0, faults = 0, agree = 0, judged = 0;
+      if (!stored[i]) todo.emplace_back(i, points[i].second);
     std::int64_t done = static_cast<std::int64_t>(points.size() - todo.size());
-    std::map<std::size_t, std::string> run_rows;  // the summary's runs, in point order
     // One record per point, stored as its station hands it over (under the queue's lock).
     auto store = [&](std::size_t i, HilRunRecord& run) {
       const Eigen::VectorXd& u = points[i].second;
@@ -146,18 +173,7 @@ class HilStage final : public Method {
       run.model_pass = m.pass;
       run.model_margin = m.min_margin;
       ctx.sink.WriteHilRun(ctx.stage_id, run);
-      if (run.verdict == HilVerdict::kRigFault) {
-        ++faults;
-      } else {
-        ++judged;
-        (run.verdict == HilVerdict::kPass ? pass : fail) += 1;
-        agree += (run.verdict == HilVerdict::kPass) == m.pass ? 1 : 0;
-      }
-      JsonWriter row;
-      row.BeginObject().Key("point").String(run.point_label).Key("verdict").String(ToString(run.verdict));
-      row.Key("margin").Number(run.margin).Key("model_pass").Bool(m.pass).Key("model_margin").Number(m.min_margin);
-      row.Key("station").String(run.station).EndObject();
-      run_rows[i] = row.str();
+      count(i, run);
       ++done;
       if (ctx.progress) ctx.progress(ctx.stage.name, done, static_cast<std::int64_t>(points.size()));
     };
@@ -177,8 +193,19 @@ class HilStage final : public Method {
       w.Key("chernoff_accuracy").Number(prob::ChernoffAccuracy(judged, 1.0 - ctx.campaign.confidence));
     }
     w.Key("runs").Raw(runs.str());
+    // Each station's points: those stored by an earlier run of the stage added to this run's.
+    std::vector<StationTally> stations = flown.stations;
+    for (const auto& [name, t] : earlier) {
+      auto it = std::find_if(stations.begin(), stations.end(), [&](const StationTally& s) { return s.name == name; });
+      if (it == stations.end()) {
+        stations.push_back(t);
+      } else {
+        it->points += t.points;
+        it->rig_faults += t.rig_faults;
+      }
+    }
     w.Key("stations").BeginArray();
-    for (const StationTally& t : flown.stations) {
+    for (const StationTally& t : stations) {
       // No wall times here: a stage's summary is the same for the same results (the runs'
       // wall_s are in their details).
       w.BeginObject().Key("name").String(t.name).Key("points").Int(t.points).Key("rig_faults").Int(t.rig_faults).EndObject();

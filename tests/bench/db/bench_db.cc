@@ -291,7 +291,7 @@ class DiscardSink final : public clearance::ResultSink {
   std::int64_t WriteHilRun(std::int64_t, const clearance::HilRunRecord&) override { return 1; }
   std::vector<std::int64_t> StoredSampleIndices(std::int64_t) override { return {}; }
   std::vector<clearance::ProbabilityRecord> StoredProbabilities(std::int64_t) override { return {}; }
-  std::vector<std::int64_t> StoredHilPointIndices(std::int64_t) override { return {}; }
+  std::vector<clearance::HilRunRecord> StoredHilRuns(std::int64_t) override { return {}; }
   std::vector<clearance::SampleRecord> WorstSamples(std::int64_t, std::int64_t) override { return {}; }
   /// Verdicts received so far.
   std::int64_t verdicts() const { return verdicts_; }

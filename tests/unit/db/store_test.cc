@@ -406,9 +406,20 @@ TEST_F(StoreTest, hil_run_round_trips_with_trace_and_retry_replaces) {
   run.details_json = R"({"manoeuvre":"pitch_step"})";
   run.channel_names = {"theta_rad", "q_rad_s"};
   for (int k = 0; k < 4; ++k) run.trace.push_back({k * 10, 0.01 * k, {0.1 * k, -0.2 * k}});
+  run.station = "bench-b";
   const auto second = store.WriteHilRun(sid, run);
   EXPECT_NE(first, second);
-  EXPECT_EQ(store.StoredHilPointIndices(sid), (std::vector<std::int64_t>{3}));
+  const auto stored = store.StoredHilRuns(sid);  // what a resumed stage counts
+  ASSERT_EQ(stored.size(), 1u);
+  EXPECT_EQ(stored[0].id, second);
+  EXPECT_EQ(stored[0].point_index, 3);
+  EXPECT_EQ(stored[0].point_label, "worst:grid#17");
+  EXPECT_EQ(stored[0].verdict, HilVerdict::kFail);
+  EXPECT_EQ(stored[0].margin, -0.25);
+  EXPECT_TRUE(stored[0].model_pass);
+  EXPECT_EQ(stored[0].model_margin, 0.05);
+  EXPECT_EQ(stored[0].fault, "");
+  EXPECT_EQ(stored[0].station, "bench-b");
 
   Reader reader(path_);
   EXPECT_FALSE(reader.HilRun(first).has_value());

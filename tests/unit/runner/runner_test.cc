@@ -7,7 +7,10 @@
 #include "clearance/lti/modal.h"
 #include "clearance/results/memory_sink.h"
 #include "clearance/runner/model_evaluator.h"
+#include "clearance/runner/hil.h"
 #include "clearance/runner/runner.h"
+
+#include <nlohmann/json.hpp>
 
 namespace clearance {
 namespace {
@@ -123,6 +126,79 @@ TEST(Runner, StoppedRunResumesWithoutGapsOrDuplicates) {
   MemorySink fresh;
   const RunResult clean = RunIt(spec, fresh, 1);
   EXPECT_EQ(second.stages[1].summary_json, clean.stages[1].summary_json);
+}
+
+// A rig station whose verdict is a function of the point: pass when tilt_deg < 45, margin
+// (45 - tilt) / 45; as a lockstep rig's, the record does not depend on when the point is flown.
+class TiltFlier final : public PointFlier {
+ public:
+  HilRunRecord Fly(const Eigen::VectorXd& u, const HilPlan&) override {
+    HilRunRecord r;
+    r.margin = (45.0 - u(0)) / 45.0;
+    r.verdict = r.margin > 0 ? HilVerdict::kPass : HilVerdict::kFail;
+    return r;
+  }
+};
+
+const char* kHil = R"(campaign: hil-resume
+seed: 5
+model: {builtin: qtw}
+scas: baseline
+parameters:
+  - {name: tilt_deg, range: [0, 90], nominal: 15}
+  - {name: M_w_scale, range: [0.0, 3.0], nominal: 1.0}
+criteria:
+  - {name: pitch_step, type: step_response, amplitude_rad: 0.05, duration_s: 10, dt_s: 0.05, overshoot_pct: 70, settling_time_s: 30}
+stages:
+  - {name: hil, method: hil, points: random, count: 12}
+rig:
+  mode: inprocess
+)";
+
+// GIVEN a random-point hil stage stopped after some points WHEN it is resumed THEN its summary
+// (passed, failed, the probability and its interval, the runs, the criteria verdict) counts
+// every point, the earlier run's too, and equals an uninterrupted run's.
+TEST(Runner, AResumedHilStageCountsThePointsStoredBeforeTheStop) {
+  const CampaignSpec spec = ParseCampaign(kHil, "hil.yaml");
+  TiltFlier flier;
+  auto run = [&](MemorySink& sink, const std::atomic<bool>* stop, bool resume, ProgressFn progress) {
+    const auto methods = BuildMethods(spec);
+    RunOptions o;
+    o.jobs = 1;
+    o.stop = stop;
+    o.resume = resume;
+    o.progress = std::move(progress);
+    o.stations = {RigStation{"rig", &flier}};
+    return RunCampaign(spec, methods, sink, o);
+  };
+  MemorySink clean_sink;
+  const RunResult clean = run(clean_sink, nullptr, false, nullptr);
+  ASSERT_EQ(clean.status, CampaignStatus::kCompleted);
+  const auto counted = nlohmann::json::parse(clean.stages[0].summary_json);
+  ASSERT_EQ(counted["flown"], 12);
+  ASSERT_GT(counted["failed"].get<int>(), 0) << "the points must include failing ones for the test to mean anything";
+  ASSERT_GT(counted["passed"].get<int>(), 0);
+
+  MemorySink sink;
+  std::atomic<bool> stop{false};
+  const RunResult first = run(sink, &stop, false, [&](const std::string& stage, std::int64_t done, std::int64_t) {
+    if (stage == "hil" && done >= 5) stop = true;
+  });
+  ASSERT_EQ(first.status, CampaignStatus::kInterrupted);
+  const auto stages = sink.Stages(first.campaign_id);
+  ASSERT_EQ(stages.size(), 1u);
+  const std::size_t before = sink.StoredHilRuns(stages[0].id).size();
+  ASSERT_GE(before, 5u);
+  ASSERT_LT(before, 12u);
+  int failed_before = 0;
+  for (const auto& r : sink.StoredHilRuns(stages[0].id)) failed_before += r.verdict == HilVerdict::kFail ? 1 : 0;
+  ASSERT_GT(failed_before, 0) << "a failing point must be among those stored before the stop";
+  const RunResult second = run(sink, nullptr, true, nullptr);
+  ASSERT_EQ(second.status, CampaignStatus::kCompleted);
+  EXPECT_EQ(sink.StoredHilRuns(stages[0].id).size(), 12u);
+  EXPECT_EQ(second.stages[0].evaluations, 12);
+  EXPECT_EQ(nlohmann::json::parse(second.stages[0].summary_json), counted);
+  EXPECT_EQ(second.stages[0].criteria_pass, clean.stages[0].criteria_pass);
 }
 
 }  // namespace
