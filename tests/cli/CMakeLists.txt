@@ -36,3 +36,10 @@ clearrig_add_gtest(test_shard_merge cli SOURCES shard_merge_test.cc
 target_include_directories(test_shard_merge PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_shard_merge PRIVATE CLEARANCE_EXE="$<TARGET_FILE:clearance>")
 add_dependencies(test_shard_merge clearance)
+
+# SIGKILL soak, short (issue 26, docs/ci.md "SIGKILL soak"): `run` killed at random moments
+# across every method and resumed until done, compared with an uninterrupted run; `serve`
+# killed under wrk load. Long: tests/cli/soak_test.sh build/clearance/cli/clearance /tmp/soak 50.
+add_test(NAME soak_kill_resume
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/soak_test.sh $<TARGET_FILE:clearance> ${CMAKE_CURRENT_BINARY_DIR}/soak_work 4)
+set_tests_properties(soak_kill_resume PROPERTIES LABELS cli TIMEOUT 600 SKIP_RETURN_CODE 77)
