@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # Coverage-guided fuzzing of ClearRig's inputs (libFuzzer + ASan + UBSan), docs/ci.md "Fuzzing".
 #   deploy/run-fuzz.sh [SECONDS]      run every harness for SECONDS each (default 60), one at a time
-#   deploy/run-fuzz.sh --replay       run every harness once over its committed corpus (CI)
+#   deploy/run-fuzz.sh --replay       run every harness once over its committed corpus
+#   deploy/run-fuzz.sh --ci [SECONDS] what .ci/run runs (docs/ci.md "Sanitizers"): --replay, then
+#                                     every harness SECONDS each (default 10), then the ASan+UBSan
+#                                     unit tests of the same build (test_db, test_campaign,
+#                                     test_web_api; halt_on_error=1)
 #   options: --build-dir DIR (default build-fuzz), --only HARNESS (repeatable), --jobs N (build, 2)
 # Installs clang and libfuzzer-14-dev when missing (and the project's packages, deploy/setup.sh),
 # configures DIR with clang and -DCLEARRIG_FUZZ=ON, builds the harnesses of tests/fuzz/ and runs
@@ -13,21 +17,35 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="$here/build-fuzz"
 seconds=60
 replay=0
+ci=0
+with_tests=0
 jobs=2
+asan_tests=(test_db test_campaign test_web_api)
 only=()
-harnesses=(fuzz_campaign fuzz_http_api fuzz_query fuzz_dds_messages)
+harnesses=(fuzz_campaign fuzz_http_api fuzz_query fuzz_dds_messages fuzz_db_reader)
 while [ $# -gt 0 ]; do
   case "$1" in
     --replay) replay=1; shift ;;
+    --ci) ci=1; seconds=10; shift ;;
     --build-dir) build_dir="$(realpath -m "$2")"; shift 2 ;;
     --only) only+=("$2"); shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
+    --with-tests) with_tests=1; shift ;;  # --ci's first step: build the ASan unit tests too
     -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
     [0-9]*) seconds="$1"; shift ;;
     *) echo "run-fuzz.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
 [ ${#only[@]} -eq 0 ] || harnesses=("${only[@]}")
+if [ "$ci" -eq 1 ]; then  # --ci: the replay, then a short run, then the ASan unit tests
+  "$0" --replay --build-dir "$build_dir" --jobs "$jobs" --with-tests
+  "$0" "$seconds" --build-dir "$build_dir" --jobs "$jobs"
+  echo "run-fuzz: ASan+UBSan unit tests: ${asan_tests[*]}" >&2
+  export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1"
+  export UBSAN_OPTIONS="halt_on_error=1:abort_on_error=1:print_stacktrace=1"
+  cd "$build_dir"
+  exec ctest --output-on-failure --no-tests=error --timeout 600 -R "^($(IFS='|'; echo "${asan_tests[*]}"))\$"
+fi
 
 # Packages: the project's own (quiet when present), then the fuzzing toolchain.
 "$here/deploy/setup.sh" --no-build
@@ -46,6 +64,8 @@ fi
 
 # Configure (once) and build the harnesses only. -O1 with line tables: fast to build, still
 # symbolized; the normal build (build/) is not touched.
+# The tests are configured (not built unless asked): the ASan unit tests of --ci are targets of
+# this same build, so the instrumented libraries are compiled once for both.
 if [ ! -f "$build_dir/CMakeCache.txt" ]; then
   launcher=()
   if command -v ccache >/dev/null 2>&1; then
@@ -54,11 +74,13 @@ if [ ! -f "$build_dir/CMakeCache.txt" ]; then
   cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
     -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -gline-tables-only" "-DCMAKE_C_FLAGS_DEBUG=-O1 -gline-tables-only" \
-    -DCLEARRIG_FUZZ=ON -DCLEARRIG_BUILD_TESTS=OFF -DCLEARRIG_BUILD_BENCH=OFF -DCLEARRIG_WERROR=OFF \
+    -DCLEARRIG_FUZZ=ON -DCLEARRIG_BUILD_TESTS=ON -DCLEARRIG_BUILD_BENCH=OFF -DCLEARRIG_WERROR=OFF \
     "${launcher[@]}" >/dev/null
 fi
+targets=("${harnesses[@]}")
+[ "$with_tests" -eq 0 ] || targets+=("${asan_tests[@]}")
 log="$build_dir/fuzz-build.log"
-if ! cmake --build "$build_dir" -j "$jobs" --target "${harnesses[@]}" >"$log" 2>&1; then
+if ! cmake --build "$build_dir" -j "$jobs" --target "${targets[@]}" >"$log" 2>&1; then
   grep -E -B2 -A8 'error|FAILED' "$log" | head -80 >&2
   echo "run-fuzz: build failed (full log: $log)" >&2
   exit 1

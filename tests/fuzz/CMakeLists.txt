@@ -8,3 +8,4 @@ clearrig_add_fuzzer(fuzz_query SOURCES ${PROJECT_SOURCE_DIR}/web/query.cc LIBS n
 # needs only the generated types, the conversion layer and the plant emulator.
 clearrig_add_fuzzer(fuzz_dds_messages SOURCES ${PROJECT_SOURCE_DIR}/rig/convert.cc
                     LIBS clearrig_rig_sim clearrig_idl)
+clearrig_add_fuzzer(fuzz_db_reader LIBS clearrig_web clearrig_db clearrig_compare nlohmann_json::nlohmann_json)
