@@ -27,6 +27,10 @@ function(clearrig_add_gtest name label)
     set(ARG_TIMEOUT 300)
   endif()
   add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
-  set_tests_properties(${name} PROPERTIES LABELS "${label}" TIMEOUT ${ARG_TIMEOUT}
-    ENVIRONMENT "CLEARRIG_SOURCE_DIR=${PROJECT_SOURCE_DIR};CLEARRIG_BINARY_DIR=${PROJECT_BINARY_DIR};FASTRTPS_DEFAULT_PROFILES_FILE=${CLEARRIG_DDS_PROFILE}")
+  set(env "CLEARRIG_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "CLEARRIG_BINARY_DIR=${PROJECT_BINARY_DIR}"
+          "FASTRTPS_DEFAULT_PROFILES_FILE=${CLEARRIG_DDS_PROFILE}")
+  if(CLEARRIG_ASAN_OPTIONS)  # a CLEARRIG_SANITIZE build (ClearRigSanitizers.cmake)
+    list(APPEND env "${CLEARRIG_ASAN_OPTIONS}")
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS "${label}" TIMEOUT ${ARG_TIMEOUT} ENVIRONMENT "${env}")
 endfunction()
