@@ -3,14 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "clearance/lti/modal.h"
 #include "clearance/results/memory_sink.h"
-#include "clearance/runner/model_evaluator.h"
 #include "clearance/runner/hil.h"
+#include "clearance/runner/model_evaluator.h"
 #include "clearance/runner/runner.h"
-
-#include <nlohmann/json.hpp>
 
 namespace clearance {
 namespace {
@@ -30,13 +31,14 @@ stages:
 )";
 
 RunResult RunIt(const CampaignSpec& spec, MemorySink& sink, int jobs, const std::atomic<bool>* stop = nullptr,
-              bool resume = false, ProgressFn progress = nullptr) {
+              bool resume = false, ProgressFn progress = nullptr, std::vector<RigStation> stations = {}) {
   const auto methods = BuildMethods(spec);
   RunOptions o;
   o.jobs = jobs;
   o.stop = stop;
   o.resume = resume;
   o.progress = std::move(progress);
+  o.stations = std::move(stations);
   return RunCampaign(spec, methods, sink, o);
 }
 
@@ -162,14 +164,7 @@ TEST(Runner, AResumedHilStageCountsThePointsStoredBeforeTheStop) {
   const CampaignSpec spec = ParseCampaign(kHil, "hil.yaml");
   TiltFlier flier;
   auto run = [&](MemorySink& sink, const std::atomic<bool>* stop, bool resume, ProgressFn progress) {
-    const auto methods = BuildMethods(spec);
-    RunOptions o;
-    o.jobs = 1;
-    o.stop = stop;
-    o.resume = resume;
-    o.progress = std::move(progress);
-    o.stations = {RigStation{"rig", &flier}};
-    return RunCampaign(spec, methods, sink, o);
+    return RunIt(spec, sink, 1, stop, resume, std::move(progress), {RigStation{"rig", &flier}});
   };
   MemorySink clean_sink;
   const RunResult clean = run(clean_sink, nullptr, false, nullptr);
