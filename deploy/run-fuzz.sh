@@ -78,7 +78,11 @@ if [ ! -f "$build_dir/CMakeCache.txt" ]; then
     "${launcher[@]}" >/dev/null
 fi
 targets=("${harnesses[@]}")
-[ "$with_tests" -eq 0 ] || targets+=("${asan_tests[@]}")
+if [ "$with_tests" -eq 1 ]; then
+  # A build-fuzz/ configured by an older run-fuzz.sh has the tests off.
+  grep -q '^CLEARRIG_BUILD_TESTS:BOOL=ON' "$build_dir/CMakeCache.txt" || cmake "$build_dir" -DCLEARRIG_BUILD_TESTS=ON >/dev/null
+  targets+=("${asan_tests[@]}")
+fi
 log="$build_dir/fuzz-build.log"
 if ! cmake --build "$build_dir" -j "$jobs" --target "${targets[@]}" >"$log" 2>&1; then
   grep -E -B2 -A8 'error|FAILED' "$log" | head -80 >&2
