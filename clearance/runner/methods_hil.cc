@@ -144,15 +144,13 @@ class HilStage final : public Method {
       run_rows[i] = row.str();
     };
     std::vector<bool> stored(points.size(), false);
-    std::map<std::string, StationTally> earlier;  // stations of the stored runs
-    for (const HilRunRecord& r : ctx.sink.StoredHilRuns(ctx.stage_id)) {
-      if (r.point_index < 0 || static_cast<std::size_t>(r.point_index) >= points.size()) continue;
+    std::vector<HilRunRecord> earlier = ctx.sink.StoredHilRuns(ctx.stage_id);
+    earlier.erase(std::remove_if(earlier.begin(), earlier.end(), [&](const HilRunRecord& r) {
+                    return r.point_index < 0 || static_cast<std::size_t>(r.point_index) >= points.size();
+                  }), earlier.end());
+    for (const HilRunRecord& r : earlier) {
       stored[static_cast<std::size_t>(r.point_index)] = true;
       count(static_cast<std::size_t>(r.point_index), r);
-      StationTally& t = earlier[r.station];
-      t.name = r.station;
-      ++t.points;
-      if (r.verdict == HilVerdict::kRigFault) ++t.rig_faults;
     }
     std::vector<std::pair<std::size_t, Eigen::VectorXd>> todo;
     for (std::size_t i = 0; i < points.size(); ++i)
@@ -195,14 +193,11 @@ class HilStage final : public Method {
     w.Key("runs").Raw(runs.str());
     // Each station's points: those stored by an earlier run of the stage added to this run's.
     std::vector<StationTally> stations = flown.stations;
-    for (const auto& [name, t] : earlier) {
-      auto it = std::find_if(stations.begin(), stations.end(), [&](const StationTally& s) { return s.name == name; });
-      if (it == stations.end()) {
-        stations.push_back(t);
-      } else {
-        it->points += t.points;
-        it->rig_faults += t.rig_faults;
-      }
+    for (const HilRunRecord& r : earlier) {
+      auto it = std::find_if(stations.begin(), stations.end(), [&](const StationTally& t) { return t.name == r.station; });
+      if (it == stations.end()) it = stations.insert(stations.end(), StationTally{r.station});
+      ++it->points;
+      if (r.verdict == HilVerdict::kRigFault) ++it->rig_faults;
     }
     w.Key("stations").BeginArray();
     for (const StationTally& t : stations) {

@@ -10,7 +10,6 @@ if(NOT CLEARRIG_SANITIZE AND NOT CLEARRIG_FUZZ)
     SOURCES hil_stations_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/../prob/parallel_chunks_test.cc
             ${PROJECT_SOURCE_DIR}/clearance/runner/hil_stations.cc ${PROJECT_SOURCE_DIR}/clearance/util/log.cc
     LIBS Eigen3::Eigen)
-  target_include_directories(test_runner_tsan PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_options(test_runner_tsan PRIVATE -fsanitize=thread -fno-omit-frame-pointer -O1)
   target_link_options(test_runner_tsan PRIVATE -fsanitize=thread)
   set_property(TEST test_runner_tsan APPEND PROPERTY ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66")
