@@ -486,7 +486,8 @@ std::string MuTable(const json& stage) {
            Esc(w) + ")</th>";
     for (const std::string& sched : schedules) out += "<th colspan=\"3\">" + Esc(sched) + "</th>";
     out += "</tr><tr>";
-    for (std::size_t k = 0; k < schedules.size(); ++k) out += "<th>J_RS</th><th>J_NP</th><th>J_RP (lower)</th>";
+    for (std::size_t k = 0; k < schedules.size(); ++k)
+      out += "<th>J_RS <span class=\"muted\">(exact l)</span></th><th>J_NP</th><th>J_RP (lower) <span class=\"muted\">(exact l)</span></th>";
     out += "</tr></thead><tbody>";
     for (const std::string& name : names) {
       out += "<tr><td>" + Esc(name) + "</td>";
@@ -498,10 +499,15 @@ std::string MuTable(const json& stage) {
         }
         const json& p = it->second;
         const std::string dp = name + "/" + sched + "/" + w;
-        out += "<td>" + peak(p, "j_rs") + "</td><td>" + peak(p, "j_np") + "</td><td><a class=\"mu-point\" data-design-point=\"" +
-               Esc(dp) + "\" href=\"#mu-" + Esc(dp) + "\">" + peak(p, "j_rp") + "</a> <span class=\"muted\">(" +
-               Fmt(Num(p, "j_rp_lower")) + ")</span>" + (B(p, "nominally_stable", true) ? "" : " <b class=\"over\">unstable</b>") +
-               "</td>";
+        // The exact-l figures (stages stored before they existed have none: no parenthesis).
+        auto exact = [&](const char* k) {
+          const double v = Num(p, k);
+          return std::isfinite(v) ? " <span class=\"muted exact-l\">(" + peak(p, k) + ")</span>" : std::string();
+        };
+        out += "<td>" + peak(p, "j_rs") + exact("j_rs_exact_l") + "</td><td>" + peak(p, "j_np") +
+               "</td><td><a class=\"mu-point\" data-design-point=\"" + Esc(dp) + "\" href=\"#mu-" + Esc(dp) + "\">" +
+               peak(p, "j_rp") + "</a> <span class=\"muted\">(" + Fmt(Num(p, "j_rp_lower")) + ")</span>" +
+               exact("j_rp_exact_l") + (B(p, "nominally_stable", true) ? "" : " <b class=\"over\">unstable</b>") + "</td>";
       }
       out += "</tr>";
     }
@@ -593,19 +599,24 @@ std::string HilTable(const json& runs) {
 std::string MuCurvesView(const json& mu, const std::string& design_point) {
   for (const json& dp : At(mu, "design_points")) {
     if (S(dp, "name") != design_point) continue;
-    std::vector<render::Series> series;
+    // Two plots: the uncertainty weight against l(w) (with the band fit's upper edge), and the
+    // robustness curves.
+    const auto is_weight = [](const std::string& n) { return n == "l" || n == "w_u" || n == "w_u_band"; };
+    std::vector<render::Series> series, weight;
     for (const auto& [name, c] : At(dp, "curves").items()) {
+      std::vector<render::Series>& into = is_weight(name) ? weight : series;
       render::Series s;
       const json peak = At(dp, "peaks").value(name, json::object());
       s.label = name + (peak.contains("upper") ? " (peak " + Fmt(Num(peak, "upper")) + " at " +
                                                      Fmt(Num(peak, "frequency_rad_s")) + " rad/s)"
                                                : "");
-      if (name == "inv_ws") s.dash = "6 3";
+      if (name == "inv_ws" || name == "w_u_band") s.dash = "6 3";
+      if (name == "j_rs_exact_l" || name == "j_rp_exact_l") s.dash = "3 2";
       for (std::size_t i = 0; i < At(c, "frequency_rad_s").size(); ++i) {
         s.x.push_back(Idx(At(c, "frequency_rad_s"), i).is_number() ? Idx(At(c, "frequency_rad_s"), i).get<double>() : kNaN);
         s.y.push_back(Idx(At(c, "upper"), i).is_number() ? Idx(At(c, "upper"), i).get<double>() : kNaN);
       }
-      series.push_back(s);
+      into.push_back(s);
       bool lower = false;
       for (const json& v : At(c, "lower")) lower = lower || v.is_number();
       if (lower) {
@@ -613,10 +624,10 @@ std::string MuCurvesView(const json& mu, const std::string& design_point) {
         l.label = name + " lower bound";
         l.dash = "2 2";
         l.width = 1;
-        l.colour = render::Palette(series.size() - 1);
+        l.colour = render::Palette(into.size() - 1);
         l.x = s.x;
         for (const json& v : At(c, "lower")) l.y.push_back(v.is_number() ? v.get<double>() : kNaN);
-        series.push_back(std::move(l));
+        into.push_back(std::move(l));
       }
     }
     render::PlotSpec spec;
@@ -627,8 +638,17 @@ std::string MuCurvesView(const json& mu, const std::string& design_point) {
     spec.css_class = "mu";
     spec.h_line = 1.0;
     spec.data = {{"design-point", design_point}};
+    std::string plots;
+    if (!weight.empty()) {
+      render::PlotSpec ws = spec;
+      ws.css_class = "mu-weight";
+      ws.y_label = "|W_U|, l(w)";
+      ws.h_line.reset();
+      plots += render::LinePlot(ws, weight);
+    }
+    plots += render::LinePlot(spec, series);
     return "<figure class=\"group\" id=\"mu-" + Esc(design_point) + "\"><figcaption>" + Esc(design_point) +
-           "</figcaption>" + render::LinePlot(spec, series) + "</figure>";
+           "</figcaption>" + plots + "</figure>";
   }
   return "<p class=\"error\">no design point " + Esc(design_point) + "</p>";
 }

@@ -91,7 +91,9 @@ int Show(const ShowArgs& a) {
     std::cout << "  robustness (seed 002): J_RS " << Num(g(rb["j_rs"]), 4) << " at " << Num(g(rb["j_rs_peak_rad_s"]))
               << " rad/s, J_NP " << Num(g(rb["j_np"]), 4) << " at " << Num(g(rb["j_np_peak_rad_s"]))
               << " rad/s, J_RP " << Num(g(rb["j_rp"]), 4) << " (lower bound " << Num(g(rb["j_rp_lower"]), 4) << ") at "
-              << Num(g(rb["j_rp_peak_rad_s"])) << " rad/s\n";
+              << Num(g(rb["j_rp_peak_rad_s"])) << " rad/s\n"
+              << "    with the exact l(w): J_RS " << Num(g(rb["j_rs_exact_l"]), 4) << ", J_RP " << Num(g(rb["j_rp_exact_l"]), 4)
+              << "; J_RP certified over the sweep <= " << Num(g(rb["j_rp_certified"]), 4) << "\n";
   }
   return kExitOk;
 }

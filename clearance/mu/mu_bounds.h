@@ -4,6 +4,7 @@
 //   complex lower bound by power iteration (Packard & Doyle 1993, Automatica 29(1), sec. 9),
 //   real lower bound by a vertex / line search rescaled so that det(I - M Delta) = 0.
 
+#include <complex>
 #include <cstdint>
 #include <vector>
 
@@ -53,6 +54,13 @@ struct MuResult {
 /// structure's dimension or not finite.
 UpperBound MuUpperBound(const Eigen::MatrixXcd& m, const BlockStructure& s,
                         const MuOptions& opt = {}, const Eigen::VectorXd* warm = nullptr);
+
+/// mu of [a b; c e] for two 1x1 complex blocks, exactly (the D-scaled bound is tight there):
+/// min_d sigma_max([a d b; c/d e]), sigma^2 the larger root of s^2 - T s + |ae - bc|^2 with
+/// T = |a|^2 + |e|^2 + 2 |b| |c| (minimised at |d b| = |c / d|). What MuUpperBound returns for
+/// that structure.
+double MuTwoComplexScalars(std::complex<double> a, std::complex<double> b, std::complex<double> c,
+                           std::complex<double> e);
 
 /// The bound certified by given scalings (no optimisation): sqrt(lambda_max(H)) of the
 /// Fan-Tits-Doyle test at `scalings` (layout of UpperBound::scalings for this structure), one

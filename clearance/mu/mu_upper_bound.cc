@@ -267,6 +267,14 @@ UpperBound OsborneUpperBound(const MatrixXcd& m, const BlockStructure& s) {
   return out;
 }
 
+double MuTwoComplexScalars(std::complex<double> a, std::complex<double> b, std::complex<double> c,
+                           std::complex<double> e) {
+  const double ab = std::abs(b), ac = std::abs(c);
+  const double t = std::norm(a) + std::norm(e) + 2.0 * ab * ac;
+  const double det = std::norm(a * e - b * c);
+  return std::sqrt(0.5 * (t + std::sqrt(std::max(t * t - 4.0 * det, 0.0))));
+}
+
 UpperBound MuUpperBound(const MatrixXcd& m, const BlockStructure& s, const MuOptions& opt,
                         const VectorXd* warm) {
   CheckInput(m, s);
@@ -285,9 +293,7 @@ UpperBound MuUpperBound(const MatrixXcd& m, const BlockStructure& s, const MuOpt
   // (sigma^2 roots of s^2 - T s + |det|^2, T minimised at |d b| = |c/d|).
   if (opt.allow_closed_form && n == 2 && s.blocks.size() == 2 && !s.HasReal()) {
     const double ab = std::abs(m(0, 1)), ac = std::abs(m(1, 0));
-    const double t = std::norm(m(0, 0)) + std::norm(m(1, 1)) + 2.0 * ab * ac;
-    const double det = std::norm(m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0));
-    out.value = std::sqrt(0.5 * (t + std::sqrt(std::max(t * t - 4.0 * det, 0.0))));
+    out.value = MuTwoComplexScalars(m(0, 0), m(0, 1), m(1, 0), m(1, 1));
     if (ab > 0 && ac > 0) out.scalings(0) = 0.5 * std::log(ac / ab);
     return out;
   }

@@ -72,8 +72,11 @@ TEST(ModelShow, QtwRobustnessAgreesWithIndependentEvaluations) {
   ASSERT_TRUE(j.contains("robustness"));
   const auto& rb = j["robustness"];
   ASSERT_TRUE(rb.is_object()) << rb.dump();
-  for (const char* k : {"j_rs", "j_np", "j_rp", "j_rp_lower", "j_rs_peak_rad_s", "j_np_peak_rad_s", "j_rp_peak_rad_s"})
+  for (const char* k : {"j_rs", "j_np", "j_rp", "j_rp_lower", "j_np_peak_rad_s", "j_rp_peak_rad_s", "j_rp_certified",
+                        "j_rs_exact_l", "j_rp_exact_l", "j_rs_grid", "j_np_grid"})
     ASSERT_TRUE(rb.contains(k) && rb[k].is_number()) << k;
+  // j_rs_peak_rad_s is null when the H-infinity norm is reached as w -> inf.
+  ASSERT_TRUE(rb["j_rs_peak_rad_s"].is_number() || rb["j_rs_peak_rad_s"].is_null());
   EXPECT_EQ(rb["point"], "30");
   EXPECT_TRUE(rb["nominally_stable"].get<bool>());
   const double j_rs = rb["j_rs"], j_np = rb["j_np"], j_rp = rb["j_rp"];
@@ -85,7 +88,15 @@ TEST(ModelShow, QtwRobustnessAgreesWithIndependentEvaluations) {
   const mu::QtwPointInput in = mu::QtwPointInputAt("A", "WP0", "30");
   const mu::QtwRobustnessResult lib = mu::QtwRobustnessAt("A", "WP0", "30");
   const FrequencyResponder fr(mu::QtwClosedLoop(in, lib.w_u));
-  EXPECT_NEAR(std::abs(fr.EvalJw(rb["j_rs_peak_rad_s"].get<double>())(0, 0)), j_rs, 1e-9 * j_rs);
+  const double rs_at = rb["j_rs_peak_rad_s"].is_null() ? 1e9 : rb["j_rs_peak_rad_s"].get<double>();
+  EXPECT_NEAR(std::abs(fr.EvalJw(rs_at)(0, 0)), j_rs, 1e-7 * j_rs);
+  // AND the exact-l figures are below the fitted ones (lower bounds of any admissible weight)
+  // but within the 5 % the band fit aims at; the J_RP certificate is above J_RP.
+  EXPECT_LE(rb["j_rs_exact_l"].get<double>(), j_rs * (1 + 1e-9));
+  EXPECT_LE(rb["j_rp_exact_l"].get<double>(), j_rp * (1 + 1e-9));
+  EXPECT_LE(j_rs, 1.05 * rb["j_rs_exact_l"].get<double>());
+  EXPECT_LE(j_rp, 1.05 * rb["j_rp_exact_l"].get<double>());
+  EXPECT_GE(rb["j_rp_certified"].get<double>(), j_rp);
   EXPECT_NEAR(std::abs(fr.EvalJw(rb["j_np_peak_rad_s"].get<double>())(1, 1)), j_np, 1e-9 * j_np);
   EXPECT_NEAR(ScannedMu2(fr.EvalJw(rb["j_rp_peak_rad_s"].get<double>())), j_rp, 1e-5 * j_rp);
   // AND no frequency of a dense grid (4000 points, 1e-2..1e2 rad/s) exceeds the reported peaks.

@@ -1,6 +1,8 @@
 #include "clearance/lti/hinf.h"
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -135,6 +137,58 @@ TEST(HinfNorm, StaticGainAndBadOptions) {
   HinfOptions bad;
   bad.rel_tol = 0.0;
   EXPECT_THROW(HinfNorm(Lag(1, 1), bad), std::invalid_argument);
+}
+
+
+TEST(SingularValueCrossings, SecondOrderCrossesTheLevelWhereTheFormulaSays) {
+  // |1/(s^2 + 2 zeta wn s + wn^2)|^2 = 1/gamma^2 <=> x^2 + (4 zeta^2 - 2) wn^2 x + wn^4 - 1/gamma^2 = 0
+  // with x = w^2 (wn^2 * gain = 1: gain 1/wn^2).
+  const double wn = 2.0, zeta = 0.1, gamma = 0.8;
+  const StateSpace g = SecondOrder(wn, zeta, 1.0 / (wn * wn));
+  const double b = (4 * zeta * zeta - 2) * wn * wn, c = std::pow(wn, 4) - 1.0 / (gamma * gamma);
+  const double disc = std::sqrt(b * b - 4 * c);
+  const std::vector<double> want = {std::sqrt(0.5 * (-b - disc)), std::sqrt(0.5 * (-b + disc))};
+  const std::vector<double> got = SingularValueCrossings(g, gamma);
+  ASSERT_EQ(got.size(), 2u);
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(got[i], want[i], 1e-8 * want[i]);
+  EXPECT_TRUE(SingularValueCrossings(g, 2.0).empty());  // above the peak 1/(0.2 sqrt(0.99) 4) = 1.256
+  EXPECT_THROW(SingularValueCrossings(Lag(1, 1), -1.0), std::invalid_argument);
+}
+
+TEST(HinfNormOnBand, EqualsTheSupremumOfADenseGridOnTheBand) {
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    const StateSpace g = RandomSystem(6, 2, 2, seed);
+    const FrequencyResponder fr(g);
+    for (const auto& [lo, hi] : std::vector<std::pair<double, double>>{{0.1, 0.5}, {0.5, 3.0}, {2.0, 40.0}}) {
+      double dense = 0.0;
+      for (int k = 0; k <= 20000; ++k) {
+        const double w = lo * std::pow(hi / lo, k / 20000.0);
+        dense = std::max(dense, Eigen::JacobiSVD<Eigen::MatrixXcd>(fr.EvalJw(w)).singularValues()(0));
+      }
+      const HinfResult r = HinfNormOnBand(g, lo, hi);
+      EXPECT_GE(r.value * (1 + 2e-7), dense * (1 - 1e-9)) << seed << " [" << lo << ", " << hi << "]";
+      EXPECT_LE(r.value, dense * (1 + 1e-6)) << seed;  // attained inside the band
+      EXPECT_GE(r.peak_rad_s, lo);
+      EXPECT_LE(r.peak_rad_s, hi);
+      EXPECT_LE(r.value, HinfNorm(g).value * (1 + 1e-9));
+    }
+  }
+  EXPECT_THROW(HinfNormOnBand(Lag(1, 1), 2.0, 1.0), std::invalid_argument);
+}
+
+TEST(HinfNorm, ANormJustAboveTheFeedthroughIsFoundAwayFromThePoles) {
+  // D + c * bandpass(w0): |G(j w0)| = D + c, 0.4 % above D, at a frequency that no pole of the
+  // cascade with a slow and a fast lag suggests (Bruinsma-Steinbuch's start): starting from D,
+  // H((1 + 2 tol) D) is nearly singular; the coarse start grid and the final polish find it.
+  const double d = 0.5755, c = 0.0023, w0 = 29.0, z = 0.9;
+  Eigen::MatrixXd a(2, 2), b(2, 1), cc(1, 2);
+  a << 0, 1, -w0 * w0, -2 * z * w0;
+  b << 0, 1;
+  cc << 0, c * 2 * z * w0;
+  const StateSpace bp = Ss(a, b, cc, Eigen::MatrixXd::Constant(1, 1, d));
+  const HinfResult r = HinfNorm(bp);
+  EXPECT_NEAR(r.value, d + c, 1e-6 * (d + c));
+  EXPECT_NEAR(r.peak_rad_s, w0, 1e-2 * w0);
 }
 
 }  // namespace

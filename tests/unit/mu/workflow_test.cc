@@ -221,6 +221,53 @@ TEST(WeightFit, CoversRelativeErrorAtEveryGridFrequency) {
   EXPECT_NEAR(MaxSingularValue(g, 0.7), wu.Magnitude(0.7), 1e-9 * wu.Magnitude(0.7));
 }
 
+TEST(WeightFit, SecondOrderSectionsRealiseTheirMagnitude) {
+  ZpkWeight w;
+  w.gain = 0.7;
+  w.zeros = {0.5};
+  w.poles = {3.0};
+  w.sections = {{1.2, 0.3, 2.0, 0.1}, {8.0, 2.5, 20.0, 1.4}};  // complex and real roots
+  const StateSpace g = w.ToStateSpace();
+  EXPECT_EQ(g.num_states(), w.order());
+  for (double x : {0.01, 0.3, 1.2, 2.0, 7.0, 50.0}) {
+    const cd s(0, x);
+    cd h = w.gain * (s + 0.5) / (s + 3.0);
+    h *= (s * s + 2.0 * 0.3 * 1.2 * s + 1.44) / (s * s + 2.0 * 0.1 * 2.0 * s + 4.0);
+    h *= (s * s + 2.0 * 2.5 * 8.0 * s + 64.0) / (s * s + 2.0 * 1.4 * 20.0 * s + 400.0);
+    EXPECT_NEAR(w.Magnitude(x), std::abs(h), 1e-12 * std::abs(h)) << x;
+    EXPECT_NEAR(MaxSingularValue(g, x), std::abs(h), 1e-9 * std::abs(h)) << x;
+  }
+  const Eigen::VectorXcd p = Eigen::EigenSolver<Eigen::MatrixXd>(g.a).eigenvalues();
+  EXPECT_LT(p.real().maxCoeff(), 0.0);
+}
+
+TEST(WeightFit, TheBandFitReachesABandThatAnOrderFourWeightFits) {
+  // l = |W*| of a known order-4 weight with a resonant bump and a steep drop; u = 1.1 l: the
+  // band is feasible (position 0 is reachable), the fit covers l on the grid and stays inside.
+  SweepOptions opt;
+  const auto w = LogGrid(opt);
+  ZpkWeight truth;
+  truth.gain = 0.4;
+  truth.sections = {{0.3, 0.9, 1.3, 0.15}, {6.0, 0.6, 2.5, 0.7}};
+  std::vector<double> l, u;
+  for (double x : w) {
+    l.push_back(truth.Magnitude(x));
+    u.push_back(1.1 * l.back());
+  }
+  const BandFit f = FitBandWeight(w, l, u, 2);
+  for (size_t k = 0; k < w.size(); ++k) ASSERT_GE(f.weight.Magnitude(w[k]), l[k]) << w[k];
+  EXPECT_LT(f.band_position, 1.0);
+  double worst = 0.0;
+  for (size_t k = 0; k < w.size(); ++k) worst = std::max(worst, f.weight.Magnitude(w[k]) / l[k]);
+  EXPECT_LE(worst, 1.1);
+  EXPECT_NEAR(std::log(worst) / std::log(1.1), f.band_position, 1e-9);
+  EXPECT_GT(f.evaluations, 0);
+  EXPECT_THROW(FitBandWeight(w, l, std::vector<double>(3, 1.0), 2), std::invalid_argument);
+  std::vector<double> bad = l;
+  bad[5] = 0.0;
+  EXPECT_THROW(FitBandWeight(w, bad, u, 2), std::invalid_argument);
+}
+
 // A small stable pitch-rate channel q / [d1 d2] with one perturbed neighbour.
 StateSpace RateChannel(double m_alpha, double m_q, double e1, double e2) {
   StateSpace g;
