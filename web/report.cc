@@ -487,7 +487,7 @@ std::string MuTable(const json& stage) {
     for (const std::string& sched : schedules) out += "<th colspan=\"3\">" + Esc(sched) + "</th>";
     out += "</tr><tr>";
     for (std::size_t k = 0; k < schedules.size(); ++k)
-      out += "<th>J_RS <span class=\"muted\">(exact l)</span></th><th>J_NP</th><th>J_RP (lower) <span class=\"muted\">(exact l)</span></th>";
+      out += "<th>J_RS <span class=\"muted\">(exact l)</span></th><th>J_NP</th><th>J_RP [lower] <span class=\"muted\">(exact l)</span></th>";
     out += "</tr></thead><tbody>";
     for (const std::string& name : names) {
       out += "<tr><td>" + Esc(name) + "</td>";
@@ -506,7 +506,7 @@ std::string MuTable(const json& stage) {
         };
         out += "<td>" + peak(p, "j_rs") + exact("j_rs_exact_l") + "</td><td>" + peak(p, "j_np") +
                "</td><td><a class=\"mu-point\" data-design-point=\"" + Esc(dp) + "\" href=\"#mu-" + Esc(dp) + "\">" +
-               peak(p, "j_rp") + "</a> <span class=\"muted\">(" + Fmt(Num(p, "j_rp_lower")) + ")</span>" +
+               peak(p, "j_rp") + "</a> <span class=\"muted\">[" + Fmt(Num(p, "j_rp_lower")) + "]</span>" +
                exact("j_rp_exact_l") + (B(p, "nominally_stable", true) ? "" : " <b class=\"over\">unstable</b>") + "</td>";
       }
       out += "</tr>";

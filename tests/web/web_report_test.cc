@@ -228,7 +228,7 @@ TEST_F(ReportViews, AStageWithoutEvidenceIsUndeterminedAndPartialPolynomialClear
 
 TEST_F(ReportViews, TheMuStudyIsTabulatedAsSeed002Table14) {
   // Two weight sets, two schedules, two design points: a table per weight set, a row per design
-  // point, J_RS / J_NP / J_RP (lower) per schedule; peaks >= 1 marked.
+  // point, J_RS / J_NP / J_RP [lower] per schedule, exact-l figures in parentheses; peaks >= 1 marked.
   json points = json::array();
   for (const char* w : {"WP0", "WP1"})
     for (const char* sched : {"A", "B"})
@@ -247,7 +247,7 @@ TEST_F(ReportViews, TheMuStudyIsTabulatedAsSeed002Table14) {
   EXPECT_EQ(Count(v, "<table class=\"mu-table\""), 2u);
   EXPECT_NE(v.find("data-weights=\"WP1\""), std::string::npos);
   EXPECT_EQ(Count(v, "<th colspan=\"3\">A</th>"), 2u);
-  EXPECT_EQ(Count(v, "<th>J_RP (lower) <span class=\"muted\">(exact l)</span></th>"), 4u);
+  EXPECT_EQ(Count(v, "<th>J_RP [lower] <span class=\"muted\">(exact l)</span></th>"), 4u);
   // The exact-l J_RS beside the fitted one where stored (4 schedule-A cells), nothing elsewhere.
   EXPECT_EQ(Count(v, "class=\"muted exact-l\""), 4u);
   // WP1 / A / 70: J_RS 0.5 + 0.6 = 1.1, exact l 1.05: both marked.
