@@ -5,6 +5,7 @@ add_library(clearance_mu
   mu_upper_bound.cc
   mu_lower_bound.cc
   sweep.cc
+  band_certificate.cc
   skewed_mu.cc
   weight_fit.cc
   qtw_robustness.cc

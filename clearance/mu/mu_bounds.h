@@ -68,6 +68,15 @@ double MuTwoComplexScalars(std::complex<double> a, std::complex<double> b, std::
 /// as MuUpperBound or when scalings has the wrong size.
 double UpperBoundAt(const Eigen::MatrixXcd& m, const BlockStructure& s, const Eigen::VectorXd& scalings);
 
+/// The matrices behind `scalings` (layout of UpperBound::scalings for this structure): T block
+/// diagonal (D = T^* T), its inverse, and Gh block diagonal Hermitian (zero on complex blocks), so
+/// that UpperBoundAt(M, s, scalings)^2 = max(lambda_max(Mh^* Mh + j (Gh Mh - Mh^* Gh)), 0) with
+/// Mh = T M T^-1 (in the unscaled Fan-Tits-Doyle test D = T^* T and G = T^* Gh T). False (outputs
+/// unspecified) when T is singular or scalings are not finite; throws std::invalid_argument when
+/// scalings has the wrong size.
+bool ScalingMatrices(const BlockStructure& s, const Eigen::VectorXd& scalings, Eigen::MatrixXcd* t,
+                     Eigen::MatrixXcd* t_inv, Eigen::MatrixXcd* gh);
+
 /// Osborne-balanced bound (no optimisation): D from Osborne balancing of the block norms of M,
 /// G = 0, value = sigma_max(D M D^-1) >= mu. Throws std::invalid_argument as MuUpperBound.
 UpperBound OsborneUpperBound(const Eigen::MatrixXcd& m, const BlockStructure& s);

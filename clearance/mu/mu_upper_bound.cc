@@ -253,6 +253,48 @@ double UpperBoundAt(const MatrixXcd& m, const BlockStructure& s, const VectorXd&
   return std::sqrt(std::max(ex, 0.0));
 }
 
+bool ScalingMatrices(const BlockStructure& s, const VectorXd& scalings, MatrixXcd* t, MatrixXcd* t_inv,
+                     MatrixXcd* gh) {
+  const Layout l(s);
+  if (scalings.size() != l.total) throw std::invalid_argument("mu: scalings do not match the block structure");
+  if (!scalings.allFinite()) return false;
+  const int n = s.Dimension();
+  t->setZero(n, n);
+  t_inv->setZero(n, n);
+  gh->setZero(n, n);
+  // The same reading of the parameters as UpperObjective::Eval.
+  for (size_t i = 0; i < s.blocks.size(); ++i) {
+    const int r = s.blocks[i].size, o = l.offset[i];
+    if (FullT(s.blocks[i])) {
+      MatrixXcd tb(r, r);
+      for (int a = 0; a < r; ++a)
+        for (int b = 0; b < r; ++b)
+          tb(a, b) = cd(scalings(l.d_off[i] + 2 * (a * r + b)), scalings(l.d_off[i] + 2 * (a * r + b) + 1));
+      Eigen::PartialPivLU<MatrixXcd> lu(tb);
+      if (!(std::abs(lu.determinant()) > 1e-200)) return false;
+      t->block(o, o, r, r) = tb;
+      t_inv->block(o, o, r, r) = lu.inverse();
+    } else {
+      const double e = std::exp(std::clamp(scalings(l.d_off[i]), -300.0, 300.0));
+      for (int a = 0; a < r; ++a) {
+        (*t)(o + a, o + a) = e;
+        (*t_inv)(o + a, o + a) = 1.0 / e;
+      }
+    }
+    if (l.g_cnt[i] > 0) {
+      int p = l.g_off[i];
+      for (int a = 0; a < r; ++a) (*gh)(o + a, o + a) = scalings(p++);
+      for (int a = 0; a < r; ++a)
+        for (int b = a + 1; b < r; ++b) {
+          (*gh)(o + a, o + b) = cd(scalings(p), scalings(p + 1));
+          (*gh)(o + b, o + a) = cd(scalings(p), -scalings(p + 1));
+          p += 2;
+        }
+    }
+  }
+  return true;
+}
+
 UpperBound OsborneUpperBound(const MatrixXcd& m, const BlockStructure& s) {
   CheckInput(m, s);
   const Layout l(s);

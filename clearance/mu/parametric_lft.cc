@@ -92,6 +92,13 @@ ParametricMuReport AnalyseParametricLft(const ParametricLft& lft, const SweepOpt
   r.mu_upper = sw.peak.value;
   r.peak_w_rad_s = sw.peak.w_rad_s;
   r.mu_lower = sw.at_peak.lower;
+  // Sup over the band: FTD bound at the sweep's scalings + Weyl/resolvent term (band_certificate.h).
+  BandCertificateOptions co;
+  co.mu = po.mu;
+  const BandCertificate cert = CertifyMuOnBand(lft.m, lft.structure, sw, co);
+  r.mu_upper_certified = cert.value;
+  r.certificate_splits = cert.splits;
+  r.certificate_reoptimised = cert.reoptimised;
   r.stability_margin = r.mu_upper > 0 ? 1.0 / r.mu_upper : 0.0;
   r.worst_delta = PerParameter(lft, sw.at_peak.lower_detail.worst_delta);
   r.sensitivity = MuSensitivities(m, lft.structure, eps, opt);

@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 
 #include "clearance/lti/state_space.h"
+#include "clearance/mu/band_certificate.h"
 #include "clearance/mu/block_structure.h"
 #include "clearance/mu/skewed_mu.h"
 #include "clearance/mu/sweep.h"
@@ -50,6 +51,11 @@ struct ParametricMuReport {
   double mu_upper = 0.0;             ///< peak upper bound over frequency
   double mu_lower = 0.0;             ///< lower bound at the peak frequency
   double peak_w_rad_s = 0.0;         ///< peak frequency, rad/s
+  /// mu(M(j w)) <= mu_upper_certified at EVERY w of [w_min, w_max], not only on the grid
+  /// (CertifyMuOnBand from the sweep's scalings; +inf when an interval could not be covered).
+  double mu_upper_certified = 0.0;
+  int certificate_splits = 0;        ///< grid intervals bisected by the certificate (anchors added)
+  int certificate_reoptimised = 0;   ///< anchors the certificate re-optimised
   double stability_margin = 0.0;     ///< 1 / mu_upper: guaranteed box scaling
   std::vector<double> worst_delta;   ///< normalised worst-case parameters (det(I - M Delta) = 0)
 };

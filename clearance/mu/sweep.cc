@@ -5,6 +5,7 @@
 #include <functional>
 #include <numeric>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 namespace clearance::mu {
@@ -165,6 +166,8 @@ MuSweepResult MuSweep(const MatrixOfFrequency& m, const BlockStructure& s, const
   double last_w = 0.0;
   Eigen::VectorXd last_scal;
   std::vector<std::pair<double, double>> evals;  // (certified warm value, w) of every refinement point
+  // (w, certified value, its scalings) of every off-grid evaluation: the peak's certificate.
+  std::vector<std::tuple<double, double, Eigen::VectorXd>> certs;
   auto f = [&](double w, double floor) {
     const auto it = std::lower_bound(r.w_rad_s.begin(), r.w_rad_s.end(), w);
     size_t k = std::min<size_t>(static_cast<size_t>(it - r.w_rad_s.begin()), r.w_rad_s.size() - 1);
@@ -176,6 +179,7 @@ MuSweepResult MuSweep(const MatrixOfFrequency& m, const BlockStructure& s, const
     last_w = w;
     last_scal = ub.scalings;
     evals.emplace_back(ub.value, w);
+    certs.emplace_back(w, ub.value, ub.scalings);
     return ub.value;
   };
   r.peak = RefinePeaks(f, r.w_rad_s, r.upper, opt.max_peaks, opt.refine_iterations, opt.peak_only ? &exact : nullptr,
@@ -186,6 +190,7 @@ MuSweepResult MuSweep(const MatrixOfFrequency& m, const BlockStructure& s, const
     const UpperBound cold = MuUpperBound(m(r.peak.w_rad_s), s, opt.mu);
     const double peak_w = r.peak.w_rad_s;
     r.peak.value = std::min(r.peak.value, cold.value);
+    certs.emplace_back(peak_w, cold.value, cold.scalings);
     const size_t g = static_cast<size_t>(std::max_element(r.upper.begin(), r.upper.end()) - r.upper.begin());
     if (r.upper[g] >= r.peak.value) r.peak = {r.upper[g], r.w_rad_s[g]};
     // Sup certificate over the evaluated frequencies: the cold re-check may lower the peak below
@@ -201,11 +206,22 @@ MuSweepResult MuSweep(const MatrixOfFrequency& m, const BlockStructure& s, const
       if (w == peak_w) continue;
       MuOptions o = opt.mu;
       o.stop_below = r.peak.value;
-      const double v = std::min(warm_value, MuUpperBound(m(w), s, o).value);
+      const UpperBound cold_w = MuUpperBound(m(w), s, o);
+      const double v = std::min(warm_value, cold_w.value);
+      certs.emplace_back(w, cold_w.value, cold_w.scalings);
       ++r.peak_rechecks;
       if (v > r.peak.value) r.peak = {v, w};
     }
   }
+  // The peak's certificate: a grid point's scalings, or those of the evaluation that set it.
+  const auto g = std::lower_bound(r.w_rad_s.begin(), r.w_rad_s.end(), r.peak.w_rad_s);
+  if (g != r.w_rad_s.end() && *g == r.peak.w_rad_s && scal[static_cast<size_t>(g - r.w_rad_s.begin())].size() &&
+      r.upper[static_cast<size_t>(g - r.w_rad_s.begin())] == r.peak.value)
+    r.peak_scalings = scal[static_cast<size_t>(g - r.w_rad_s.begin())];
+  for (const auto& [w, v, sc] : certs)
+    if (r.peak_scalings.size() == 0 && w == r.peak.w_rad_s && v == r.peak.value) r.peak_scalings = sc;
+  r.scalings = std::move(scal);
+  r.polished = opt.peak_only ? exact : std::vector<bool>(r.w_rad_s.size(), true);
   MuOptions o = opt.mu;
   o.compute_lower = opt.lower_at_peak;
   r.at_peak = ComputeMu(m(r.peak.w_rad_s), s, o);

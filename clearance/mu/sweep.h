@@ -39,7 +39,13 @@ struct Peak {
 struct MuSweepResult {
   std::vector<double> w_rad_s;  ///< the grid, rad/s
   std::vector<double> upper;    ///< upper bound at each grid frequency
+  /// The scalings certifying upper[i] (UpperBound::scalings layout; UpperBoundAt(m(w_i), s,
+  /// scalings[i]) == upper[i]). With peak_only only the polished points' are optimised: the
+  /// others are Osborne's or a polished neighbour's (see polished).
+  std::vector<Eigen::VectorXd> scalings;
+  std::vector<bool> polished;   ///< grid points whose upper bound was optimised (all without peak_only)
   Peak peak;                    ///< refined peak of the upper bound
+  Eigen::VectorXd peak_scalings;  ///< scalings certifying peak.value at peak.w_rad_s
   MuResult at_peak;             ///< both bounds at the peak frequency (lower only if requested)
   int skipped = 0;              ///< peak_only: grid points certified by a cheap bound, not optimised
   int peak_rechecks = 0;        ///< peak_only: refinement points re-optimised cold after the peak's

@@ -154,6 +154,10 @@ class MuStage final : public Method {
     w.BeginObject().Key("gain").String(gain_).Key("parameters").Strings(rep.names);
     w.Key("sensitivity").Numbers(rep.sensitivity).Key("mu_upper").Number(rep.mu_upper).Key("mu_lower").Number(rep.mu_lower);
     w.Key("peak_rad_s").Number(rep.peak_w_rad_s).Key("stability_margin").Number(rep.stability_margin);
+    // Valid at every frequency of [w_min, w_max], not only on the grid (band_certificate.h).
+    w.Key("mu_upper_certified").Number(rep.mu_upper_certified);
+    w.Key("mu_certified_gap").Number(rep.mu_lower > 0 ? rep.mu_upper_certified / rep.mu_lower - 1.0 : NAN);
+    w.Key("certificate_splits").Int(rep.certificate_splits);
     w.Key("worst_delta").Numbers(rep.worst_delta);
     w.Key("affinity_error").Numbers(lft.affinity_error);
     std::vector<MuPointRecord> recs;

@@ -4,3 +4,4 @@ clearrig_add_gtest(test_mu_qtw_loop unit SOURCES qtw_loop_test.cc LIBS clearance
 clearrig_add_gtest(test_mu_model_studies unit SOURCES model_studies_test.cc LIBS clearance_mu TIMEOUT 900)
 clearrig_add_gtest(test_mu_bfgs unit SOURCES bfgs_test.cc LIBS clearance_mu)
 clearrig_add_gtest(test_mu_qtw_fidelity unit SOURCES qtw_fidelity_test.cc LIBS clearance_mu clearance_models TIMEOUT 600)
+clearrig_add_gtest(test_mu_parametric_certificate unit SOURCES parametric_certificate_test.cc LIBS clearance_mu TIMEOUT 300)
