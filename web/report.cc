@@ -487,7 +487,7 @@ std::string MuTable(const json& stage) {
     for (const std::string& sched : schedules) out += "<th colspan=\"3\">" + Esc(sched) + "</th>";
     out += "</tr><tr>";
     for (std::size_t k = 0; k < schedules.size(); ++k)
-      out += "<th>J_RS <span class=\"muted\">(exact l)</span></th><th>J_NP</th><th>J_RP [lower] <span class=\"muted\">(exact l)</span></th>";
+      out += "<th>J_RS <span class=\"muted\">(exact l)</span></th><th>J_NP</th><th>J_RP [lower, certified] <span class=\"muted\">(exact l)</span></th>";
     out += "</tr></thead><tbody>";
     for (const std::string& name : names) {
       out += "<tr><td>" + Esc(name) + "</td>";
@@ -499,6 +499,12 @@ std::string MuTable(const json& stage) {
         }
         const json& p = it->second;
         const std::string dp = name + "/" + sched + "/" + w;
+        // J_RP's certificate over the sweep band beside its lower bound ("≤ x"; absent in stages
+        // stored before issue 16, "not certified" when stored as null with a stable loop).
+        const json& cj = At(p, "j_rp_certified");
+        const std::string certified =
+            cj.is_number() ? ", ≤ " + Fmt(cj.get<double>(), 4)
+                           : (p.contains("j_rp_exact_l") && B(p, "nominally_stable", true) ? ", not certified" : "");
         // The exact-l figures (stages stored before they existed have none: no parenthesis).
         auto exact = [&](const char* k) {
           const double v = Num(p, k);
@@ -506,7 +512,7 @@ std::string MuTable(const json& stage) {
         };
         out += "<td>" + peak(p, "j_rs") + exact("j_rs_exact_l") + "</td><td>" + peak(p, "j_np") +
                "</td><td><a class=\"mu-point\" data-design-point=\"" + Esc(dp) + "\" href=\"#mu-" + Esc(dp) + "\">" +
-               peak(p, "j_rp") + "</a> <span class=\"muted\">[" + Fmt(Num(p, "j_rp_lower")) + "]</span>" +
+               peak(p, "j_rp") + "</a> <span class=\"muted\">[" + Fmt(Num(p, "j_rp_lower")) + certified + "]</span>" +
                exact("j_rp_exact_l") + (B(p, "nominally_stable", true) ? "" : " <b class=\"over\">unstable</b>") + "</td>";
       }
       out += "</tr>";

@@ -55,7 +55,7 @@ nlohmann::json QtwRobustnessJson(const ModelQuery& q, const std::string& law) {
           {"j_rp_peak_rad_s", Finite(rr.j_rp_peak_rad_s)},
           {"nominally_stable", rr.nominally_stable},
           {"robustly_stable", rr.nominally_stable && rr.j_rs < 1.0},
-          {"robust_performance", rr.nominally_stable && rr.j_rp < 1.0}};
+          {"robust_performance", rr.nominally_stable && rr.j_rp_certified < 1.0}};
 }
 
 }  // namespace

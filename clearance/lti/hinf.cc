@@ -98,7 +98,7 @@ HinfResult HinfNorm(const StateSpace& g, const HinfOptions& options) {
   const Eigen::Index n = g.a.rows();
   const double d_norm = SigmaMaxReal(g.d);
   if (n == 0 || g.b.cols() == 0 || g.c.rows() == 0) {
-    result.value = d_norm;
+    result.value = result.checked_level = d_norm;
     result.peak_rad_s = std::numeric_limits<double>::infinity();
     return result;
   }
@@ -142,7 +142,7 @@ HinfResult HinfNorm(const StateSpace& g, const HinfOptions& options) {
     for (int i = 0; i <= kProbe; ++i) try_w(std::exp(lo + (hi - lo) * i / kProbe));
   }
   if (gamma_lb == 0.0) {  // G identically zero
-    result.value = 0.0;
+    result.value = result.checked_level = 0.0;
     result.peak_rad_s = 0.0;
     return result;
   }
@@ -152,7 +152,10 @@ HinfResult HinfNorm(const StateSpace& g, const HinfOptions& options) {
     const double gamma = (1.0 + 2.0 * options.rel_tol) * gamma_lb;
     ++result.iterations;
     w_axis = Crossings(g, fr, gamma, options);
-    if (w_axis.empty()) break;
+    if (w_axis.empty()) {
+      result.checked_level = gamma;
+      break;
+    }
     // With a single crossing (e.g. a peak at w = 0) the interval is [0, w].
     if (w_axis.size() == 1) w_axis.insert(w_axis.begin(), 0.0);
     const double before = gamma_lb;
@@ -195,7 +198,8 @@ HinfResult HinfNormOnBand(const StateSpace& g, double w_lo, double w_hi, const H
   };
   try_w(w_lo);
   try_w(w_hi);
-  try_w(std::sqrt(std::max(w_lo, 1e-300) * w_hi));
+  try_w(w_lo > 0.0 ? std::sqrt(w_lo * w_hi) : 0.5 * w_hi);
+  if (g.a.rows() == 0 || w_hi == w_lo) result.checked_level = gamma_lb;  // constant, or one frequency
   for (int it = 0; it < options.max_iterations && g.a.rows() > 0 && w_hi > w_lo && gamma_lb > 0.0; ++it) {
     double gamma = (1.0 + 2.0 * options.rel_tol) * gamma_lb;
     if (IsSingularValueOfFeedthrough(g, gamma)) gamma *= 1.0 + 4.0 * options.rel_tol;  // H(gamma) undefined there
@@ -204,7 +208,10 @@ HinfResult HinfNormOnBand(const StateSpace& g, double w_lo, double w_hi, const H
     std::vector<double> in_band = {w_lo};
     for (double w : cross)
       if (w > w_lo && w < w_hi) in_band.push_back(w);
-    if (in_band.size() == 1) break;  // no crossing inside: sigma_max < gamma on the whole band
+    if (in_band.size() == 1) {  // no crossing inside: sigma_max < gamma on the whole band
+      result.checked_level = gamma;
+      break;
+    }
     in_band.push_back(w_hi);
     const double before = gamma_lb;
     for (size_t k = 0; k + 1 < in_band.size(); ++k) try_w(0.5 * (in_band[k] + in_band[k + 1]));

@@ -7,6 +7,7 @@
 // to the largest sigma_max at the midpoints of the imaginary-axis eigenvalue intervals until
 // H((1 + 2 tol) gamma_lb) has no imaginary-axis eigenvalue.
 
+#include <limits>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -35,6 +36,12 @@ struct HinfResult {
   /// ||G||_inf (a lower bound within rel_tol of the true value, attained at peak_rad_s);
   /// +infinity when A is not stable (see `stable`).
   double value = 0.0;
+  /// The level at which the Hamiltonian test found no crossing (inside the band for
+  /// HinfNormOnBand): sigma_max < checked_level on the whole range, the certified bound
+  /// (>= value, ~(1 + 2 rel_tol) value). +infinity when the iteration stopped without such a
+  /// test (stagnation on crossings left, max_iterations, unstable, or a zero start level): then
+  /// value is attained but nothing above it is proven.
+  double checked_level = std::numeric_limits<double>::infinity();
   /// Frequency (rad/s) where value is attained; +infinity when the supremum is at w -> inf
   /// (value = sigma_max(D)); NaN when not stable.
   double peak_rad_s = 0.0;

@@ -81,6 +81,7 @@ class Certifier {
     if (!(h < a.sigma) || !std::isfinite(a.beta)) return kInf;
     const double rho = h / (a.sigma - h);
     const double b2 = a.beta * a.beta + 2.0 * rho * a.c1 + rho * rho * a.c2 * a.c2;
+    if (std::isnan(b2)) return kInf;  // never let a NaN bound be dropped by a max/min below
     return std::sqrt(std::max(b2, 0.0));
   }
 

@@ -99,7 +99,9 @@ ParametricMuReport AnalyseParametricLft(const ParametricLft& lft, const SweepOpt
   r.mu_upper_certified = cert.value;
   r.certificate_splits = cert.splits;
   r.certificate_reoptimised = cert.reoptimised;
-  r.stability_margin = r.mu_upper > 0 ? 1.0 / r.mu_upper : 0.0;
+  // The guaranteed box scaling rests on the certified peak (a grid peak may sit below mu
+  // between grid points); 0 when nothing is certified.
+  r.stability_margin = r.mu_upper_certified > 0 && std::isfinite(r.mu_upper_certified) ? 1.0 / r.mu_upper_certified : 0.0;
   r.worst_delta = PerParameter(lft, sw.at_peak.lower_detail.worst_delta);
   r.sensitivity = MuSensitivities(m, lft.structure, eps, opt);
   return r;

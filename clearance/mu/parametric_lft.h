@@ -56,7 +56,7 @@ struct ParametricMuReport {
   double mu_upper_certified = 0.0;
   int certificate_splits = 0;        ///< grid intervals bisected by the certificate (anchors added)
   int certificate_reoptimised = 0;   ///< anchors the certificate re-optimised
-  double stability_margin = 0.0;     ///< 1 / mu_upper: guaranteed box scaling
+  double stability_margin = 0.0;     ///< 1 / mu_upper_certified: guaranteed box scaling (0: none)
   std::vector<double> worst_delta;   ///< normalised worst-case parameters (det(I - M Delta) = 0)
 };
 

@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <complex>
+#include <functional>
+#include <limits>
 #include <stdexcept>
 
 #include "clearance/lti/freq_response.h"
@@ -221,11 +222,9 @@ double CertifiedMuUpperOnBand(const StateSpace& n, const std::vector<double>& gr
   const FrequencyResponder fr(n);
   const HinfOptions ho;
   int count = 0;
-  double cert = 0.0;
-  for (size_t i = 0; i + 1 < grid.size();) {
-    // D = diag(d, 1) balanced at the interval's centre: there sigma_max(D N D^-1) = mu.
-    const double wm = std::sqrt(grid[i] * grid[i + 1]);
-    const Eigen::MatrixXcd mm = fr.EvalJw(wm);
+  // D = diag(d, 1) balanced at w (there sigma_max(D N D^-1) = mu), as a scaled system.
+  auto balanced = [&](double w, double* d_out) {
+    const Eigen::MatrixXcd mm = fr.EvalJw(w);
     const double ab = std::abs(mm(0, 1)), ac = std::abs(mm(1, 0));
     const double d = ab > 0 && ac > 0 ? std::sqrt(ac / ab) : 1.0;
     StateSpace nd = n;
@@ -233,15 +232,36 @@ double CertifiedMuUpperOnBand(const StateSpace& n, const std::vector<double>& gr
     nd.d.row(0) *= d;
     nd.b.col(0) /= d;
     nd.d.col(0) /= d;
-    auto scaled_sigma = [&](double w) {
-      Eigen::MatrixXcd m = fr.EvalJw(w);
-      m.row(0) *= d;
-      m.col(0) /= d;
-      return SigmaMax2(m);
-    };
+    *d_out = d;
+    return nd;
+  };
+  auto scaled_sigma = [&](double w, double d) {
+    Eigen::MatrixXcd m = fr.EvalJw(w);
+    m.row(0) *= d;
+    m.col(0) /= d;
+    return SigmaMax2(m);
+  };
+  // The supremum bound of one interval: its own balanced D and the band H-infinity test; an
+  // interval whose test did not conclude (checked_level infinite) is halved, up to 8 levels,
+  // then +inf (not certified) rather than an unproven number.
+  std::function<double(double, double, int)> interval = [&](double a, double b, int depth) {
+    double d = 1.0;
+    const StateSpace nd = balanced(std::sqrt(a * b), &d);
+    const HinfResult h = HinfNormOnBand(nd, a, b, ho);
+    count += h.iterations;
+    if (std::isfinite(h.checked_level)) return h.checked_level;
+    if (depth >= 8) return std::numeric_limits<double>::infinity();
+    const double m = std::sqrt(a * b);
+    return std::max(interval(a, m, depth + 1), interval(m, b, depth + 1));
+  };
+  double cert = 0.0;
+  for (size_t i = 0; i + 1 < grid.size();) {
+    const double wm = std::sqrt(grid[i] * grid[i + 1]);
+    double d = 1.0;
+    const StateSpace nd = balanced(wm, &d);
     size_t next = i + 1;
     bool covered = false;
-    if (scaled_sigma(grid[i]) < target && scaled_sigma(wm) < target && !IsSingularValueOfFeedthrough(nd, target)) {
+    if (scaled_sigma(grid[i], d) < target && scaled_sigma(wm, d) < target && !IsSingularValueOfFeedthrough(nd, target)) {
       // sigma_max < target from grid[i] up to the first crossing of the level above it.
       const std::vector<double> cross = SingularValueCrossings(nd, target, ho);
       ++count;
@@ -252,17 +272,20 @@ double CertifiedMuUpperOnBand(const StateSpace& n, const std::vector<double>& gr
           break;
         }
       }
-      if (reach > grid[i + 1]) {
+      // Each grid point and interval centre claimed is checked below the level too (a crossing
+      // the eigenvalue test lost would show there); the claim stops before the first that is not.
+      while (next < grid.size() && grid[next] < reach && scaled_sigma(grid[next], d) < target &&
+             scaled_sigma(std::sqrt(grid[next - 1] * grid[next]), d) < target)
+        ++next;
+      --next;
+      if (next > i) {
         covered = true;
-        while (next + 1 < grid.size() && grid[next + 1] < reach) ++next;
         cert = std::max(cert, target);
+      } else {
+        next = i + 1;
       }
     }
-    if (!covered) {  // this interval alone: the supremum of sigma_max(D N D^-1) on it
-      const HinfResult h = HinfNormOnBand(nd, grid[i], grid[i + 1], ho);
-      count += h.iterations;
-      cert = std::max(cert, h.value * (1.0 + 2.0 * ho.rel_tol));
-    }
+    if (!covered) cert = std::max(cert, interval(grid[i], grid[i + 1], 0));
     i = next;
   }
   if (checks) *checks = count;
@@ -316,10 +339,13 @@ QtwRobustnessResult EvaluateQtwDesignPoint(const QtwPointInput& in) {
     constexpr int kExtra = 16;
     std::vector<double> fw, fl, fu;
     const double w0 = c.w_rad_s.front(), w1 = c.w_rad_s.back();
+    // (Beyond the sweep the targets may be out of reach for any admissible weight -- exact l is
+    // defined on the sweep only -- so the band there is at least 5 % wide: an empty band would
+    // weigh 1e6 and dictate the fit.)
     auto extra = [&](double w) {
       fw.push_back(w);
       fl.push_back(rel(w));
-      fu.push_back(band(fr0.EvalJw(w), fl.back()));
+      fu.push_back(std::max(band(fr0.EvalJw(w), fl.back()), 1.05 * fl.back()));
     };
     for (int i = kExtra; i >= 1; --i) extra(w0 * std::pow(100.0, -static_cast<double>(i) / kExtra));
     fw.insert(fw.end(), c.w_rad_s.begin(), c.w_rad_s.end());
@@ -410,16 +436,20 @@ QtwRobustnessResult EvaluateQtwDesignPoint(const QtwPointInput& in) {
   if (r.nominally_stable) {
     // J_RS and J_NP over all frequencies (Bruinsma-Steinbuch); the grid can only be below.
     const HinfResult hs = HinfNorm(Entry(n, 0, 0)), hn = HinfNorm(Entry(n, 1, 1));
+    // The norms' stability margin (poles left of -1e-12 ||A||_1) is the stricter test.
+    r.nominally_stable = hs.stable && hn.stable;
     constexpr double kSlack = 1e-6;
-    if (r.j_rs_grid > hs.value * (1 + kSlack) || r.j_np_grid > hn.value * (1 + kSlack))
+    if (r.nominally_stable && (r.j_rs_grid > hs.value * (1 + kSlack) || r.j_np_grid > hn.value * (1 + kSlack)))
       throw std::logic_error("EvaluateQtwDesignPoint: at point " + in.point + " a grid peak exceeds the H-infinity norm (J_RS " +
                              std::to_string(r.j_rs_grid) + " vs " + std::to_string(hs.value) + ", J_NP " +
                              std::to_string(r.j_np_grid) + " vs " + std::to_string(hn.value) + ")");
-    r.j_rs = hs.value;
-    r.j_rs_peak_rad_s = hs.peak_rad_s;
-    r.j_np = hn.value;
-    r.j_np_peak_rad_s = hn.peak_rad_s;
-    r.j_rp_certified = CertifiedMuUpperOnBand(n, c.w_rad_s, r.j_rp * (1.0 + 1e-4), &r.j_rp_certificate_checks);
+    if (r.nominally_stable) {
+      r.j_rs = hs.value;
+      r.j_rs_peak_rad_s = hs.peak_rad_s;
+      r.j_np = hn.value;
+      r.j_np_peak_rad_s = hn.peak_rad_s;
+      r.j_rp_certified = CertifiedMuUpperOnBand(n, c.w_rad_s, r.j_rp * (1.0 + 1e-4), &r.j_rp_certificate_checks);
+    }
   }
   if (in.sweep.lower_at_peak) {
     Eigen::MatrixXcd m = fr0.EvalJw(rpk.w_rad_s);

@@ -132,9 +132,11 @@ class MuStage final : public Method {
       w.Key("j_rp_exact_l_peak_rad_s").Number(r.j_rp_exact_l_peak_rad_s);
       w.Key("w_u_band_position").Number(r.w_u_band_position).Key("w_u_coverage").Number(r.w_u_coverage);
       w.Key("nominally_stable").Bool(r.nominally_stable).EndObject();
-      all_rs = all_rs && r.j_rs < 1;
-      all_np = all_np && r.j_np < 1;
-      all_rp = all_rp && r.j_rp < 1;
+      // Verdicts on certified figures only: an unstable N fails every criterion, J_RP passes
+      // on its certificate over the band (>= the attained j_rp).
+      all_rs = all_rs && r.nominally_stable && r.j_rs < 1;
+      all_np = all_np && r.nominally_stable && r.j_np < 1;
+      all_rp = all_rp && r.nominally_stable && r.j_rp_certified < 1;
       ++out.evaluations;
       ctx.sink.WriteMu(ctx.stage_id, recs);
       if (ctx.progress) ctx.progress(ctx.stage.name, k + 1 - first, end - first);

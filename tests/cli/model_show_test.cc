@@ -111,7 +111,7 @@ TEST(ModelShow, QtwRobustnessAgreesWithIndependentEvaluations) {
   EXPECT_LE(j_rs, j_rp * (1 + 1e-9));
   EXPECT_LE(j_np, j_rp * (1 + 1e-9));
   EXPECT_LE(rb["j_rp_lower"].get<double>(), j_rp * (1 + 1e-12));
-  EXPECT_EQ(rb["robust_performance"].get<bool>(), j_rp < 1.0);
+  EXPECT_EQ(rb["robust_performance"].get<bool>(), rb["j_rp_certified"].get<double>() < 1.0);
 }
 
 TEST(ModelShow, QtwRobustnessIsNullOutsideTheDesignPoints) {

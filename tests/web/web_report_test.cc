@@ -236,7 +236,10 @@ TEST_F(ReportViews, TheMuStudyIsTabulatedAsSeed002Table14) {
         const double base = (w[2] == '1' ? 0.5 : 0.0) + (sched[0] == 'B' ? 0.25 : 0.0) + (pt[0] == '7' ? 0.1 : 0.0);
         points.push_back({{"point", pt}, {"schedule", sched}, {"weights", w}, {"j_rs", 0.5 + base}, {"j_np", 0.3 + base},
                           {"j_rp", 0.8 + base}, {"j_rp_lower", 0.79 + base}, {"nominally_stable", true}});
-        if (sched[0] == 'A') points.back()["j_rs_exact_l"] = 0.45 + base;  // B: a stage stored before issue 16
+        if (sched[0] == 'A') {  // B: a stage stored before issue 16
+          points.back()["j_rs_exact_l"] = 0.45 + base;
+          points.back()["j_rp_certified"] = 0.8005 + base;
+        }
       }
   const json stage = {{"id", 99}, {"index", 0}, {"name", "robustness"}, {"method", "mu"}, {"status", "completed"},
                       {"parameters", json::array()}, {"criteria", {"j_rs", "j_np", "j_rp"}}, {"settings", json::object()},
@@ -247,9 +250,12 @@ TEST_F(ReportViews, TheMuStudyIsTabulatedAsSeed002Table14) {
   EXPECT_EQ(Count(v, "<table class=\"mu-table\""), 2u);
   EXPECT_NE(v.find("data-weights=\"WP1\""), std::string::npos);
   EXPECT_EQ(Count(v, "<th colspan=\"3\">A</th>"), 2u);
-  EXPECT_EQ(Count(v, "<th>J_RP [lower] <span class=\"muted\">(exact l)</span></th>"), 4u);
+  EXPECT_EQ(Count(v, "<th>J_RP [lower, certified] <span class=\"muted\">(exact l)</span></th>"), 4u);
   // The exact-l J_RS beside the fitted one where stored (4 schedule-A cells), nothing elsewhere.
   EXPECT_EQ(Count(v, "class=\"muted exact-l\""), 4u);
+  // The J_RP certificate beside the lower bound where stored: WP0 / A / CLEAN 0.8005.
+  EXPECT_EQ(Count(v, ", ≤ "), 4u);
+  EXPECT_NE(v.find("[0.79, ≤ 0.8005]"), std::string::npos);
   // WP1 / A / 70: J_RS 0.5 + 0.6 = 1.1, exact l 1.05: both marked.
   EXPECT_NE(v.find("<td><b class=\"over\">1.1</b> <span class=\"muted exact-l\">(<b class=\"over\">1.05</b>)</span></td>"), std::string::npos);
   EXPECT_EQ(Count(v, "class=\"mu-point\""), 8u);

@@ -1,6 +1,7 @@
 #include "clearance/lti/hinf.h"
 
 #include <cmath>
+#include <complex>
 #include <utility>
 #include <vector>
 
@@ -177,18 +178,31 @@ TEST(HinfNormOnBand, EqualsTheSupremumOfADenseGridOnTheBand) {
 }
 
 TEST(HinfNorm, ANormJustAboveTheFeedthroughIsFoundAwayFromThePoles) {
-  // D + c * bandpass(w0): |G(j w0)| = D + c, 0.4 % above D, at a frequency that no pole of the
-  // cascade with a slow and a fast lag suggests (Bruinsma-Steinbuch's start): starting from D,
-  // H((1 + 2 tol) D) is nearly singular; the coarse start grid and the final polish find it.
-  const double d = 0.5755, c = 0.0023, w0 = 29.0, z = 0.9;
-  Eigen::MatrixXd a(2, 2), b(2, 1), cc(1, 2);
-  a << 0, 1, -w0 * w0, -2 * z * w0;
-  b << 0, 1;
-  cc << 0, c * 2 * z * w0;
-  const StateSpace bp = Ss(a, b, cc, Eigen::MatrixXd::Constant(1, 1, d));
-  const HinfResult r = HinfNorm(bp);
+  // d + c (a + b) s / ((s + a)(s + b)): the fraction is 1 at w = sqrt(a b) = 28.98 rad/s, so the
+  // norm is d + c (0.4 % above d = sigma_max(D)) there, far from the poles' frequencies 2 and 420
+  // that Bruinsma-Steinbuch's start tries: from gamma ~ d, H((1 + 2 tol) gamma) is nearly
+  // singular; the start grid and the final polish must find the peak.
+  const double d = 0.5755, c = 0.0023, a = 2.0, b = 420.0;
+  Eigen::MatrixXd am(2, 2), bm(2, 1), cm(1, 2);
+  am << 0, 1, -a * b, -(a + b);
+  bm << 0, 1;
+  cm << 0, c * (a + b);
+  const StateSpace g = Ss(am, bm, cm, Eigen::MatrixXd::Constant(1, 1, d));
+  const HinfResult r = HinfNorm(g);
   EXPECT_NEAR(r.value, d + c, 1e-6 * (d + c));
-  EXPECT_NEAR(r.peak_rad_s, w0, 1e-2 * w0);
+  EXPECT_NEAR(r.peak_rad_s, std::sqrt(a * b), 1e-2 * std::sqrt(a * b));
+  EXPECT_GE(r.checked_level, d + c);  // the level the Hamiltonian test cleared bounds the norm
+  EXPECT_LE(r.checked_level, (d + c) * (1 + 1e-6));
+  // On a band around the peak, and on one that excludes it (sup at its upper end, 10 rad/s).
+  const HinfResult on = HinfNormOnBand(g, 5.0, 100.0);
+  EXPECT_NEAR(on.value, d + c, 1e-6 * (d + c));
+  EXPECT_GE(on.checked_level, d + c);
+  const HinfResult off = HinfNormOnBand(g, 0.1, 10.0);
+  const double at10 = std::abs(d + c * (a + b) * std::complex<double>(0, 10) /
+                                        ((std::complex<double>(a, 10)) * std::complex<double>(b, 10)));
+  EXPECT_NEAR(off.value, at10, 1e-6 * at10);
+  EXPECT_NEAR(off.peak_rad_s, 10.0, 1e-9);
+  EXPECT_GE(off.checked_level, at10);
 }
 
 }  // namespace

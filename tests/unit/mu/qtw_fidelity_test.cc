@@ -39,11 +39,30 @@ double DenseSup(const std::function<double(double)>& f, double at_infinity) {
     double a = std::log(arg) - 1e-3, b = std::log(arg) + 1e-3;
     for (int i = 0; i < 60; ++i) {
       const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
-      (f(std::exp(x1)) >= f(std::exp(x2)) ? b : a) = f(std::exp(x1)) >= f(std::exp(x2)) ? x2 : x1;
+      if (f(std::exp(x1)) >= f(std::exp(x2))) b = x2;
+      else a = x1;
     }
     best = std::max(best, f(std::exp(0.5 * (a + b))));
   }
   return best;
+}
+
+// The same on [w0, w1] only (the J_RP certificate's band).
+double DenseSupOnBand(const std::function<double(double)>& f, double w0, double w1) {
+  double best = 0.0, arg = w0;
+  for (int i = 0; i < 40000; ++i) {
+    const double w = w0 * std::pow(w1 / w0, i / 39999.0);
+    const double v = f(w);
+    if (v > best) best = v, arg = w;
+  }
+  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  double a = std::max(std::log(arg) - 1e-3, std::log(w0)), b = std::min(std::log(arg) + 1e-3, std::log(w1));
+  for (int i = 0; i < 60; ++i) {
+    const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
+    if (f(std::exp(x1)) >= f(std::exp(x2))) b = x2;
+    else a = x1;
+  }
+  return std::max(best, f(std::exp(0.5 * (a + b))));
 }
 
 struct Case {
@@ -113,6 +132,24 @@ TEST(QtwFidelity, TheBandFitIsAdmissibleTightAndCertifiedAtAll48Cases) {
     }
     EXPECT_GE(r.j_rp_certified, r.j_rp);
     EXPECT_LE(r.j_rp_certified, r.j_rp * 1.01);
+    // ... and above an independent sup of mu over the band: 40 000 frequencies (mu of two complex
+    // scalar blocks in closed form) and a golden-section refinement around the largest.
+    const double mu_sup = DenseSupOnBand(
+        [&](double w) {
+          const Eigen::MatrixXcd m = n0.EvalJw(w);
+          const double wu = r.w_u.Magnitude(w);
+          return MuTwoComplexScalars(wu * m(0, 0), wu * m(0, 1), m(1, 0), m(1, 1));
+        },
+        w0, w1);
+    EXPECT_GE(r.j_rp_certified, mu_sup);
+    EXPECT_NEAR(r.j_rp, mu_sup, 1e-6 * mu_sup);
+    // A target below the peak forces every interval near it through the per-interval band
+    // bound (HinfNormOnBand with its own D): still a valid bound, and tight.
+    if (c.schedule == "A" && c.weights == "WP0") {
+      const double forced = CertifiedMuUpperOnBand(QtwClosedLoop(in, r.w_u), r.curves.w_rad_s, 0.9 * r.j_rp);
+      EXPECT_GE(forced, mu_sup);
+      EXPECT_LE(forced, mu_sup * 1.01);
+    }
     EXPECT_LE(r.j_rp_lower, r.j_rp);
   }
   std::printf("worst J_RS / J_RS(exact l) %.4f, J_RP / J_RP(exact l) %.4f\n", worst_rs, worst_rp);
