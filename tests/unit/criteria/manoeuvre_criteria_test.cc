@@ -267,5 +267,42 @@ TEST(ManoeuvreParse, criteria_entries_need_a_requirement) {
   EXPECT_TRUE(ok->judges(ManoeuvreKind::kSweep));
 }
 
+// weighted_sensitivity on a loop whose ||W_S S||_inf sits just above sigma_max(D): S = 1 +
+// c (a + b) s / ((s + a)(s + b)) peaks at 1 + c at w = sqrt(a b) = 29 rad/s, far from its poles;
+// with W_S = 0.998 the true norm is 0.998 (1 + c) = 1.002 > 1: the criterion must fail. This is
+// the regime of issue 16's HinfNorm fix (a norm just above sigma_max(D) = 0.998, which would read
+// as a pass); this small case the old iteration also got right -- the 13-state QTW N11 it got
+// wrong is checked in test_mu_qtw_fidelity. (The criterion had no test before.)
+TEST(WeightedSensitivity, ANormJustAboveTheFeedthroughFailsTheCriterion) {
+  const double c = 0.004, a = 2.0, b = 420.0, k = 0.998;
+  models::ClosedLoop loop;
+  StateSpace& g = loop.system;
+  g.a.resize(2, 2);
+  g.a << 0, 1, -a * b, -(a + b);
+  g.b.resize(2, 1);
+  g.b << 0, 1;
+  g.c.resize(1, 2);
+  g.c << 0, c * (a + b);
+  g.d = Eigen::MatrixXd::Ones(1, 1);
+  g.input_names = {"theta_cmd"};
+  g.output_names = {"e_theta"};
+  g.Validate();
+  StateSpace w;
+  w.a = Eigen::MatrixXd::Zero(0, 0);
+  w.b = Eigen::MatrixXd::Zero(0, 1);
+  w.c = Eigen::MatrixXd::Zero(1, 0);
+  w.d = Eigen::MatrixXd::Constant(1, 1, k);
+  w.Validate();
+  const CriterionPtr crit = MakeWeightedSensitivityCriterion("ws", "", w);
+  LoopPoint p;
+  p.loop = &loop;
+  p.poles = Eigen::EigenSolver<Eigen::MatrixXd>(g.a).eigenvalues();
+  p.command_input = "theta_cmd";
+  p.error_output = "e_theta";
+  const CriterionVerdict v = crit->Evaluate(p);
+  EXPECT_FALSE(v.pass);
+  EXPECT_NEAR(v.margin, 1.0 - k * (1.0 + c), 1e-6);
+}
+
 }  // namespace
 }  // namespace clearance

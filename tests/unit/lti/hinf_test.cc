@@ -181,7 +181,8 @@ TEST(HinfNorm, ANormJustAboveTheFeedthroughIsFoundAwayFromThePoles) {
   // d + c (a + b) s / ((s + a)(s + b)): the fraction is 1 at w = sqrt(a b) = 28.98 rad/s, so the
   // norm is d + c (0.4 % above d = sigma_max(D)) there, far from the poles' frequencies 2 and 420
   // that Bruinsma-Steinbuch's start tries: from gamma ~ d, H((1 + 2 tol) gamma) is nearly
-  // singular; the start grid and the final polish must find the peak.
+  // singular. (This 2-state case the pre-issue-16 iteration also solved; the 13-state QTW N11 it
+  // returned 0.7 % low is checked in test_mu_qtw_fidelity against a 40 000-point scan.)
   const double d = 0.5755, c = 0.0023, a = 2.0, b = 420.0;
   Eigen::MatrixXd am(2, 2), bm(2, 1), cm(1, 2);
   am << 0, 1, -a * b, -(a + b);
