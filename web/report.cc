@@ -286,10 +286,15 @@ std::vector<VerdictLine> StageVerdicts(DataSource& data, const json& campaign, c
         double worst = -std::numeric_limits<double>::infinity();
         for (const json& point : At(summary, "points")) {
           const json p = ObjectOr(point);
-          const double v = Num(p, c.c_str());
-          if (!std::isfinite(v)) continue;
+          // J_RP is judged on its certificate over the band where the stage stored one (issue
+          // 16), as the stage's own criteria are; a point without a finite figure, or whose loop
+          // is not stable, is not below 1 (never skipped).
+          const bool cert = c == "j_rp" && p.contains("j_rp_certified");
+          const double v = Num(p, cert ? "j_rp_certified" : c.c_str());
+          if (!p.contains(c)) continue;
           ++n;
-          if (v < 1) ++below;
+          if (std::isfinite(v) && v < 1 && B(p, "nominally_stable", true)) ++below;
+          if (!std::isfinite(v)) continue;
           if (v > worst) {
             worst = v;
             l.where = "point " + Fmt(p.value("point", json())) + ", " + Fmt(p.value("schedule", json())) + ", " +
@@ -305,10 +310,16 @@ std::vector<VerdictLine> StageVerdicts(DataSource& data, const json& campaign, c
       }
     } else {
       VerdictLine l = line(At(stage, "criteria").empty() ? "mu" : Idx(At(stage, "criteria"), 0).get<std::string>());
-      const double up = Num(summary, "mu_upper"), lo = Num(summary, "mu_lower");
-      l.result = "mu peak " + Fmt(up) + " at " + Fmt(Num(summary, "peak_rad_s")) + " rad/s; stability margin " +
+      // The verdict rests on the upper bound certified over the whole band when the stage has one
+      // (issue 16; stages stored before it: the grid peak's upper bound).
+      const double grid_up = Num(summary, "mu_upper"), lo = Num(summary, "mu_lower");
+      const bool has_cert = summary.is_object() && summary.contains("mu_upper_certified");
+      const double up = has_cert ? Num(summary, "mu_upper_certified") : grid_up;
+      l.result = "mu peak " + Fmt(grid_up) + " at " + Fmt(Num(summary, "peak_rad_s")) + " rad/s; stability margin " +
                  Fmt(Num(summary, "stability_margin"));
-      l.interval = "[" + Fmt(lo) + ", " + Fmt(up) + "] (lower, upper bound)";
+      l.interval = "[" + Fmt(lo) + ", " + Fmt(grid_up) + "] (lower, upper bound)" +
+                   (has_cert ? std::isfinite(up) ? "; <= " + Fmt(up) + " at every frequency of the band" : "; not certified"
+                             : std::string());
       if (std::isfinite(up)) l.worst_margin = 1.0 - up;
       l.where = "gain " + Fmt(summary.value("gain", json()));
       finish(std::move(l), std::isfinite(up) && up < 1, !std::isfinite(up));

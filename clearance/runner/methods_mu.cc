@@ -177,7 +177,8 @@ class MuStage final : public Method {
     ctx.sink.WriteMu(ctx.stage_id, recs);
     out.summary_json = w.str();
     out.evaluations = 1;
-    out.criteria_pass = {{"mu", rep.mu_upper < 1.0}};
+    // Robust stability over the whole box needs mu < 1 at every frequency: the certificate.
+    out.criteria_pass = {{"mu", rep.mu_upper_certified < 1.0}};
     return out;
   }
 

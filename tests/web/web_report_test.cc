@@ -272,6 +272,45 @@ TEST_F(ReportViews, TheMuStudyIsTabulatedAsSeed002Table14) {
   EXPECT_DOUBLE_EQ(*lines[2].worst_margin, 1.0 - (0.8 + 0.5 + 0.25 + 0.1));
 }
 
+TEST_F(ReportViews, MuVerdictsRestOnTheCertifiedFigures) {
+  // QTW: J_RP 0.99 at both points, but the second one's certificate over the band is 1.002 (a peak
+  // between grid points) and a third point is unstable: J_RP is cleared at 1 of 3.
+  json points = json::array();
+  points.push_back({{"point", "70"}, {"schedule", "A"}, {"weights", "WP0"}, {"j_rs", 0.5}, {"j_np", 0.3}, {"j_rp", 0.99},
+                    {"j_rp_lower", 0.99}, {"j_rp_certified", 0.9905}, {"nominally_stable", true}});
+  points.push_back({{"point", "50"}, {"schedule", "A"}, {"weights", "WP0"}, {"j_rs", 0.5}, {"j_np", 0.3}, {"j_rp", 0.99},
+                    {"j_rp_lower", 0.99}, {"j_rp_certified", 1.002}, {"nominally_stable", true}});
+  points.push_back({{"point", "30"}, {"schedule", "A"}, {"weights", "WP0"}, {"j_rs", 0.5}, {"j_np", 0.3}, {"j_rp", 0.9},
+                    {"j_rp_lower", 0.9}, {"j_rp_certified", nullptr}, {"nominally_stable", false}});
+  json stage = {{"id", 98}, {"index", 0}, {"name", "robustness"}, {"method", "mu"}, {"status", "completed"},
+                {"parameters", json::array()}, {"criteria", {"j_rs", "j_np", "j_rp"}}, {"settings", json::object()},
+                {"counts", {{"samples", 0}, {"boxes", 0}, {"probabilities", 0}, {"mu_points", 0}, {"hil_runs", 0},
+                            {"failing_samples", 0}}},
+                {"summary", {{"points", points}}}};
+  auto lines = StageVerdicts(*data_, campaign_, stage);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0].result.rfind("peak < 1 at 2 of 3", 0), 0u) << lines[0].result;  // J_RS: unstable 30 fails
+  EXPECT_EQ(lines[2].result.rfind("peak < 1 at 1 of 3", 0), 0u) << lines[2].result;
+  EXPECT_EQ(lines[2].status, "not cleared");
+  EXPECT_DOUBLE_EQ(*lines[2].worst_margin, 1.0 - 1.002);
+  // Parametric (MH1000): grid peak 0.9 < 1 but certified 1.02 -> not cleared; an older stage
+  // without the certificate is judged on its grid peak; a null certificate is undetermined.
+  json par = {{"gain", "K4"}, {"parameters", json::array()}, {"sensitivity", json::array()}, {"mu_upper", 0.9},
+              {"mu_lower", 0.89}, {"peak_rad_s", 1.7}, {"stability_margin", 1 / 1.02}, {"mu_upper_certified", 1.02}};
+  stage["criteria"] = {"mu"};
+  stage["summary"] = par;
+  lines = StageVerdicts(*data_, campaign_, stage);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0].status, "not cleared");
+  EXPECT_NE(lines[0].interval.find("<= 1.02 at every frequency of the band"), std::string::npos) << lines[0].interval;
+  par.erase("mu_upper_certified");
+  stage["summary"] = par;
+  EXPECT_EQ(StageVerdicts(*data_, campaign_, stage)[0].status, "cleared");
+  par["mu_upper_certified"] = nullptr;
+  stage["summary"] = par;
+  EXPECT_EQ(StageVerdicts(*data_, campaign_, stage)[0].status, "undetermined");
+}
+
 TEST_F(ReportViews, GridVerdictCountsTheClearedNodesAndFindsTheWorstOne) {
   // The fixture's grid: margin 4.5 - a - b on a in 0..4, b in 0..3; cleared iff a + b < 4.5.
   int cleared = 0;
