@@ -202,16 +202,6 @@ double LargestRowScale(const Eigen::MatrixXcd& n0, double gamma, double c_lo) {
   return std::exp(lo);
 }
 
-StateSpace Entry(const StateSpace& g, int out, int in) {
-  StateSpace s;
-  s.a = g.a;
-  s.b = g.b.col(in);
-  s.c = g.c.row(out);
-  s.d = g.d.block(out, in, 1, 1);
-  s.Validate();
-  return s;
-}
-
 double SigmaMax2(const Eigen::MatrixXcd& m) { return Eigen::JacobiSVD<Eigen::MatrixXcd>(m).singularValues()(0); }
 
 }  // namespace
@@ -435,7 +425,7 @@ QtwRobustnessResult EvaluateQtwDesignPoint(const QtwPointInput& in) {
   r.j_rp_certified = std::numeric_limits<double>::infinity();
   if (r.nominally_stable) {
     // J_RS and J_NP over all frequencies (Bruinsma-Steinbuch); the grid can only be below.
-    const HinfResult hs = HinfNorm(Entry(n, 0, 0)), hn = HinfNorm(Entry(n, 1, 1));
+    const HinfResult hs = HinfNorm(SelectChannels(n, {0}, {0})), hn = HinfNorm(SelectChannels(n, {1}, {1}));
     // The norms' stability margin (poles left of -1e-12 ||A||_1) is the stricter test.
     r.nominally_stable = hs.stable && hn.stable;
     constexpr double kSlack = 1e-6;

@@ -24,19 +24,19 @@
 namespace clearance::mu {
 namespace {
 
-// The sup over all frequencies of |W_U(jw)| |N0_11(jw)| (or |N0_22|), found independently of
-// HinfNorm: 40 000 log-spaced points over 10 decades around the sweep, w -> inf, and a
-// golden-section refinement around the best point.
-double DenseSup(const std::function<double(double)>& f, double at_infinity) {
+// The sup of f over [w0, w1] (and its value at w -> inf, at_infinity), found independently of
+// HinfNorm and the certificates: 40 000 log-spaced points and a golden-section refinement
+// around the best one, kept inside the range.
+double DenseSup(const std::function<double(double)>& f, double w0, double w1, double at_infinity = 0.0) {
   double best = at_infinity, arg = 0.0;
   for (int i = 0; i < 40000; ++i) {
-    const double w = 1e-6 * std::pow(1e10, i / 39999.0);
+    const double w = w0 * std::pow(w1 / w0, i / 39999.0);
     const double v = f(w);
     if (v > best) best = v, arg = w;
   }
   if (arg > 0.0) {
     const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
-    double a = std::log(arg) - 1e-3, b = std::log(arg) + 1e-3;
+    double a = std::max(std::log(arg) - 1e-3, std::log(w0)), b = std::min(std::log(arg) + 1e-3, std::log(w1));
     for (int i = 0; i < 60; ++i) {
       const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
       if (f(std::exp(x1)) >= f(std::exp(x2))) b = x2;
@@ -45,24 +45,6 @@ double DenseSup(const std::function<double(double)>& f, double at_infinity) {
     best = std::max(best, f(std::exp(0.5 * (a + b))));
   }
   return best;
-}
-
-// The same on [w0, w1] only (the J_RP certificate's band).
-double DenseSupOnBand(const std::function<double(double)>& f, double w0, double w1) {
-  double best = 0.0, arg = w0;
-  for (int i = 0; i < 40000; ++i) {
-    const double w = w0 * std::pow(w1 / w0, i / 39999.0);
-    const double v = f(w);
-    if (v > best) best = v, arg = w;
-  }
-  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
-  double a = std::max(std::log(arg) - 1e-3, std::log(w0)), b = std::min(std::log(arg) + 1e-3, std::log(w1));
-  for (int i = 0; i < 60; ++i) {
-    const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
-    if (f(std::exp(x1)) >= f(std::exp(x2))) b = x2;
-    else a = x1;
-  }
-  return std::max(best, f(std::exp(0.5 * (a + b))));
 }
 
 struct Case {
@@ -112,9 +94,10 @@ TEST(QtwFidelity, TheBandFitIsAdmissibleTightAndCertifiedAtAll48Cases) {
     // Certified J_RS, J_NP: the H-infinity norms, against an independent dense sup.
     const FrequencyResponder n0(QtwClosedLoop(in, ZpkWeight{}));
     const Eigen::MatrixXcd n0_inf = n0.EvalJw(1e9);
-    const double rs = DenseSup([&](double w) { return r.w_u.Magnitude(w) * std::abs(n0.EvalJw(w)(0, 0)); },
-                               r.w_u.gain * std::abs(n0_inf(0, 0)));
-    const double np = DenseSup([&](double w) { return std::abs(n0.EvalJw(w)(1, 1)); }, std::abs(n0_inf(1, 1)));
+    // (10 decades around the sweep, and w -> inf.)
+    const double rs = DenseSup([&](double w) { return r.w_u.Magnitude(w) * std::abs(n0.EvalJw(w)(0, 0)); }, 1e-6,
+                               1e4, r.w_u.gain * std::abs(n0_inf(0, 0)));
+    const double np = DenseSup([&](double w) { return std::abs(n0.EvalJw(w)(1, 1)); }, 1e-6, 1e4, std::abs(n0_inf(1, 1)));
     EXPECT_NEAR(r.j_rs, rs, 1e-6 * rs);
     EXPECT_NEAR(r.j_np, np, 1e-6 * np);
     EXPECT_GE(r.j_rs * (1 + 1e-6), r.j_rs_grid);
@@ -134,7 +117,7 @@ TEST(QtwFidelity, TheBandFitIsAdmissibleTightAndCertifiedAtAll48Cases) {
     EXPECT_LE(r.j_rp_certified, r.j_rp * 1.01);
     // ... and above an independent sup of mu over the band: 40 000 frequencies (mu of two complex
     // scalar blocks in closed form) and a golden-section refinement around the largest.
-    const double mu_sup = DenseSupOnBand(
+    const double mu_sup = DenseSup(
         [&](double w) {
           const Eigen::MatrixXcd m = n0.EvalJw(w);
           const double wu = r.w_u.Magnitude(w);
