@@ -8,6 +8,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
+#include <optional>
 #include <string>
 
 #include "rig/rig_types.h"
@@ -115,6 +117,48 @@ class NodeLifecycle {
   uint32_t fault_code_ = 0;
   bool configured_ = false;
   uint64_t run_id_ = 0;
+};
+
+/// Renews a node's participant when discovery stays one-sided (port.StatusUnheard() for
+/// kHold): a driver's configuration writer is matched, so the node hears the driver, but the
+/// driver does not hear the node. Seen on the namespace lab (tests/lab, case linkdown, 1 in ~8
+/// runs, 2026-12-25): after the flight computer's link was down ~4 s, the Fast DDS 2.9
+/// discovery server (lease 20 s) had dropped rig-scas (lease 2 s) and, when the link came
+/// back, relearned its readers but not its writers; the SCAS (which never dropped the server)
+/// did not announce them again, so no driver participant, however often renewed, got its
+/// status. A new participant is discovered afresh. Checked only between runs; at most once
+/// per kBackoff.
+class NodeDiscoveryWatch {
+ public:
+  static constexpr std::chrono::seconds kHold{3};
+  static constexpr std::chrono::seconds kBackoff{10};
+  /// True when the node should renew now (`unheard` held for kHold, last renewal kBackoff ago).
+  bool Due(bool unheard) { return Due(unheard, std::chrono::steady_clock::now()); }
+  bool Due(bool unheard, std::chrono::steady_clock::time_point now) {
+    if (!unheard) {
+      unheard_since_.reset();
+      return false;
+    }
+    if (!unheard_since_) unheard_since_ = now;
+    if (now - *unheard_since_ < kHold || (renewed_ && now - *renewed_ < kBackoff)) return false;
+    renewed_ = now;
+    unheard_since_.reset();
+    return true;
+  }
+  /// Renews `port` (a PlantPort or ScasPort) when Due, saying so on stderr; true when it did.
+  template <class Port>
+  bool RenewIfUnheard(Port& port, const std::string& node_name) {
+    if (!Due(port.StatusUnheard())) return false;
+    std::fprintf(stderr,
+                 "%s: a driver's configuration writer is matched but no reader of this node's status, for %lld s: "
+                 "renewing the DDS participant (one-sided discovery after a link outage)\n",
+                 node_name.c_str(), static_cast<long long>(kHold.count()));
+    port.Renew();
+    return true;
+  }
+
+ private:
+  std::optional<std::chrono::steady_clock::time_point> unheard_since_, renewed_;
 };
 
 /// The outer loop both node programs run, written once: until `stop`, SHUTDOWN (`Poll()`

@@ -47,6 +47,7 @@ int PlantNode::Run() {
 }
 
 bool PlantNode::Poll() {
+  if (discovery_.RenewIfUnheard(bus_, opt_.name)) PublishStatus(nullptr);  // between runs: Fly() returns only at a run's end
   RunConfig c;
   try {
     while (bus_.Take(c)) {
@@ -107,6 +108,7 @@ void PlantNode::Fly() {
   const int slack_before = lockstep ? -1 : prctl(PR_GET_TIMERSLACK, 0, 0, 0, 0);
   if (slack_before >= 0) prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
   const uint64_t run = plant_.config().run_id;
+  last_pilot_ = PilotSample{};
   bus_.BeginTrace(run);
   uint64_t last_frame_step = 0, last_answer_step = 0;  // real time: the tail of the trace
   // Real time: request the actuator deadline at kDeadlinePeriods frame periods + 1 ms (the SCAS offers
@@ -171,6 +173,7 @@ void PlantNode::Fly() {
     if (changed) {
       pilot.timestamp_ns = MonotonicNs();
       if (bus_.Publish(pilot)) bus_.Trace(pilot);
+      last_pilot_ = pilot;
       if (!DeliverTrace(lockstep, code, msg)) break;
     }
     SensorSample s;
@@ -306,6 +309,7 @@ bool PlantNode::DeliverTrace(bool wait, uint32_t& code, std::string& msg) {
 bool PlantNode::AwaitAnswer(uint64_t run, uint64_t step, ActuatorSample& answer, bool& interrupted) {
   const auto t0 = Clock::now();
   const auto deadline = t0 + opt_.step_timeout;
+  auto repeated = t0;
   for (;;) {
     ActuatorSample a;
     while (bus_.Take(a)) {
@@ -325,6 +329,15 @@ bool PlantNode::AwaitAnswer(uint64_t run, uint64_t step, ActuatorSample& answer,
         return false;
       }
       MaybeStatus();
+      // ICD A2: the pilot command the frame names, written again every 100 ms (an identical
+      // copy, not traced twice). The matched wait at START counts the readers of a SCAS killed
+      // a moment before (matched until its lease ends), so the run's first command could go out
+      // before the new SCAS's pilot reader was matched: it waited for it and faulted "pilot
+      // command missing" (interop_conformance on a loaded host, 2026-12-25).
+      if (Clock::now() - repeated > std::chrono::milliseconds(100) && last_pilot_.run_id == run) {
+        bus_.Publish(last_pilot_);
+        repeated = Clock::now();
+      }
     }
     if (Clock::now() - t0 > std::chrono::milliseconds(600) && bus_.AliveActuatorWriters() == 0) {
       return false;  // liveliness lost (lease 0.5 s): no need to wait the whole timeout

@@ -54,8 +54,10 @@ class PlantNode {
   LoopStats stats_;
   StatusSample status_;
   NodeLifecycle life_;
+  NodeDiscoveryWatch discovery_;  // renews the participant when a driver cannot hear this node
   bool shutdown_ = false;
   Clock::time_point last_status_{}, last_activity_{};
+  PilotSample last_pilot_{};  // the run's last pilot command written (lockstep: repeated while an answer is late)
 };
 
 }  // namespace clearrig::rig

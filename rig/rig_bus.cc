@@ -18,9 +18,14 @@ DdsNodeOptions WithSecurityRole(DdsNodeOptions o, BusRole role) {
 }  // namespace
 
 RigBus::RigBus(const DdsNodeOptions& options, BusRole role)
-    : node_(std::make_unique<DdsNode>(WithSecurityRole(options, role))), config_msg_(std::make_unique<idl::PlantConfig>()) {
+    : options_(WithSecurityRole(options, role)), role_(role), config_msg_(std::make_unique<idl::PlantConfig>()) {
+  Open();
+}
+
+void RigBus::Open() {
+  node_ = std::make_unique<DdsNode>(options_);
   auto& n = *node_;
-  switch (role) {
+  switch (role_) {
     case BusRole::kPlant:
       config_r_ = n.MakeReader<idl::PlantConfig>();
       control_r_ = n.MakeReader<idl::RunControl>();
@@ -53,7 +58,17 @@ RigBus::RigBus(const DdsNodeOptions& options, BusRole role)
   }
 }
 
-RigBus::~RigBus() {
+RigBus::~RigBus() { Close(); }
+
+void RigBus::Renew() {
+  Close();
+  actuator_deadline_ = std::chrono::nanoseconds(0);
+  Open();
+}
+
+bool RigBus::StatusUnheard() const { return config_r_ && status_w_ && config_r_->matched() > 0 && status_w_->matched() == 0; }
+
+void RigBus::Close() {
   config_w_.reset();
   control_w_.reset();
   sensors_w_.reset();

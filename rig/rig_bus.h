@@ -100,6 +100,10 @@ class RigBus final : public PlantPort, public ScasPort {
   /// actuators. SCAS: the plant on actuators, plant writers on sensors and pilot.
   /// Returns false on timeout or as soon as `*stop` is set.
   bool WaitMatched(std::chrono::milliseconds timeout, const std::atomic<bool>* stop = nullptr) override;
+  /// Plant, SCAS: a clearrig/config writer matched, no clearrig/status reader (PlantPort).
+  bool StatusUnheard() const override;
+  /// A new participant with the role's endpoints (same options); between runs only.
+  void Renew() override;
   /// The participant node.
   DdsNode& node() { return *node_; }
   /// Plant, fault injection (rig-plant --inject-trace-drop): trace block `block` of each of the
@@ -108,9 +112,13 @@ class RigBus final : public PlantPort, public ScasPort {
   void InjectTraceDrop(const TraceDropInjection& drop) { trace_drop_ = drop; }
 
  private:
+  void Open();   // the participant and the role's endpoints
+  void Close();  // every endpoint, then the participant
   bool WriteTrace();  // writes the block being filled; starts the next when it was accepted
   bool TraceFull() const;
 
+  DdsNodeOptions options_;
+  BusRole role_;
   std::unique_ptr<DdsNode> node_;
   std::unique_ptr<Writer<idl::PlantConfig>> config_w_;
   std::unique_ptr<Writer<idl::RunControl>> control_w_;

@@ -32,6 +32,13 @@ class PlantPort {
   /// Waits until the SCAS and the driver are matched (frames written earlier would be lost);
   /// false on timeout or once `*stop` is set.
   virtual bool WaitMatched(std::chrono::milliseconds timeout, const std::atomic<bool>* stop) = 0;
+  /// True while a writer of clearrig/config is matched but no reader of this node's
+  /// clearrig/status: a driver on the domain cannot hear this node (one-sided discovery, as a
+  /// discovery server leaves it after a link outage: docs/lab.md). In-process: never.
+  virtual bool StatusUnheard() const { return false; }
+  /// Replaces the DDS participant and every endpoint by new ones, so that discovery starts
+  /// afresh (NodeDiscoveryWatch). Not real-time safe; never during a run. In-process: nothing.
+  virtual void Renew() {}
 
   /// Publishes a pilot command / a sensor frame; false when refused or non-finite.
   virtual bool Publish(const PilotSample& p) = 0;
@@ -94,6 +101,9 @@ class ScasPort {
   virtual bool Take(ControlMsg& c) = 0;
   /// Waits until the plant is matched both ways; false on timeout or once `*stop` is set.
   virtual bool WaitMatched(std::chrono::milliseconds timeout, const std::atomic<bool>* stop) = 0;
+  /// As PlantPort::StatusUnheard and PlantPort::Renew.
+  virtual bool StatusUnheard() const { return false; }
+  virtual void Renew() {}
   /// Offers the actuator deadline `period` (<= 0: infinite); false when refused.
   virtual bool SetActuatorDeadline(std::chrono::nanoseconds period) = 0;
   /// Asserts the liveliness of the actuator writer.

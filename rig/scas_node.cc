@@ -20,6 +20,10 @@ int ScasNode::Run() {
 }
 
 bool ScasNode::Poll() {
+  if (life_.state() != NodeState::kRunning && discovery_.RenewIfUnheard(bus_, opt_.name)) {
+    answer_matched_ = false;  // new endpoints: the plant's actuator reader is matched afresh
+    PublishStatus();
+  }
   const auto now = Clock::now();
   if (now - last_liveliness_ > std::chrono::milliseconds(100)) {
     bus_.AssertLiveliness();

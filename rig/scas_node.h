@@ -49,6 +49,7 @@ class ScasNode {
   ScasStepper scas_;
   RunConfig config_;
   NodeLifecycle life_;
+  NodeDiscoveryWatch discovery_;  // renews the participant when a driver cannot hear this node
   bool shutdown_ = false;
   bool answer_matched_ = false;
   uint64_t steps_ = 0;

@@ -1,6 +1,6 @@
 # Rig tests (label rig): real rig-plant / rig-scas processes on the loopback profile.
 clearrig_add_gtest(test_rig rig
-  SOURCES rig_lockstep_test.cc rig_fault_injection_test.cc rig_offline_test.cc rig_trace_gaps_test.cc rig_inprocess_lockstep_test.cc rig_node_output_test.cc rig_trace_drop_test.cc rig_peers_test.cc
+  SOURCES rig_lockstep_test.cc rig_fault_injection_test.cc rig_offline_test.cc rig_trace_gaps_test.cc rig_inprocess_lockstep_test.cc rig_node_output_test.cc rig_trace_drop_test.cc rig_peers_test.cc rig_rediscovery_test.cc
   LIBS clearrig_rig clearance_models
   TIMEOUT 240)
 target_compile_definitions(test_rig PRIVATE CLEARRIG_RIG_PLANT="$<TARGET_FILE:rig-plant>"
