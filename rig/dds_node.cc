@@ -135,7 +135,7 @@ dds::Topic* DdsNode::GetTopic(const std::string& topic, dds::TypeSupport type) {
   return t;
 }
 
-dds::DataWriter* DdsNode::CreateWriter(dds::Topic* topic, const std::string& qos_profile) {
+dds::DataWriter* DdsNode::CreateWriter(dds::Topic* topic, const std::string& qos_profile, MatchedParticipants* matched) {
   dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
   auto profiles = LockDdsProfiles();
   if (publisher_->get_datawriter_qos_from_profile(topic->get_name(), qos) != ReturnCode_t::RETCODE_OK &&
@@ -144,13 +144,14 @@ dds::DataWriter* DdsNode::CreateWriter(dds::Topic* topic, const std::string& qos
   }
   profiles.unlock();
   if (!shared_memory_) qos.data_sharing().off();
-  dds::DataWriter* w = publisher_->create_datawriter(topic, qos);
+  dds::DataWriter* w = matched ? publisher_->create_datawriter(topic, qos, matched, dds::StatusMask::publication_matched())
+                               : publisher_->create_datawriter(topic, qos);
   if (w == nullptr) throw std::runtime_error("cannot create writer on '" + topic->get_name() + "'");
   return w;
 }
 
 dds::DataReader* DdsNode::CreateReader(dds::Topic* topic, const std::string& qos_profile,
-                                       const std::function<void(dds::DataReaderQos&)>& tweak) {
+                                       const std::function<void(dds::DataReaderQos&)>& tweak, MatchedParticipants* matched) {
   dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
   auto profiles = LockDdsProfiles();
   if (subscriber_->get_datareader_qos_from_profile(topic->get_name(), qos) != ReturnCode_t::RETCODE_OK &&
@@ -160,7 +161,8 @@ dds::DataReader* DdsNode::CreateReader(dds::Topic* topic, const std::string& qos
   profiles.unlock();
   if (tweak) tweak(qos);
   if (!shared_memory_) qos.data_sharing().off();
-  dds::DataReader* r = subscriber_->create_datareader(topic, qos);
+  dds::DataReader* r = matched ? subscriber_->create_datareader(topic, qos, matched, dds::StatusMask::subscription_matched())
+                               : subscriber_->create_datareader(topic, qos);
   if (r == nullptr) throw std::runtime_error("cannot create reader on '" + topic->get_name() + "'");
   return r;
 }

@@ -10,6 +10,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -17,8 +18,11 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
@@ -38,6 +42,45 @@ inline eprosima::fastrtps::Duration_t DdsDuration(std::chrono::nanoseconds perio
 }
 
 /// Options of a DdsNode. Plain struct.
+/// The participants of the remote endpoints matched to one writer or reader, kept from its
+/// matched-status callbacks (Fast DDS 2.9 does not implement get_matched_subscriptions or
+/// get_matched_publications). Give it to MakeWriter / MakeReader; it must outlive the endpoint.
+class MatchedParticipants final : public eprosima::fastdds::dds::DataWriterListener,
+                                  public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Prefix = eprosima::fastrtps::rtps::GuidPrefix_t;
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+    Update(s.last_subscription_handle, s.current_count_change);
+  }
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+    Update(s.last_publication_handle, s.current_count_change);
+  }
+  /// The participants with at least one endpoint matched now.
+  std::set<Prefix> participants() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::set<Prefix> out;
+    for (const auto& [p, n] : endpoints_) out.insert(p);
+    return out;
+  }
+  /// Forgets every match (the endpoint was deleted: no callback says so).
+  void Clear() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    endpoints_.clear();
+  }
+
+ private:
+  void Update(const eprosima::fastrtps::rtps::InstanceHandle_t& h, int change) {
+    const Prefix p = eprosima::fastrtps::rtps::iHandle2GUID(h).guidPrefix;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (change > 0) endpoints_[p] += change;
+    if (change < 0 && (endpoints_[p] += change) <= 0) endpoints_.erase(p);
+  }
+  mutable std::mutex mutex_;
+  std::map<Prefix, int> endpoints_;
+};
+
 struct DdsNodeOptions {
   int domain = 0;                               ///< DDS domain id (one per rig)
   std::string profile_path;                     ///< profile file; empty: ResolveDdsProfilePath()
@@ -87,11 +130,14 @@ class DdsNode {
 
   /// Writer on T's default topic (or `topic`), QoS from the profile named after the topic
   /// (falls back to the profile of T's default topic). Throws std::runtime_error on failure.
+  /// `matched`: told of every reader matched and unmatched (not owned).
   template <class T>
-  std::unique_ptr<Writer<T>> MakeWriter(const std::string& topic = TopicTraits<T>::kTopic);
+  std::unique_ptr<Writer<T>> MakeWriter(const std::string& topic = TopicTraits<T>::kTopic,
+                                        MatchedParticipants* matched = nullptr);
   /// Reader on T's default topic (or `topic`); see MakeWriter.
   template <class T>
-  std::unique_ptr<Reader<T>> MakeReader(const std::string& topic = TopicTraits<T>::kTopic);
+  std::unique_ptr<Reader<T>> MakeReader(const std::string& topic = TopicTraits<T>::kTopic,
+                                        MatchedParticipants* matched = nullptr);
   /// Reader on T's default topic with the topic profile's QoS changed by `tweak` (e.g. a
   /// requested deadline on a monitoring reader).
   template <class T>
@@ -114,10 +160,11 @@ class DdsNode {
   eprosima::fastdds::dds::Topic* GetTopic(const std::string& topic,
                                           eprosima::fastdds::dds::TypeSupport type);
   eprosima::fastdds::dds::DataWriter* CreateWriter(eprosima::fastdds::dds::Topic* topic,
-                                                   const std::string& qos_profile);
+                                                   const std::string& qos_profile, MatchedParticipants* matched = nullptr);
   eprosima::fastdds::dds::DataReader* CreateReader(
       eprosima::fastdds::dds::Topic* topic, const std::string& qos_profile,
-      const std::function<void(eprosima::fastdds::dds::DataReaderQos&)>& tweak = {});
+      const std::function<void(eprosima::fastdds::dds::DataReaderQos&)>& tweak = {},
+      MatchedParticipants* matched = nullptr);
 
   std::string profile_path_;
   std::string network_description_;
@@ -255,17 +302,17 @@ class Reader {
 };
 
 template <class T>
-std::unique_ptr<Writer<T>> DdsNode::MakeWriter(const std::string& topic) {
+std::unique_ptr<Writer<T>> DdsNode::MakeWriter(const std::string& topic, MatchedParticipants* matched) {
   using Traits = TopicTraits<T>;
   auto* t = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new typename Traits::PubSubType()));
-  return std::make_unique<Writer<T>>(publisher_, CreateWriter(t, Traits::kTopic));
+  return std::make_unique<Writer<T>>(publisher_, CreateWriter(t, Traits::kTopic, matched));
 }
 
 template <class T>
-std::unique_ptr<Reader<T>> DdsNode::MakeReader(const std::string& topic) {
+std::unique_ptr<Reader<T>> DdsNode::MakeReader(const std::string& topic, MatchedParticipants* matched) {
   using Traits = TopicTraits<T>;
   auto* t = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new typename Traits::PubSubType()));
-  return std::make_unique<Reader<T>>(subscriber_, CreateReader(t, Traits::kTopic));
+  return std::make_unique<Reader<T>>(subscriber_, CreateReader(t, Traits::kTopic, {}, matched));
 }
 
 template <class T>

@@ -120,18 +120,20 @@ class NodeLifecycle {
 };
 
 /// Renews a node's participant when discovery stays one-sided (port.StatusUnheard() for
-/// kHold): a driver's configuration writer is matched, so the node hears the driver, but the
-/// driver does not hear the node. Seen on the namespace lab (tests/lab, case linkdown, 1 in ~8
-/// runs, 2026-12-25): after the flight computer's link was down ~4 s, the Fast DDS 2.9
-/// discovery server (lease 20 s) had dropped rig-scas (lease 2 s) and, when the link came
-/// back, relearned its readers but not its writers; the SCAS (which never dropped the server)
-/// did not announce them again, so no driver participant, however often renewed, got its
-/// status. A new participant is discovered afresh. Checked only between runs; at most once
-/// per kBackoff.
+/// kHold): a participant writes configurations to the node, so the node hears that driver,
+/// but reads none of its status, so the driver does not hear the node. Seen on the namespace
+/// lab (tests/lab, case linkdown, a cut between two runs, 2026-12-25): after the flight
+/// computer's link was down ~4 s, the Fast DDS 2.9 discovery server (lease 20 s) had dropped
+/// rig-scas (lease 2 s) and, when the link came back, relearned its readers but not its
+/// writers; rig-scas, which never dropped the server, did not announce them again, and it
+/// kept the driver participant that had left during the cut (nobody told it), readers
+/// included. No new driver participant ever got its status. A new participant is
+/// discovered afresh. Checked only between runs; at most once per kBackoff.
 class NodeDiscoveryWatch {
  public:
   static constexpr std::chrono::seconds kHold{3};
   static constexpr std::chrono::seconds kBackoff{10};
+  static constexpr std::chrono::seconds kStartWait{10};
   /// True when the node should renew now (`unheard` held for kHold, last renewal kBackoff ago).
   bool Due(bool unheard) { return Due(unheard, std::chrono::steady_clock::now()); }
   bool Due(bool unheard, std::chrono::steady_clock::time_point now) {
@@ -146,19 +148,35 @@ class NodeDiscoveryWatch {
     return true;
   }
   /// Renews `port` (a PlantPort or ScasPort) when Due, saying so on stderr; true when it did.
+  /// Due on either sign: port.StatusUnheard(), or the node's status message `message` has been
+  /// "configured" (ready for a run, waiting for START) for kStartWait: a driver that hears the
+  /// node starts the run within milliseconds; one the node does not hear at all (a node deaf
+  /// to every new driver participant, also seen on the lab after a cut right as a run was
+  /// configured: the station came back only ~45 s later) cannot.
   template <class Port>
-  bool RenewIfUnheard(Port& port, const std::string& node_name) {
-    if (!Due(port.StatusUnheard())) return false;
-    std::fprintf(stderr,
-                 "%s: a driver's configuration writer is matched but no reader of this node's status, for %lld s: "
-                 "renewing the DDS participant (one-sided discovery after a link outage)\n",
-                 node_name.c_str(), static_cast<long long>(kHold.count()));
+  bool RenewIfUnheard(Port& port, const std::string& node_name, const std::string& message) {
+    const auto now = std::chrono::steady_clock::now();
+    if (message != "configured") configured_since_.reset();
+    else if (!configured_since_) configured_since_ = now;
+    const bool stranded = configured_since_ && now - *configured_since_ > kStartWait;
+    const bool unheard = port.StatusUnheard();
+    if (!Due(unheard || stranded, now)) return false;
+    if (unheard) {
+      std::fprintf(stderr, "%s: a participant writes configurations to this node but has not read its status for %lld s: "
+                   "renewing the DDS participant (one-sided discovery after a link outage)\n",
+                   node_name.c_str(), static_cast<long long>(kHold.count()));
+    } else {
+      std::fprintf(stderr, "%s: configured for a run %lld s ago and no START since: renewing the DDS participant "
+                   "(a driver that cannot hear this node, after a link outage)\n",
+                   node_name.c_str(), static_cast<long long>((kStartWait + kHold).count()));
+    }
     port.Renew();
+    configured_since_.reset();
     return true;
   }
 
  private:
-  std::optional<std::chrono::steady_clock::time_point> unheard_since_, renewed_;
+  std::optional<std::chrono::steady_clock::time_point> unheard_since_, renewed_, configured_since_;
 };
 
 /// The outer loop both node programs run, written once: until `stop`, SHUTDOWN (`Poll()`

@@ -27,22 +27,22 @@ void RigBus::Open() {
   auto& n = *node_;
   switch (role_) {
     case BusRole::kPlant:
-      config_r_ = n.MakeReader<idl::PlantConfig>();
+      config_r_ = n.MakeReader<idl::PlantConfig>(TopicTraits<idl::PlantConfig>::kTopic, &config_writers_);
       control_r_ = n.MakeReader<idl::RunControl>();
       actuators_r_ = n.MakeReader<idl::ActuatorFrame>();
       sensors_w_ = n.MakeWriter<idl::SensorFrame>();
       pilot_w_ = n.MakeWriter<idl::PilotCommand>();
       trace_w_ = n.MakeWriter<idl::TraceBlock>();
       trace_msg_ = std::make_unique<idl::TraceBlock>();
-      status_w_ = n.MakeWriter<idl::NodeStatus>();
+      status_w_ = n.MakeWriter<idl::NodeStatus>(TopicTraits<idl::NodeStatus>::kTopic, &status_readers_);
       break;
     case BusRole::kScas:
-      config_r_ = n.MakeReader<idl::PlantConfig>();
+      config_r_ = n.MakeReader<idl::PlantConfig>(TopicTraits<idl::PlantConfig>::kTopic, &config_writers_);
       control_r_ = n.MakeReader<idl::RunControl>();
       sensors_r_ = n.MakeReader<idl::SensorFrame>();
       pilot_r_ = n.MakeReader<idl::PilotCommand>();
       actuators_w_ = n.MakeWriter<idl::ActuatorFrame>();
-      status_w_ = n.MakeWriter<idl::NodeStatus>();
+      status_w_ = n.MakeWriter<idl::NodeStatus>(TopicTraits<idl::NodeStatus>::kTopic, &status_readers_);
       break;
     case BusRole::kDriver:
       config_w_ = n.MakeWriter<idl::PlantConfig>();
@@ -66,7 +66,17 @@ void RigBus::Renew() {
   Open();
 }
 
-bool RigBus::StatusUnheard() const { return config_r_ && status_w_ && config_r_->matched() > 0 && status_w_->matched() == 0; }
+// Per participant: a driver that vanished while this node could not hear it (a cut link) can
+// stay matched for good, readers included, when no one tells the node it left (seen on the
+// namespace lab: the stale driver's status reader kept the count at 1 while the new driver
+// had none), so a count of matched status readers cannot tell.
+bool RigBus::StatusUnheard() const {
+  if (!config_r_ || !status_w_) return false;
+  const auto heard_by = status_readers_.participants();
+  for (const auto& p : config_writers_.participants())
+    if (heard_by.count(p) == 0) return true;
+  return false;
+}
 
 void RigBus::Close() {
   config_w_.reset();
@@ -85,6 +95,8 @@ void RigBus::Close() {
   trace_r_.reset();
   status_r_.reset();
   node_.reset();
+  config_writers_.Clear();
+  status_readers_.Clear();
 }
 
 bool RigBus::Publish(const RunConfig& c) {

@@ -100,7 +100,8 @@ class RigBus final : public PlantPort, public ScasPort {
   /// actuators. SCAS: the plant on actuators, plant writers on sensors and pilot.
   /// Returns false on timeout or as soon as `*stop` is set.
   bool WaitMatched(std::chrono::milliseconds timeout, const std::atomic<bool>* stop = nullptr) override;
-  /// Plant, SCAS: a clearrig/config writer matched, no clearrig/status reader (PlantPort).
+  /// Plant, SCAS: a participant with a clearrig/config writer matched has no clearrig/status
+  /// reader matched (PlantPort).
   bool StatusUnheard() const override;
   /// A new participant with the role's endpoints (same options); between runs only.
   void Renew() override;
@@ -119,6 +120,8 @@ class RigBus final : public PlantPort, public ScasPort {
 
   DdsNodeOptions options_;
   BusRole role_;
+  MatchedParticipants config_writers_;  // plant, SCAS: the participants writing configurations to it
+  MatchedParticipants status_readers_;  // plant, SCAS: the participants reading its status
   std::unique_ptr<DdsNode> node_;
   std::unique_ptr<Writer<idl::PlantConfig>> config_w_;
   std::unique_ptr<Writer<idl::RunControl>> control_w_;

@@ -32,8 +32,8 @@ class PlantPort {
   /// Waits until the SCAS and the driver are matched (frames written earlier would be lost);
   /// false on timeout or once `*stop` is set.
   virtual bool WaitMatched(std::chrono::milliseconds timeout, const std::atomic<bool>* stop) = 0;
-  /// True while a writer of clearrig/config is matched but no reader of this node's
-  /// clearrig/status: a driver on the domain cannot hear this node (one-sided discovery, as a
+  /// True while a participant with a writer of clearrig/config matched has no reader of this
+  /// node's clearrig/status matched: that driver cannot hear this node (one-sided discovery, as a
   /// discovery server leaves it after a link outage: docs/lab.md). In-process: never.
   virtual bool StatusUnheard() const { return false; }
   /// Replaces the DDS participant and every endpoint by new ones, so that discovery starts

@@ -14,6 +14,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -67,8 +68,8 @@ TEST(NodeDiscoveryWatch, a_scas_no_driver_hears_renews_its_participant_and_is_th
   rig::DdsNodeOptions o;
   o.domain = domain;
   o.name = "config-writer-only";
-  rig::DdsNode stranger(o);
-  auto config = stranger.MakeWriter<idl::PlantConfig>();
+  auto stranger = std::make_unique<rig::DdsNode>(o);
+  auto config = stranger->MakeWriter<idl::PlantConfig>();
   ASSERT_TRUE(config->WaitForMatched(1, 10s)) << "the SCAS's configuration reader never matched";
   const auto matched = Clock::now();
   const std::string said = "renewing the DDS participant";
@@ -78,7 +79,10 @@ TEST(NodeDiscoveryWatch, a_scas_no_driver_hears_renews_its_participant_and_is_th
   // Not before its hold (3 s from the SCAS's own match, which comes about with the test's).
   EXPECT_GT(after_s, 2.5);
   // The renewed participant is discovered afresh: a driver hears its status, and a driver that
-  // hears it (status reader matched) is no reason for another renewal.
+  // hears it (its status reader matched) is no reason for another renewal. (The stranger would
+  // be: it goes first.)
+  config.reset();
+  stranger.reset();
   rig::RigBus driver(o, rig::BusRole::kDriver);
   bool heard = false;
   for (const auto end = Clock::now() + 10s; !heard && Clock::now() < end;) {
@@ -90,6 +94,65 @@ TEST(NodeDiscoveryWatch, a_scas_no_driver_hears_renews_its_participant_and_is_th
   std::this_thread::sleep_for(5s);  // > the 3 s hold: a heard node does not renew
   EXPECT_EQ(Count(err, said), 1);
   EXPECT_EQ(scas.Stop(), 0);
+}
+
+TEST(NodeDiscoveryWatch, a_scas_configured_and_never_started_renews_its_participant) {
+  test_support::TempDir dir("stranded");
+  const std::string err = dir.path() + "/scas.err";
+  const int domain = test::ExtraTestDomain();
+  auto scas = rig::ChildProcess::Spawn(
+      {"/bin/sh", "-c", std::string("exec ") + CLEARRIG_RIG_SCAS + " --domain " + std::to_string(domain) + " 2>" + err});
+  rig::DdsNodeOptions o;
+  o.domain = domain;
+  o.name = "driver-without-start";
+  rig::RigBus driver(o, rig::BusRole::kDriver);  // hears the SCAS both ways, configures, never starts
+  rig::RunConfig c = test::QtwPoint("15", 400);
+  c.run_id = 4343;
+  ASSERT_TRUE(driver.Publish(c));
+  Clock::time_point configured{};
+  const std::string said = "configured for a run";
+  for (const auto end = Clock::now() + 30s; Count(err, said) == 0 && Clock::now() < end;) {
+    rig::StatusSample s;
+    while (driver.Take(s))
+      if (configured == Clock::time_point{} && s.kind == rig::NodeKind::kScas && s.run_id == c.run_id &&
+          rig::NameOf(s.message) == "configured")
+        configured = Clock::now();
+    driver.WaitStatus(20ms);
+  }
+  ASSERT_NE(configured, Clock::time_point{}) << "the SCAS never said configured";
+  ASSERT_EQ(Count(err, said), 1) << "no renewal 30 s after the configuration";
+  const double after_s = std::chrono::duration<double>(Clock::now() - configured).count();
+  EXPECT_GT(after_s, 12.0);  // 10 s waiting for START + the 3 s hold
+  EXPECT_LT(after_s, 16.0);
+  EXPECT_EQ(Count(err, "has not read its status"), 0);  // the other sign: it was heard
+  EXPECT_EQ(scas.Stop(), 0);
+}
+
+// The count of matched status readers cannot tell: on the lab the SCAS kept the driver that
+// left during the cut (its readers included) beside the new one that did not hear it.
+TEST(NodeDiscoveryWatch, a_driver_that_hears_the_node_does_not_hide_one_that_does_not) {
+  rig::DdsNodeOptions o;
+  o.domain = test::ExtraTestDomain();
+  o.name = "scas-bus";
+  rig::RigBus scas(o, rig::BusRole::kScas);
+  o.name = "driver-that-hears";
+  rig::RigBus heard(o, rig::BusRole::kDriver);
+  auto wait_for = [&](bool want) {
+    for (const auto end = Clock::now() + 10s; Clock::now() < end; std::this_thread::sleep_for(10ms))
+      if (scas.StatusUnheard() == want) return true;
+    return false;
+  };
+  // Matched both ways: heard (the two matches come in either order, so wait for it).
+  ASSERT_TRUE(wait_for(false));
+  std::this_thread::sleep_for(1s);
+  EXPECT_FALSE(scas.StatusUnheard());
+  o.name = "driver-that-does-not";
+  auto deaf = std::make_unique<rig::DdsNode>(o);
+  auto config = deaf->MakeWriter<idl::PlantConfig>();
+  EXPECT_TRUE(wait_for(true)) << "a configuration writer whose participant reads no status was not noticed";
+  config.reset();
+  deaf.reset();
+  EXPECT_TRUE(wait_for(false)) << "still unheard after the deaf participant left";
 }
 
 TEST(PilotRepeat, a_pilot_reader_matched_after_the_first_command_still_gets_it) {
