@@ -148,16 +148,23 @@ class NodeDiscoveryWatch {
     return true;
   }
   /// Renews `port` (a PlantPort or ScasPort) when Due, saying so on stderr; true when it did.
-  /// Due on either sign: port.StatusUnheard(), or the node's status message `message` has been
-  /// "configured" (ready for a run, waiting for START) for kStartWait: a driver that hears the
+  /// Due on either sign: port.StatusUnheard(), or the node's status has been "configured" for
+  /// the same run `run_id` (ready for it, waiting for START) for kStartWait: a driver that hears the
   /// node starts the run within milliseconds; one the node does not hear at all (a node deaf
   /// to every new driver participant, also seen on the lab after a cut right as a run was
   /// configured: the station came back only ~45 s later) cannot.
   template <class Port>
-  bool RenewIfUnheard(Port& port, const std::string& node_name, const std::string& message) {
+  bool RenewIfUnheard(Port& port, const std::string& node_name, const std::string& message, uint64_t run_id) {
     const auto now = std::chrono::steady_clock::now();
-    if (message != "configured") configured_since_.reset();
-    else if (!configured_since_) configured_since_ = now;
+    // Keyed by the run: the node is not asked during a run, so "configured" for one run and
+    // then for the next (each started at once) would otherwise add up (a real-time scenario's
+    // run after run, each faulted by the plant: false renewals, 2026-12-25).
+    if (message != "configured") {
+      configured_since_.reset();
+    } else if (!configured_since_ || configured_run_ != run_id) {
+      configured_since_ = now;
+      configured_run_ = run_id;
+    }
     const bool stranded = configured_since_ && now - *configured_since_ > kStartWait;
     const bool unheard = port.StatusUnheard();
     if (!Due(unheard || stranded, now)) return false;
@@ -177,6 +184,7 @@ class NodeDiscoveryWatch {
 
  private:
   std::optional<std::chrono::steady_clock::time_point> unheard_since_, renewed_, configured_since_;
+  uint64_t configured_run_ = 0;
 };
 
 /// The outer loop both node programs run, written once: until `stop`, SHUTDOWN (`Poll()`

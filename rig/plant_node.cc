@@ -47,7 +47,7 @@ int PlantNode::Run() {
 }
 
 bool PlantNode::Poll() {
-  if (discovery_.RenewIfUnheard(bus_, opt_.name, NameOf(status_.message))) PublishStatus(nullptr);  // between runs: Fly() returns only at a run's end
+  if (discovery_.RenewIfUnheard(bus_, opt_.name, NameOf(status_.message), status_.run_id)) PublishStatus(nullptr);  // between runs: Fly() returns only at a run's end
   RunConfig c;
   try {
     while (bus_.Take(c)) {

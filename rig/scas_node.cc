@@ -20,7 +20,7 @@ int ScasNode::Run() {
 }
 
 bool ScasNode::Poll() {
-  if (life_.state() != NodeState::kRunning && discovery_.RenewIfUnheard(bus_, opt_.name, NameOf(status_.message))) {
+  if (life_.state() != NodeState::kRunning && discovery_.RenewIfUnheard(bus_, opt_.name, NameOf(status_.message), status_.run_id)) {
     answer_matched_ = false;  // new endpoints: the plant's actuator reader is matched afresh
     PublishStatus();
   }
