@@ -22,11 +22,11 @@
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/common/InstanceHandle.h>
 
 #include "rig/dds_profile.h"
 #include "rig/lab_network.h"
@@ -41,7 +41,6 @@ inline eprosima::fastrtps::Duration_t DdsDuration(std::chrono::nanoseconds perio
   return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000));
 }
 
-/// Options of a DdsNode. Plain struct.
 /// The participants of the remote endpoints matched to one writer or reader, kept from its
 /// matched-status callbacks (Fast DDS 2.9 does not implement get_matched_subscriptions or
 /// get_matched_publications). Give it to MakeWriter / MakeReader; it must outlive the endpoint.
@@ -81,6 +80,7 @@ class MatchedParticipants final : public eprosima::fastdds::dds::DataWriterListe
   std::map<Prefix, int> endpoints_;
 };
 
+/// Options of a DdsNode. Plain struct.
 struct DdsNodeOptions {
   int domain = 0;                               ///< DDS domain id (one per rig)
   std::string profile_path;                     ///< profile file; empty: ResolveDdsProfilePath()

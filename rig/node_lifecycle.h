@@ -134,8 +134,7 @@ class NodeDiscoveryWatch {
   static constexpr std::chrono::seconds kHold{3};
   static constexpr std::chrono::seconds kBackoff{10};
   static constexpr std::chrono::seconds kStartWait{10};
-  /// True when the node should renew now (`unheard` held for kHold, last renewal kBackoff ago).
-  bool Due(bool unheard) { return Due(unheard, std::chrono::steady_clock::now()); }
+  /// True when the node should renew at `now` (`unheard` held for kHold, last renewal kBackoff ago).
   bool Due(bool unheard, std::chrono::steady_clock::time_point now) {
     if (!unheard) {
       unheard_since_.reset();
